@@ -1,0 +1,1 @@
+//! Shared fixtures of the benchmarks (the benches themselves are in `benches/`).

@@ -1,0 +1,12 @@
+//! `pvc-core`: the online half of pvc.
+//!
+//! Everything here runs inside a robot's control period: it allocates nothing, does no I/O,
+//! knows no clock and never panics on finite or non-finite input. Builds as `#![no_std]`
+//! without the default `std` feature.
+//!
+//! Units are SI and radians throughout: path parameter `s` is dimensionless, `ṡ` in 1/s,
+//! `s̈` in 1/s², joint positions in rad.
+#![cfg_attr(not(feature = "std"), no_std)]
+
+pub mod path;
+pub mod profile;

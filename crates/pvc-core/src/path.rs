@@ -1,0 +1,149 @@
+//! Geometric paths `q = f(s)` and their evaluation.
+//!
+//! [`PathEval`] is the one interface through which every part of pvc reads a path: the
+//! optimiser samples it on a grid, the PVC evaluates it at `σ` each control period, and a
+//! user plugs in their own path (closed form, callbacks) by implementing it.
+//! [`CubicSplineRef`] evaluates a piecewise cubic from borrowed coefficients, so the online
+//! side never owns or allocates path data; `pvc-opt` fits the coefficients.
+
+/// A joint-space path `q = f(s)`, `s ∈ [s0, sf]`, with its first two derivatives in `s`.
+pub trait PathEval {
+    /// Number of joints `n`.
+    fn dof(&self) -> usize;
+    /// The parameter interval `(s0, sf)`, `s0 < sf`.
+    fn s_range(&self) -> (f64, f64);
+    /// Writes `f(s)`, `f'(s)`, `f''(s)` (each of length [`dof`](Self::dof)). Outside
+    /// `[s0, sf]` implementations clamp `s` to the interval.
+    fn eval(&self, s: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]);
+}
+
+/// A piecewise cubic over breakpoints `s_0 < … < s_m`, borrowed from the caller.
+///
+/// `coeffs` holds, for segment `i` and joint `j`, the four coefficients `[c0, c1, c2, c3]` of
+/// `c0 + c1 t + c2 t² + c3 t³` with `t = s − breaks[i]`, at `coeffs[(i * dof + j) * 4 ..]`.
+#[derive(Clone, Copy, Debug)]
+pub struct CubicSplineRef<'a> {
+    breaks: &'a [f64],
+    coeffs: &'a [f64],
+    dof: usize,
+}
+
+/// Why a [`CubicSplineRef`] could not be built from the given slices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SplineLayoutError {
+    /// Fewer than two breakpoints, or no joint.
+    TooSmall,
+    /// `coeffs.len() != (breaks.len() - 1) * dof * 4`.
+    CoefficientCount,
+    /// Breakpoints not finite and strictly increasing (index of the first bad one).
+    Breaks(usize),
+}
+
+impl<'a> CubicSplineRef<'a> {
+    /// Borrows breakpoints and coefficients (layout in the type's docs), checking the layout.
+    pub fn new(breaks: &'a [f64], coeffs: &'a [f64], dof: usize) -> Result<Self, SplineLayoutError> {
+        if breaks.len() < 2 || dof == 0 {
+            return Err(SplineLayoutError::TooSmall);
+        }
+        if coeffs.len() != (breaks.len() - 1) * dof * 4 {
+            return Err(SplineLayoutError::CoefficientCount);
+        }
+        for i in 0..breaks.len() {
+            let bad = !breaks[i].is_finite() || (i > 0 && breaks[i] <= breaks[i - 1]);
+            if bad {
+                return Err(SplineLayoutError::Breaks(i));
+            }
+        }
+        Ok(Self { breaks, coeffs, dof })
+    }
+
+    /// The breakpoints.
+    pub fn breaks(&self) -> &'a [f64] {
+        self.breaks
+    }
+
+    /// The coefficients (layout in the type's docs).
+    pub fn coeffs(&self) -> &'a [f64] {
+        self.coeffs
+    }
+
+    /// Index of the segment containing `s` (clamped), by binary search: O(log m).
+    pub fn segment(&self, s: f64) -> usize {
+        let last = self.breaks.len() - 2;
+        // partition_point: number of breaks <= s; NaN compares false and lands in segment 0.
+        let above = self.breaks.partition_point(|&b| b <= s);
+        above.saturating_sub(1).min(last)
+    }
+
+    /// Like [`PathEval::eval`] but starting the segment search at `hint` and moving forward
+    /// or back from there: amortised O(1) when `s` moves monotonically. Returns the segment
+    /// used, to pass as the next hint.
+    pub fn eval_from(&self, hint: usize, s: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]) -> usize {
+        let (s0, sf) = (self.breaks[0], self.breaks[self.breaks.len() - 1]);
+        let s = if s.is_nan() { s0 } else { s.clamp(s0, sf) };
+        let last = self.breaks.len() - 2;
+        let mut i = hint.min(last);
+        while i < last && s >= self.breaks[i + 1] {
+            i += 1;
+        }
+        while i > 0 && s < self.breaks[i] {
+            i -= 1;
+        }
+        self.eval_segment(i, s, q, dq, ddq);
+        i
+    }
+
+    fn eval_segment(&self, i: usize, s: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]) {
+        let t = s - self.breaks[i];
+        let n = self.dof.min(q.len()).min(dq.len()).min(ddq.len());
+        for j in 0..n {
+            let k = (i * self.dof + j) * 4;
+            let [c0, c1, c2, c3] = [self.coeffs[k], self.coeffs[k + 1], self.coeffs[k + 2], self.coeffs[k + 3]];
+            q[j] = c0 + t * (c1 + t * (c2 + t * c3));
+            dq[j] = c1 + t * (2.0 * c2 + t * 3.0 * c3);
+            ddq[j] = 2.0 * c2 + 6.0 * c3 * t;
+        }
+    }
+}
+
+impl PathEval for CubicSplineRef<'_> {
+    fn dof(&self) -> usize {
+        self.dof
+    }
+
+    fn s_range(&self) -> (f64, f64) {
+        (self.breaks[0], self.breaks[self.breaks.len() - 1])
+    }
+
+    fn eval(&self, s: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]) {
+        let hint = self.segment(s);
+        self.eval_from(hint, s, q, dq, ddq);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cubic_and_derivatives_match_the_polynomial() {
+        // one joint, two segments: q = s³ written in local coordinates of each segment
+        let breaks = [0.0, 0.5, 1.0];
+        let coeffs = [0.0, 0.0, 0.0, 1.0, 0.125, 0.75, 1.5, 1.0];
+        let sp = CubicSplineRef::new(&breaks, &coeffs, 1).unwrap();
+        for &s in &[0.0, 0.3, 0.5, 0.77, 1.0] {
+            let (mut q, mut dq, mut ddq) = ([0.0], [0.0], [0.0]);
+            sp.eval(s, &mut q, &mut dq, &mut ddq);
+            assert!((q[0] - s * s * s).abs() < 1e-14);
+            assert!((dq[0] - 3.0 * s * s).abs() < 1e-14);
+            assert!((ddq[0] - 6.0 * s).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn layout_errors_are_reported() {
+        assert_eq!(CubicSplineRef::new(&[0.0], &[], 1).unwrap_err(), SplineLayoutError::TooSmall);
+        assert_eq!(CubicSplineRef::new(&[0.0, 1.0], &[0.0; 3], 1).unwrap_err(), SplineLayoutError::CoefficientCount);
+        assert_eq!(CubicSplineRef::new(&[0.0, 0.0], &[0.0; 4], 1).unwrap_err(), SplineLayoutError::Breaks(1));
+    }
+}

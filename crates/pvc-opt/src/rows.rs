@@ -1,0 +1,176 @@
+//! The one representation between models and backends.
+//!
+//! Every model and every limit lowers to rows `lo ≤ m·a + c·b + d·√b + g ≤ hi` at a path
+//! point (`a = s̈`, `b = ṡ²`). Models and limits only produce rows ([`Constraint`]); backends
+//! only consume rows ([`GridRows`]); checks re-evaluate rows from the path at any `s`.
+//! Adding a constraint touches one file and every backend gets it for free.
+//!
+//! ## The discretisation every backend solves
+//!
+//! Grid `s_0 < … < s_N`, `b_k ≥ 0` at nodes, `a_k` constant on interval `k`, so
+//! `b_{k+1} = b_k + 2 a_k Δs_k`. Each interval `k` imposes the rows of **both** of its end
+//! nodes with its own `a_k`: node `k` with `(a_k, b_k)` and node `k+1` with `(a_k, b_{k+1})`
+//! (so a node in the interior is constrained with `a_{k-1}` and `a_k`). Midpoint-only
+//! collocation breaks the limits between nodes by several percent near rest; this keeps the
+//! violation on a 10× denser grid below 1e-3 of the bound at N ≥ 1000.
+//! Rows that involve only `b` (`m = d = 0`: velocity limits) are also summarised per interval
+//! as `b_cap[k]`, the smallest admissible `b` sampled over the whole interval, and both
+//! `b_k, b_{k+1} ≤ b_cap[k]` hold: `b` is linear in `s` on an interval, so it stays below the
+//! cap between nodes too.
+
+use pvc_core::path::PathEval;
+
+/// What a row limits, for error messages and reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RowKind {
+    /// Actuator input (torque, or the thesis's velocity reference `u`).
+    Input,
+    /// Joint velocity `q̇`.
+    Velocity,
+    /// Joint acceleration `q̈`.
+    Acceleration,
+    /// Anything a user adds.
+    Other,
+}
+
+/// Which row: its kind and the joint it belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+pub struct RowLabel {
+    pub kind: RowKind,
+    /// Joint index, 0-based.
+    pub joint: usize,
+}
+
+/// One row `lo ≤ m·a + c·b + d·√b + g ≤ hi` at one path point. `lo` may be `-∞`, `hi` `+∞`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Row {
+    pub m: f64,
+    pub c: f64,
+    pub d: f64,
+    pub g: f64,
+    pub lo: f64,
+    pub hi: f64,
+    pub label: RowLabel,
+}
+
+impl Row {
+    /// The row's value `m·a + c·b + d·√b + g` (`b` clamped at 0 under the root).
+    pub fn value(&self, a: f64, b: f64) -> f64 {
+        self.m * a + self.c * b + self.d * b.max(0.0).sqrt() + self.g
+    }
+
+    /// How far `value` lies outside `[lo, hi]`, as a fraction of the bound's magnitude
+    /// (absolute where the bound is 0): 0 when inside.
+    pub fn relative_violation(&self, a: f64, b: f64) -> f64 {
+        let v = self.value(a, b);
+        let scale = |bound: f64| if bound == 0.0 { 1.0 } else { bound.abs() };
+        if v > self.hi {
+            (v - self.hi) / scale(self.hi)
+        } else if v < self.lo {
+            (self.lo - v) / scale(self.lo)
+        } else {
+            0.0
+        }
+    }
+
+    /// True when the row limits `b` alone (`m = d = 0`), as a velocity limit does.
+    pub fn is_b_only(&self) -> bool {
+        self.m == 0.0 && self.d == 0.0
+    }
+}
+
+/// A path point handed to constraints: `s`, `f(s)`, `f'(s)`, `f''(s)`.
+#[derive(Clone, Copy, Debug)]
+pub struct PathPoint<'a> {
+    pub s: f64,
+    pub q: &'a [f64],
+    pub dq: &'a [f64],
+    pub ddq: &'a [f64],
+}
+
+/// A source of rows: a dynamics model, a limit, or a user's own constraint.
+pub trait Constraint: Send + Sync {
+    /// Number of rows this constraint writes at every path point.
+    fn num_rows(&self) -> usize;
+    /// Writes exactly [`num_rows`](Self::num_rows) rows for the path point into `out`.
+    fn rows(&self, point: &PathPoint<'_>, out: &mut Vec<Row>);
+}
+
+/// Rows of all constraints on a grid: what a backend consumes.
+#[derive(Clone, Debug)]
+pub struct GridRows {
+    /// Grid `s_0 < … < s_N`.
+    pub s: Vec<f64>,
+    /// Rows per node (the same count at every node).
+    pub rows_per_node: usize,
+    /// Row `j` of node `k` is `rows[k * rows_per_node + j]`.
+    pub rows: Vec<Row>,
+    /// Per interval `k` (length N): the smallest admissible `b` over the interval from the
+    /// `b`-only rows, sampled at [`B_CAP_SAMPLES`] points per interval including both ends;
+    /// `+∞` when nothing caps `b`.
+    pub b_cap: Vec<f64>,
+}
+
+/// Points per interval (both ends included) at which `b`-only rows are sampled for `b_cap`.
+pub const B_CAP_SAMPLES: usize = 11;
+
+impl GridRows {
+    /// Number of intervals `N`.
+    pub fn intervals(&self) -> usize {
+        self.s.len() - 1
+    }
+
+    /// The rows of node `k`.
+    pub fn node(&self, k: usize) -> &[Row] {
+        &self.rows[k * self.rows_per_node..(k + 1) * self.rows_per_node]
+    }
+
+    /// True when some row has a velocity-linear term (`d ≠ 0`): the SOCP then needs SCP and
+    /// the reachability backend does not apply.
+    pub fn has_sqrt_terms(&self) -> bool {
+        self.rows.iter().any(|r| r.d != 0.0)
+    }
+
+    /// Evaluates every constraint on the grid `s` of `path`.
+    pub fn build(path: &dyn PathEval, constraints: &[&dyn Constraint], s: &[f64]) -> Self {
+        let n = path.dof();
+        let (mut q, mut dq, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let rows_per_node = constraints.iter().map(|c| c.num_rows()).sum();
+        let mut rows = Vec::with_capacity(rows_per_node * s.len());
+        let mut scratch = Vec::new();
+        let mut rows_at = |sk: f64, out: &mut Vec<Row>| {
+            path.eval(sk, &mut q, &mut dq, &mut ddq);
+            let point = PathPoint { s: sk, q: &q, dq: &dq, ddq: &ddq };
+            for c in constraints {
+                c.rows(&point, out);
+            }
+        };
+        for &sk in s {
+            rows_at(sk, &mut rows);
+        }
+        let mut b_cap = Vec::with_capacity(s.len().saturating_sub(1));
+        for w in s.windows(2) {
+            let mut cap = f64::INFINITY;
+            for i in 0..B_CAP_SAMPLES {
+                let t = i as f64 / (B_CAP_SAMPLES - 1) as f64;
+                scratch.clear();
+                rows_at(w[0] + t * (w[1] - w[0]), &mut scratch);
+                cap = scratch.iter().filter(|r| r.is_b_only()).fold(cap, |cap, r| cap.min(b_upper(r)));
+            }
+            b_cap.push(cap);
+        }
+        Self { s: s.to_vec(), rows_per_node, rows, b_cap }
+    }
+}
+
+/// The largest `b` a `b`-only row admits (`lo ≤ c·b + g ≤ hi`), `+∞` if unbounded above.
+pub fn b_upper(r: &Row) -> f64 {
+    if r.c > 0.0 {
+        (r.hi - r.g) / r.c
+    } else if r.c < 0.0 {
+        (r.lo - r.g) / r.c
+    } else {
+        f64::INFINITY
+    }
+}
