@@ -1,1 +1,118 @@
-//! Shared fixtures of the benchmarks (the benches themselves are in `benches/`).
+//! Shared fixtures of the benchmarks (the benches themselves are in `benches/`) and of the
+//! peer comparison (`crates/pvc-opt/examples/solve_problem.rs` includes this file, and
+//! `benches/compare_peers.py` reads the problem that example exports).
+//!
+//! Two problems on one path, a C2 cubic spline (chord length, not-a-knot: the defaults of
+//! [`SplineOptions`]) through the 8 waypoints [`WAYPOINTS`] of a 6-axis IRB140-like robot:
+//!
+//! - [`limits_problem`]: joint velocity limits [`QD_MAX`] (ABB's maximum IRB140 joint
+//!   speeds) and joint acceleration limits ±[`QDD_MAX`], rest to rest. No velocity-linear
+//!   term: one SOCP.
+//! - [`thesis_problem`]: the thesis's identified joint models ([`JointModels::irb140`], eq.
+//!   4.5, inputs bounded by 5 % of the maximum joint speeds), rest to rest. The models have
+//!   `d ≠ 0` (the `q̇` term), so the SOCP backend runs sequential convex programming.
+//!
+//! Units: rad, rad/s, rad/s²; `s ∈ [0, 1]`.
+
+use std::sync::Arc;
+
+use pvc_opt::models::{AccelerationLimits, JointModels, VelocityLimits, IRB140_MAX_JOINT_SPEED};
+use pvc_opt::path::{CubicSpline, SplineOptions};
+use pvc_opt::problem::Problem;
+
+/// Number of joints of the fixtures.
+pub const DOF: usize = 6;
+
+/// The 8 waypoints (rad), one row per waypoint, joints 1–6 of an IRB140-like arm: a
+/// pick-and-place-like sweep of axis 1 over 2.1 rad with the wrist turning, every value inside
+/// the IRB140's ranges (axis 1 ±3.14, axis 2 −1.57…1.92, axis 3 −4.01…0.87, axis 4 ±3.49,
+/// axis 5 ±2.01, axis 6 ±6.98 rad).
+pub const WAYPOINTS: [[f64; DOF]; 8] = [
+    [0.00, -0.30, 0.20, 0.00, 0.50, 0.00],
+    [0.45, -0.05, 0.05, 0.60, 0.80, 0.90],
+    [0.90, 0.25, -0.35, 1.10, 0.35, 1.70],
+    [1.20, 0.40, -0.70, 0.60, -0.30, 2.30],
+    [0.70, 0.10, -0.40, -0.20, -0.70, 1.60],
+    [0.10, -0.20, 0.10, -0.80, -0.20, 0.60],
+    [-0.50, -0.40, 0.40, -0.30, 0.40, -0.40],
+    [-0.90, -0.15, 0.10, 0.40, 0.90, -1.20],
+];
+
+/// Joint velocity limits (rad/s): ABB's maximum joint speeds of the IRB140 (thesis §4.3).
+pub const QD_MAX: [f64; DOF] = IRB140_MAX_JOINT_SPEED;
+
+/// Symmetric joint acceleration limits (rad/s²). ABB publishes none; these are plausible
+/// for an arm of this size (wrist axes faster) and chosen so that velocity and acceleration
+/// limits both bind along the path.
+pub const QDD_MAX: [f64; DOF] = [12.0, 10.0, 14.0, 25.0, 25.0, 35.0];
+
+/// Interval counts of the SOCP benchmark (issue 2 §7).
+pub const SOCP_INTERVALS: [usize; 3] = [100, 1_000, 10_000];
+
+/// Interval count of the SCP benchmark (issue 2 §7).
+pub const SCP_INTERVALS: usize = 1_000;
+
+/// The spline through [`WAYPOINTS`] (chord length, not-a-knot).
+pub fn waypoint_spline() -> CubicSpline {
+    let flat: Vec<f64> = WAYPOINTS.iter().flatten().copied().collect();
+    // fixed, valid data: a failure here is a bug in this file, not user input
+    CubicSpline::through_waypoints(&flat, DOF, &SplineOptions::default()).expect("fixture waypoints form a spline")
+}
+
+/// The velocity limits [`QD_MAX`].
+pub fn velocity_limits() -> VelocityLimits {
+    VelocityLimits { qd_max: QD_MAX.to_vec() }
+}
+
+/// The acceleration limits ±[`QDD_MAX`].
+pub fn acceleration_limits() -> AccelerationLimits {
+    AccelerationLimits { qdd_min: QDD_MAX.iter().map(|v| -v).collect(), qdd_max: QDD_MAX.to_vec() }
+}
+
+/// The spline with velocity and acceleration limits, rest to rest (one SOCP).
+pub fn limits_problem() -> Problem {
+    Problem::new(Arc::new(waypoint_spline()))
+        .with(velocity_limits())
+        .with(acceleration_limits())
+        .boundary_speeds(0.0, 0.0)
+}
+
+/// The spline with the thesis's IRB140 joint models, rest to rest (SCP).
+pub fn thesis_problem() -> Problem {
+    Problem::new(Arc::new(waypoint_spline())).with(JointModels::irb140()).boundary_speeds(0.0, 0.0)
+}
+
+/// The named fixtures, for the example's command line and the comparison script.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fixture {
+    /// [`limits_problem`].
+    Limits,
+    /// [`thesis_problem`].
+    ThesisModels,
+}
+
+impl Fixture {
+    /// All fixtures.
+    pub const ALL: [Fixture; 2] = [Fixture::Limits, Fixture::ThesisModels];
+
+    /// The name used on command lines: `limits`, `thesis-models`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Fixture::Limits => "limits",
+            Fixture::ThesisModels => "thesis-models",
+        }
+    }
+
+    /// The fixture called `name`, if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    /// Its problem.
+    pub fn problem(self) -> Problem {
+        match self {
+            Fixture::Limits => limits_problem(),
+            Fixture::ThesisModels => thesis_problem(),
+        }
+    }
+}

@@ -8,5 +8,15 @@
 //! `s̈` in 1/s², joint positions in rad.
 #![cfg_attr(not(feature = "std"), no_std)]
 
+pub mod bounds;
+pub mod closed_loop;
+pub mod controller;
+pub mod filter;
+pub mod integrator;
+pub mod irb140;
+pub mod kinematics;
 pub mod path;
+pub mod plant;
 pub mod profile;
+pub mod pvc;
+pub mod rng;

@@ -141,6 +141,41 @@ mod tests {
     }
 
     #[test]
+    fn hinted_evaluation_agrees_with_binary_search_from_any_hint() {
+        // two joints, three segments of different lengths, arbitrary coefficients
+        let breaks = [0.0, 0.2, 0.7, 1.0];
+        let coeffs: [f64; 24] = core::array::from_fn(|k| ((k * 37 % 11) as f64 - 5.0) * 0.1);
+        let sp = CubicSplineRef::new(&breaks, &coeffs, 2).unwrap();
+        for k in 0..=40 {
+            let s = -0.1 + 1.2 * k as f64 / 40.0;
+            let (mut q, mut dq, mut ddq) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+            sp.eval(s, &mut q, &mut dq, &mut ddq);
+            for hint in [0, 1, 2, 99] {
+                let (mut q2, mut dq2, mut ddq2) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+                let seg = sp.eval_from(hint, s, &mut q2, &mut dq2, &mut ddq2);
+                assert_eq!(seg, sp.segment(s.clamp(0.0, 1.0)), "s={s} hint={hint}");
+                assert_eq!((q, dq, ddq), (q2, dq2, ddq2), "s={s} hint={hint}");
+            }
+        }
+    }
+
+    #[test]
+    fn out_of_range_and_nan_parameters_clamp_to_the_ends() {
+        let breaks = [0.0, 0.5, 1.0];
+        let coeffs = [0.0, 0.0, 0.0, 1.0, 0.125, 0.75, 1.5, 1.0];
+        let sp = CubicSplineRef::new(&breaks, &coeffs, 1).unwrap();
+        let at = |s: f64| {
+            let (mut q, mut dq, mut ddq) = ([0.0], [0.0], [0.0]);
+            sp.eval(s, &mut q, &mut dq, &mut ddq);
+            (q[0], dq[0], ddq[0])
+        };
+        assert_eq!(at(-3.0), at(0.0));
+        assert_eq!(at(f64::NAN), at(0.0));
+        assert_eq!(at(f64::INFINITY), at(1.0));
+        assert_eq!(at(1.0), (1.0, 3.0, 6.0));
+    }
+
+    #[test]
     fn layout_errors_are_reported() {
         assert_eq!(CubicSplineRef::new(&[0.0], &[], 1).unwrap_err(), SplineLayoutError::TooSmall);
         assert_eq!(CubicSplineRef::new(&[0.0, 1.0], &[0.0; 3], 1).unwrap_err(), SplineLayoutError::CoefficientCount);

@@ -1,1 +1,34 @@
 //! `pvc-log`: MCAP run logs, written in one place for both the CLI and the Python package.
+//!
+//! - [`McapLog`]: a generic writer of JSON messages on `jsonschema` channels, written to a
+//!   temporary file beside the destination and renamed into place when finished — or when
+//!   dropped unfinished, so a run that fails half way still leaves a valid MCAP.
+//! - [`RunLog`]: pvc's topic layout (`/pvc/state`, `/joints`, `/tcp_error`,
+//!   `/profile/nominal`, `/log`) with typed messages whose JSON schemas carry units; see
+//!   `docs/mcap-layout.md`.
+//! - [`inspect`]: reads a finished log back (topics, counts, time span, metadata, events).
+//!
+//! Times are seconds in the simulated time base, stored as MCAP nanoseconds.
+//!
+//! ```
+//! use pvc_log::{inspect, Level, PvcState, RunInfo, RunLog};
+//! let dir = tempfile::tempdir().unwrap();
+//! let path = dir.path().join("run.mcap");
+//! let mut log = RunLog::create(&path, &RunInfo { joints: 2, ..RunInfo::default() }).unwrap();
+//! log.event(0.0, Level::Info, "started").unwrap();
+//! log.state(&PvcState { t: 0.004, sigma: 0.1, ..PvcState::default() }).unwrap();
+//! log.finish().unwrap();
+//! let info = inspect(&path).unwrap();
+//! assert_eq!(info.messages, 2);
+//! ```
+
+mod read;
+mod topics;
+mod writer;
+
+pub use read::{inspect, EventInfo, LogInfo, TopicInfo};
+pub use topics::{
+    foxglove_log_schema, layout, units, Joints, Level, LogMessage, NominalPoint, PvcState, RunInfo, RunLog, TcpError,
+    Timestamp, TOPIC_JOINTS, TOPIC_LOG, TOPIC_NOMINAL, TOPIC_STATE, TOPIC_TCP_ERROR,
+};
+pub use writer::{seconds_to_ns, Channel, LogError, McapLog, MESSAGE_ENCODING, SCHEMA_ENCODING};

@@ -95,6 +95,15 @@ pub trait Constraint: Send + Sync {
     fn num_rows(&self) -> usize;
     /// Writes exactly [`num_rows`](Self::num_rows) rows for the path point into `out`.
     fn rows(&self, point: &PathPoint<'_>, out: &mut Vec<Row>);
+    /// Number of joints the constraint is written for, if it has one: the solver checks it
+    /// against the path's before it evaluates any row (a mismatch is an error, not a panic).
+    fn dof(&self) -> Option<usize> {
+        None
+    }
+    /// Short name for error messages ("joint models", "velocity limits", …).
+    fn name(&self) -> &str {
+        "constraint"
+    }
 }
 
 /// Rows of all constraints on a grid: what a backend consumes.

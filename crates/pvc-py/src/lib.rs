@@ -1,8 +1,28 @@
 //! Python bindings: the `pvc._pvc` native module inside the `pvc` package.
+//!
+//! Thin wrappers over `pvc-opt` (paths, models, the solve) and `pvc-core` (the PVC, the closed
+//! loop), with numpy float64 arrays in and out ([`arrays`]) and every Rust error or panic
+//! turned into a `pvc.PvcError` subclass ([`errors`]). The Python-facing docs live in
+//! `python/pvc/_pvc.pyi`; keep both in step.
 use pyo3::prelude::*;
+
+pub mod arrays;
+pub mod errors;
+pub mod log;
+pub mod models;
+pub mod paths;
+pub mod pvc;
+pub mod simulate;
+pub mod solve;
 
 #[pymodule]
 fn _pvc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    errors::register(m)?;
+    paths::register(m)?;
+    models::register(m)?;
+    solve::register(m)?;
+    pvc::register(m)?;
+    simulate::register(m)?;
     Ok(())
 }

@@ -1,0 +1,56 @@
+//! PVC step benchmark (issue 3 §5): one `Pvc::step` for 6 joints — bounds (eq. 3.4–3.5),
+//! profile interpolation, eq. 3.14, saturation (D.6), scaling (D.7), integration, stopper.
+//!
+//! Fixture: the rest-to-rest profile `v1 = (π/T) √(s(1 − s))` with `T = 11 s` on 201
+//! points (`v2 = v1 dv1/ds`), constant `β1 = (0.30, −0.25, 0.20, 0.15, −0.10, 0.05)`,
+//! `β2 = 2e-5 j`, limits `±0.0035`, so that the bounds bind near both ends of the path: with
+//! α = 500, k = 50 a traversal takes ~4830 periods, ~1500 of them saturated or scaling. When
+//! the PVC finishes it is reset (once per traversal), so the figure is the average over
+//! whole traversals.
+//!
+//! Run: `cargo bench -p pvc-benches --bench pvc_step`.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use pvc_core::profile::Profile;
+use pvc_core::pvc::{Pvc, PvcSettings};
+use std::hint::black_box;
+
+const BETA1: [f64; 6] = [0.30, -0.25, 0.20, 0.15, -0.10, 0.05];
+const BETA2: [f64; 6] = [0.0, 0.02, 0.04, 0.06, 0.08, 0.10];
+const TAU_MAX: [f64; 6] = [0.0035; 6];
+const TAU_MIN: [f64; 6] = [-0.0035; 6];
+
+fn profile_tables() -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let (n, t) = (200, 11.0);
+    let c = std::f64::consts::PI / t;
+    let s: Vec<f64> = (0..=n).map(|i| i as f64 / n as f64).collect();
+    let v1: Vec<f64> = s.iter().map(|&x| c * (x * (1.0 - x)).sqrt()).collect();
+    // v2 = d(v1²/2)/ds = c² (1 − 2s)/2
+    let v2: Vec<f64> = s.iter().map(|&x| c * c * (1.0 - 2.0 * x) / 2.0).collect();
+    (s, v1, v2)
+}
+
+fn bench_case(c: &mut Criterion, name: &str, settings: PvcSettings) {
+    let (s, v1, v2) = profile_tables();
+    let p = Profile::new(&s, &v1, &v2).expect("fixture profile is valid");
+    let mut pvc = Pvc::for_profile(settings, &p).expect("fixture settings are valid");
+    let beta2: [f64; 6] = std::array::from_fn(|j| BETA2[j] * 1e-3);
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            if pvc.finished() {
+                pvc.reset();
+            }
+            black_box(pvc.step(&p, black_box(&BETA1), black_box(&beta2), &TAU_MIN, &TAU_MAX))
+        })
+    });
+}
+
+fn pvc_step(c: &mut Criterion) {
+    let tuned = PvcSettings { alpha: 500.0, k: 50.0, ..PvcSettings::default() };
+    bench_case(c, "pvc_step/6dof_default", tuned);
+    bench_case(c, "pvc_step/6dof_thesis", PvcSettings::thesis(500.0, 50.0));
+    bench_case(c, "pvc_step/6dof_beta_filter", PvcSettings { beta_filter_time_constant: Some(0.02), ..tuned });
+}
+
+criterion_group!(benches, pvc_step);
+criterion_main!(benches);

@@ -1,0 +1,67 @@
+//! Reachability backend benchmarks (issue 6): the 6-axis fixture of `benches/lib.rs` (spline
+//! through 8 waypoints, joint velocity and acceleration limits, rest to rest) at N = 100,
+//! 1 000 and 10 000 intervals, timing separately
+//!
+//! - `reach_rows/N`: building the [`GridRows`] from the spline (`Problem::grid_rows`: path
+//!   evaluation at the nodes and at the `b_cap` samples, every constraint's rows), and
+//! - `reach_sweep/N`: `pvc_opt::reach::solve` on those rows (backward pass, forward pass with
+//!   the optimality envelope and the check of every row),
+//!
+//! and `reach_dof/D`: the sweep at N = 1 000 on a D-joint spline (the fixture's waypoints
+//! tiled over D joints), to show the cost is linear in the number of joints.
+//!
+//! Run: `cargo bench -p pvc-benches --bench reach`. Figures: `benches/README.md`.
+
+use std::hint::black_box;
+use std::sync::Arc;
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use pvc_benches::{limits_problem, QDD_MAX, QD_MAX, WAYPOINTS};
+use pvc_opt::models::{AccelerationLimits, VelocityLimits};
+use pvc_opt::path::{CubicSpline, SplineOptions};
+use pvc_opt::reach;
+use pvc_opt::Problem;
+
+/// The uniform grid of `pvc_opt::solve` on `[0, 1]`.
+fn grid(n: usize) -> Vec<f64> {
+    (0..=n).map(|k| if k == n { 1.0 } else { k as f64 / n as f64 }).collect()
+}
+
+/// The fixture's waypoints and limits tiled over `dof` joints (copy `i` scaled by
+/// `1 + 0.1 i`, so the copies are not identical rows).
+fn tiled_problem(dof: usize) -> Problem {
+    let wp: Vec<f64> = WAYPOINTS.iter().flat_map(|w| (0..dof).map(move |j| w[j % 6] * (1.0 + 0.1 * (j / 6) as f64))).collect();
+    let spline = CubicSpline::through_waypoints(&wp, dof, &SplineOptions::default()).expect("tiled waypoints form a spline");
+    let qd = VelocityLimits::new((0..dof).map(|j| QD_MAX[j % 6]).collect()).expect("valid limits");
+    let qdd = AccelerationLimits::symmetric((0..dof).map(|j| QDD_MAX[j % 6]).collect()).expect("valid limits");
+    Problem::new(Arc::new(spline)).with(qd).with(qdd).boundary_speeds(0.0, 0.0)
+}
+
+fn rows_and_sweep(c: &mut Criterion) {
+    let problem = limits_problem();
+    for n in [100usize, 1_000, 10_000] {
+        let s = grid(n);
+        let rows = problem.grid_rows(&s);
+        c.bench_with_input(BenchmarkId::new("reach_rows", n), &s, |b, s| b.iter(|| problem.grid_rows(black_box(s))));
+        c.bench_with_input(BenchmarkId::new("reach_sweep", n), &rows, |b, rows| {
+            b.iter(|| reach::solve(black_box(rows), 0.0, 0.0).expect("the fixture is feasible"))
+        });
+    }
+}
+
+fn dof_scaling(c: &mut Criterion) {
+    let s = grid(1_000);
+    for dof in [1usize, 3, 6, 12, 24] {
+        let rows = tiled_problem(dof).grid_rows(&s);
+        c.bench_with_input(BenchmarkId::new("reach_dof", dof), &rows, |b, rows| {
+            b.iter(|| reach::solve(black_box(rows), 0.0, 0.0).expect("the tiled problem is feasible"))
+        });
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(30).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
+    targets = rows_and_sweep, dof_scaling
+}
+criterion_main!(benches);

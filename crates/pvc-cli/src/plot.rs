@@ -1,0 +1,190 @@
+//! Figures as SVG and PNG: a figure is a column of panels, each with labelled axes (units in
+//! the labels), solid and dashed series and a legend. The font is DejaVu Sans embedded in the
+//! binary (`assets/`, Bitstream Vera licence), so no system font or fontconfig is needed.
+//!
+//! What is plotted (which series, which units) is decided by the commands (`solve.rs`,
+//! `simulate.rs`); this module only draws. Files are written to a temporary name in the
+//! target directory and renamed, so a failed render leaves nothing behind.
+
+use std::path::{Path, PathBuf};
+use std::sync::Once;
+
+use plotters::prelude::*;
+use plotters::style::{register_font, FontStyle};
+
+use crate::error::CliError;
+
+static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+static REGISTER: Once = Once::new();
+
+/// Line style of a series.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stroke {
+    /// A solid line.
+    Solid,
+    /// A dashed line (nominal values, limits).
+    Dashed,
+}
+
+/// One line: `(x, y)` points, a legend label, a colour index into the palette.
+#[derive(Clone, Debug)]
+pub struct Series {
+    /// Legend text.
+    pub label: String,
+    /// Abscissae.
+    pub x: Vec<f64>,
+    /// Ordinates (non-finite points are skipped).
+    pub y: Vec<f64>,
+    /// Colour index (the palette repeats).
+    pub color: usize,
+    /// Solid or dashed.
+    pub stroke: Stroke,
+}
+
+impl Series {
+    /// A series from points.
+    pub fn new(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>, color: usize, stroke: Stroke) -> Self {
+        Self { label: label.into(), x, y, color, stroke }
+    }
+}
+
+/// One chart: title, axis labels (with units) and series.
+#[derive(Clone, Debug)]
+pub struct Panel {
+    /// Caption above the chart.
+    pub title: String,
+    /// x-axis label, with unit.
+    pub x_label: String,
+    /// y-axis label, with unit.
+    pub y_label: String,
+    /// The lines.
+    pub series: Vec<Series>,
+}
+
+/// A column of panels saved as `<stem>.svg` and `<stem>.png`.
+#[derive(Clone, Debug)]
+pub struct Figure {
+    /// The panels, top to bottom.
+    pub panels: Vec<Panel>,
+}
+
+const WIDTH: u32 = 1000;
+const PANEL_HEIGHT: u32 = 300;
+
+fn palette(i: usize) -> RGBColor {
+    const COLORS: [RGBColor; 8] = [
+        RGBColor(31, 119, 180),
+        RGBColor(214, 39, 40),
+        RGBColor(44, 160, 44),
+        RGBColor(255, 127, 14),
+        RGBColor(148, 103, 189),
+        RGBColor(140, 86, 75),
+        RGBColor(23, 190, 207),
+        RGBColor(80, 80, 80),
+    ];
+    COLORS[i % COLORS.len()]
+}
+
+fn register() {
+    REGISTER.call_once(|| {
+        for style in [FontStyle::Normal, FontStyle::Bold] {
+            // The embedded font is a valid TTF; a failure leaves text undrawn, not a crash.
+            let _ = register_font("sans-serif", style, FONT);
+        }
+    });
+}
+
+/// Range of all finite values, padded by 5 %; a flat range is widened to stay drawable.
+fn range(values: impl Iterator<Item = f64>, pad: bool) -> (f64, f64) {
+    let (lo, hi) = values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let span = hi - lo;
+    if span <= 1e-12 * (1.0 + lo.abs()) {
+        let d = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+        return (lo - d, hi + d);
+    }
+    if pad {
+        (lo - 0.05 * span, hi + 0.05 * span)
+    } else {
+        (lo, hi)
+    }
+}
+
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, plotters::coord::Shift>, panel: &Panel) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let xr = range(panel.series.iter().flat_map(|s| s.x.iter().copied()), false);
+    let yr = range(panel.series.iter().flat_map(|s| s.y.iter().copied()), true);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&panel.title, ("sans-serif", 20))
+        .margin(10)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(&panel.x_label)
+        .y_desc(&panel.y_label)
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 16))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(err)?;
+    for s in &panel.series {
+        let color = palette(s.color);
+        let style = ShapeStyle { color: color.to_rgba(), filled: false, stroke_width: 2 };
+        let points: Vec<(f64, f64)> =
+            s.x.iter().zip(&s.y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (*x, *y)).collect();
+        let legend = move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 20, y)], style);
+        let drawn = match s.stroke {
+            Stroke::Solid => chart.draw_series(LineSeries::new(points, style)).map_err(err)?,
+            Stroke::Dashed => chart.draw_series(DashedLineSeries::new(points, 8, 5, style)).map_err(err)?,
+        };
+        if !s.label.is_empty() {
+            drawn.label(s.label.clone()).legend(legend);
+        }
+    }
+    if panel.series.iter().any(|s| !s.label.is_empty()) {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.8))
+            .border_style(RGBColor(180, 180, 180))
+            .label_font(("sans-serif", 13))
+            .draw()
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+fn draw<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, fig: &Figure) -> Result<(), String> {
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let areas = root.split_evenly((fig.panels.len().max(1), 1));
+    for (area, panel) in areas.iter().zip(&fig.panels) {
+        draw_panel(area, panel)?;
+    }
+    root.present().map_err(|e| e.to_string())
+}
+
+fn size(fig: &Figure) -> (u32, u32) {
+    (WIDTH, PANEL_HEIGHT * fig.panels.len().max(1) as u32)
+}
+
+/// Renders `fig` as `dir/<stem>.svg` and `dir/<stem>.png`; returns both paths.
+pub fn save(fig: &Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf>, CliError> {
+    register();
+    let svg_path = dir.join(format!("{stem}.svg"));
+    let png_path = dir.join(format!("{stem}.png"));
+    let mut svg = String::new();
+    draw(SVGBackend::with_string(&mut svg, size(fig)).into_drawing_area(), fig)
+        .map_err(|message| CliError::Write { file: svg_path.clone(), message })?;
+    crate::output::write_atomic(&svg_path, svg.as_bytes())?;
+    // The PNG encoder writes to a path: render into a temporary `.png` beside the target.
+    let temp = crate::output::temp_beside(&png_path, ".png")?;
+    draw(BitMapBackend::new(temp.path(), size(fig)).into_drawing_area(), fig)
+        .map_err(|message| CliError::Write { file: png_path.clone(), message })?;
+    crate::output::persist(temp, &png_path)?;
+    Ok(vec![svg_path, png_path])
+}

@@ -1,0 +1,236 @@
+//! The result file of `pvc-cli solve -o result.json` (and its CSV profile), and reading it
+//! back for `pvc-cli simulate --result`. Units are in the file itself (`units`) and in
+//! docs/problem-format.md.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use pvc_opt::rows::{RowKind, RowLabel};
+use pvc_opt::solution::Solution;
+use serde::{Deserialize, Serialize};
+
+use crate::error::CliError;
+
+/// Format tag written into every result file.
+pub const FORMAT: &str = "pvc-result/1";
+
+/// Where the largest dense-check violation is.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct CheckJson {
+    /// Largest violation at the collocation points, relative to the bound.
+    pub collocation_max: f64,
+    /// Largest violation on the denser grid, relative to the bound.
+    pub dense_max: f64,
+    /// Dense points per interval.
+    pub dense_factor: usize,
+    /// `s` of the largest dense violation.
+    pub worst_s: Option<f64>,
+    /// Row of the largest dense violation (e.g. `input q1`).
+    pub worst_row: Option<String>,
+}
+
+/// The JSON result of a solve.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ResultFile {
+    /// Always [`FORMAT`].
+    pub format: String,
+    /// Unit of every numeric field.
+    pub units: BTreeMap<String, String>,
+    /// The problem file solved.
+    pub problem_file: String,
+    /// Traversal time `T` of the profile (s).
+    pub traversal_time: f64,
+    /// Time-optimal `T*` before smoothing (s).
+    pub time_optimal: f64,
+    /// Solver status (`solved`, `almost_solved`).
+    pub status: String,
+    /// Backend (`socp`, `scp`, `reachability`).
+    pub backend: String,
+    /// Grid intervals `N`.
+    pub intervals: usize,
+    /// Joints.
+    pub dof: usize,
+    /// Convex problems solved in the time-optimal stage.
+    pub scp_iterations: usize,
+    /// Convex problems solved in the smoothing stage.
+    pub smoothing_iterations: usize,
+    /// Interior-point iterations over all solves.
+    pub interior_point_iterations: u32,
+    /// Wall time of the solve (s).
+    pub solve_time: f64,
+    /// Constraint check.
+    pub check: CheckJson,
+    /// Grid `s_k`, N+1 values.
+    pub s: Vec<f64>,
+    /// `b = ṡ²` at the nodes (1/s²).
+    pub b: Vec<f64>,
+    /// `v1 = ṡ` at the nodes (1/s).
+    pub v1: Vec<f64>,
+    /// `v2 = s̈` at the nodes (1/s²).
+    pub v2: Vec<f64>,
+    /// `a = s̈` per interval (1/s²), N values.
+    pub a: Vec<f64>,
+    /// Joints (1-based) of the columns of `tau`.
+    pub tau_joints: Vec<usize>,
+    /// Inputs at the nodes, one row per node (model input unit).
+    pub tau: Vec<Vec<f64>>,
+    /// Inputs mapped from their limits to [-1, 1].
+    pub tau_normalized: Vec<Vec<f64>>,
+    /// Per node, the row at its bound (`input q1`, `velocity q2`, …), or null.
+    pub binding: Vec<Option<String>>,
+}
+
+/// `input q1`-style name of a row.
+pub fn row_name(label: &RowLabel) -> String {
+    let kind = match label.kind {
+        RowKind::Input => "input",
+        RowKind::Velocity => "velocity",
+        RowKind::Acceleration => "acceleration",
+        RowKind::Other => "constraint",
+    };
+    format!("{kind} q{}", label.joint + 1)
+}
+
+/// Closeness to a bound, as a share of the half-range, at which an input row counts as
+/// binding (1 %). The inputs at the nodes are evaluated with the node table `v2` (the mean of
+/// the two adjacent intervals' `a`), so a row that is exactly at its bound on the intervals
+/// reads a little inside it at the nodes.
+pub const BINDING_TOLERANCE: f64 = 1e-2;
+
+/// Per node: the input row within [`BINDING_TOLERANCE`] of its bound (the largest `|τ̂|`),
+/// else the solver's own binding row (velocity, acceleration limits), else none.
+fn binding(sol: &Solution) -> Vec<Option<String>> {
+    let nj = sol.tau_joints.len();
+    (0..sol.s.len())
+        .map(|k| {
+            let row = if nj > 0 { &sol.tau_normalized[k * nj..(k + 1) * nj] } else { &[][..] };
+            let best = row.iter().enumerate().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
+            match best {
+                Some((c, x)) if x.abs() >= 1.0 - BINDING_TOLERANCE => Some(format!("input q{}", sol.tau_joints[c] + 1)),
+                _ => sol.binding.get(k).copied().flatten().map(|l| row_name(&l)),
+            }
+        })
+        .collect()
+}
+
+fn snake<T: Serialize>(v: &T) -> String {
+    serde_json::to_value(v).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default()
+}
+
+fn rows(flat: &[f64], cols: usize) -> Vec<Vec<f64>> {
+    if cols == 0 {
+        return Vec::new();
+    }
+    flat.chunks(cols).map(|c| c.to_vec()).collect()
+}
+
+/// Units of the result fields.
+pub fn units(input_unit: &str) -> BTreeMap<String, String> {
+    let pairs = [
+        ("traversal_time", "s"),
+        ("time_optimal", "s"),
+        ("solve_time", "s"),
+        ("s", "1 (path parameter)"),
+        ("b", "1/s^2"),
+        ("v1", "1/s"),
+        ("v2", "1/s^2"),
+        ("a", "1/s^2"),
+        ("tau", input_unit),
+        ("tau_normalized", "1"),
+        ("check", "relative to the bound"),
+    ];
+    pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect()
+}
+
+impl ResultFile {
+    /// From a solution.
+    pub fn from_solution(sol: &Solution, problem_file: &str, input_unit: &str) -> Self {
+        let nj = sol.tau_joints.len();
+        let check = CheckJson {
+            collocation_max: sol.check.collocation_max,
+            dense_max: sol.check.dense_max,
+            dense_factor: sol.check.dense_factor,
+            worst_s: sol.check.worst.map(|(s, _)| s),
+            worst_row: sol.check.worst.map(|(_, l)| row_name(&l)),
+        };
+        Self {
+            format: FORMAT.into(),
+            units: units(input_unit),
+            problem_file: problem_file.into(),
+            traversal_time: sol.traversal_time,
+            time_optimal: sol.time_optimal,
+            status: snake(&sol.status),
+            backend: snake(&sol.backend),
+            intervals: sol.intervals(),
+            dof: sol.dof,
+            scp_iterations: sol.iterations.scp,
+            smoothing_iterations: sol.iterations.smoothing,
+            interior_point_iterations: sol.iterations.clarabel_total,
+            solve_time: sol.solve_time.as_secs_f64(),
+            check,
+            s: sol.s.clone(),
+            b: sol.b.clone(),
+            v1: sol.v1.clone(),
+            v2: sol.v2.clone(),
+            a: sol.a.clone(),
+            tau_joints: sol.tau_joints.iter().map(|j| j + 1).collect(),
+            tau: rows(&sol.tau, nj),
+            tau_normalized: rows(&sol.tau_normalized, nj),
+            binding: binding(sol),
+        }
+    }
+
+    /// The nominal time at each node: `t_{k+1} = t_k + 2 Δs_k / (v1_k + v1_{k+1})` (s).
+    pub fn node_times(&self) -> Vec<f64> {
+        let mut t = vec![0.0; self.s.len()];
+        for k in 1..self.s.len() {
+            let den = self.v1[k - 1] + self.v1[k];
+            let dt = if den > 0.0 { 2.0 * (self.s[k] - self.s[k - 1]) / den } else { 0.0 };
+            t[k] = t[k - 1] + dt;
+        }
+        t
+    }
+
+    /// Reads a result file written by `solve -o`, checking the tables.
+    pub fn read(file: &Path) -> Result<Self, CliError> {
+        let text = crate::error::read_text(file, "result JSON")?;
+        let bad = |message: String| CliError::Result { file: file.to_path_buf(), message };
+        let r: ResultFile = serde_json::from_str(&text)
+            .map_err(|e| bad(format!("line {}, column {}: {e}", e.line(), e.column())))?;
+        if r.format != FORMAT {
+            return Err(bad(format!("format `{}`, expected `{FORMAT}`", r.format)));
+        }
+        if let Err(e) = pvc_core::profile::Profile::new(&r.s, &r.v1, &r.v2) {
+            return Err(bad(format!("profile tables s, v1, v2 are not usable: {e:?}")));
+        }
+        if !(r.traversal_time.is_finite() && r.traversal_time > 0.0) {
+            return Err(bad(format!("traversal_time {} is not a positive number of seconds", r.traversal_time)));
+        }
+        Ok(r)
+    }
+
+    /// The profile as CSV: `s,v1,v2,b,t,tau_q1..,tau_normalized_q1..` (units in docs).
+    pub fn csv(&self) -> String {
+        let t = self.node_times();
+        let mut out = String::from("s,t,v1,v2,b");
+        for j in &self.tau_joints {
+            out += &format!(",tau_q{j}");
+        }
+        for j in &self.tau_joints {
+            out += &format!(",tau_normalized_q{j}");
+        }
+        out.push('\n');
+        for k in 0..self.s.len() {
+            out += &format!("{},{},{},{},{}", self.s[k], t[k], self.v1[k], self.v2[k], self.b[k]);
+            for row in [&self.tau, &self.tau_normalized] {
+                if let Some(r) = row.get(k) {
+                    for x in r {
+                        out += &format!(",{x}");
+                    }
+                }
+            }
+            out.push('\n');
+        }
+        out
+    }
+}

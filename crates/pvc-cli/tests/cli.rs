@@ -1,0 +1,280 @@
+//! End-to-end tests of `pvc-cli`: both examples, and every kind of bad input (one clear
+//! message, a non-zero exit, no output file). Grids are small so that debug builds stay fast.
+
+use std::path::{Path, PathBuf};
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+
+fn cli() -> Command {
+    Command::cargo_bin("pvc-cli").expect("pvc-cli binary")
+}
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// The thesis's 2-axis problem (eq. 2.8–2.11) with a coarse grid.
+const TWO_AXIS: &str = r#"
+[path]
+kind = "line"
+start = [0.0, 0.0]
+end = [4.0, 1.0]
+
+[model]
+kind = "linear"
+mass = [[1.0, 0.0], [0.0, 1.5]]
+damping = [[0.5, 0.0], [0.0, 0.3]]
+
+[limits]
+input_max = [1.0, 1.0]
+
+[grid]
+intervals = 40
+"#;
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// Only the files the test itself created are in `dir`.
+fn assert_only(dir: &Path, names: &[&str]) {
+    let mut found: Vec<String> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    found.sort();
+    let mut want: Vec<String> = names.iter().map(|s| s.to_string()).collect();
+    want.sort();
+    assert_eq!(found, want, "unexpected files left in {}", dir.display());
+}
+
+/// Runs `solve` with `-o` and `--mcap` into `dir`, expecting failure with `code` and a
+/// message matching all of `needles`; no output file may appear.
+fn solve_fails(dir: &Path, problem: &Path, code: i32, needles: &[&str]) {
+    let mut assert = cli()
+        .arg("solve")
+        .arg(problem)
+        .arg("-o")
+        .arg(dir.join("out.json"))
+        .arg("--mcap")
+        .arg(dir.join("out.mcap"))
+        .assert()
+        .failure()
+        .code(code);
+    for n in needles {
+        assert = assert.stderr(predicate::str::contains(*n));
+    }
+    let stderr = String::from_utf8(assert.get_output().stderr.clone()).unwrap();
+    assert_eq!(stderr.trim().lines().count(), 1, "one message expected, got:\n{stderr}");
+    assert!(!dir.join("out.json").exists() && !dir.join("out.mcap").exists());
+}
+
+#[test]
+fn thesis_2axis_time_matches_the_closed_form_phase_plane_solution() {
+    // Joint 1 binds throughout (τ1 = 4(a + 0.5 v) = ±1): accelerate with s(v) = −2v − ln(1−2v),
+    // brake with d(v) = 2v − ln(1+2v); they meet at 1 − 4v*² = e⁻¹, and
+    // T = 2 ln((1+2v*)/(1−2v*)).
+    let v = ((1.0 - (-1.0f64).exp()) / 4.0).sqrt();
+    let t_exact = 2.0 * ((1.0 + 2.0 * v) / (1.0 - 2.0 * v)).ln();
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r.json");
+    cli().arg("solve").arg(repo().join("examples/thesis_2axis.toml")).args(["--intervals", "100", "-q", "-o"]).arg(&out).assert().success();
+    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let t = r["traversal_time"].as_f64().unwrap();
+    assert!((t - t_exact).abs() / t_exact < 0.02, "T = {t} s, closed form {t_exact} s");
+    assert!(t >= t_exact * (1.0 - 1e-6), "a discrete profile cannot beat the continuous optimum: {t} < {t_exact}");
+    assert_eq!(r["status"], "solved");
+    for key in ["s", "v1", "v2", "tau"] {
+        assert_eq!(r[key].as_array().unwrap().len(), 101, "{key}");
+    }
+    // the peak speed is v*
+    let vmax = r["v1"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).fold(0.0, f64::max);
+    assert!((vmax - v).abs() / v < 0.02, "peak v1 {vmax}, closed form {v}");
+}
+
+#[test]
+fn thesis_2axis_simulation_follows_the_profile_and_writes_every_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let out = cli()
+        .arg("simulate")
+        .arg(repo().join("examples/thesis_2axis.toml"))
+        .args(["--intervals", "60", "--json", "--mcap"])
+        .arg(d.join("run.mcap"))
+        .arg("--plot")
+        .arg(d.join("plots"))
+        .assert()
+        .success();
+    let summary: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    assert_eq!(summary["reached_end"], true);
+    let ratio = summary["time_ratio"].as_f64().unwrap();
+    assert!((0.97..1.05).contains(&ratio), "T/T* = {ratio}");
+    for f in ["plots/simulate.svg", "plots/simulate.png", "run.mcap"] {
+        assert!(d.join(f).metadata().unwrap().len() > 1000, "{f}");
+    }
+    cli()
+        .arg("inspect")
+        .arg(d.join("run.mcap"))
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("/pvc/state").and(predicate::str::contains("/profile/nominal")));
+}
+
+#[test]
+fn irb140_example_solves_and_simulates_from_its_result_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let example = repo().join("examples/irb140.toml");
+    cli()
+        .arg("solve")
+        .arg(&example)
+        .args(["--intervals", "50", "-o"])
+        .arg(d.join("r.json"))
+        .arg("--csv")
+        .arg(d.join("p.csv"))
+        .arg("--plot")
+        .arg(d)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("T = ").and(predicate::str::contains("binding")));
+    let csv = std::fs::read_to_string(d.join("p.csv")).unwrap();
+    assert!(csv.starts_with("s,t,v1,v2,b,tau_q1"));
+    assert_eq!(csv.lines().count(), 52);
+    let out = cli()
+        .arg("simulate")
+        .arg(&example)
+        .arg("--result")
+        .arg(d.join("r.json"))
+        .args(["--model-error", "1=0.8", "--json", "--mcap"])
+        .arg(d.join("run.mcap"))
+        .assert()
+        .success();
+    let s: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    assert_eq!(s["reached_end"], true);
+    // a weaker joint 1 cannot be faster than the optimum for the nominal model
+    assert!(s["time_ratio"].as_f64().unwrap() > 1.0);
+    assert!(s["max_tcp_error"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn a_missing_problem_file_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    solve_fails(dir.path(), &dir.path().join("nope.toml"), 2, &["nope.toml", "cannot read problem file"]);
+    assert_only(dir.path(), &[]);
+}
+
+#[test]
+fn malformed_toml_gives_line_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "bad.toml", "[path]\nkind = \"line\"\nstart = [0.0, \n");
+    solve_fails(dir.path(), &p, 2, &["bad.toml", "line 3, column 14", "unclosed array"]);
+    assert_only(dir.path(), &["bad.toml"]);
+}
+
+#[test]
+fn an_unknown_field_is_an_error_not_ignored() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "p.toml", &TWO_AXIS.replace("intervals = 40", "intervals = 40\nintervalz = 3"));
+    solve_fails(dir.path(), &p, 2, &["unknown field `intervalz`", "line "]);
+}
+
+#[test]
+fn a_missing_field_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "p.toml", &TWO_AXIS.replace("input_max = [1.0, 1.0]", "velocity = [1.0, 1.0]"));
+    solve_fails(dir.path(), &p, 2, &["missing field `input_max`"]);
+}
+
+#[test]
+fn a_csv_with_a_bad_row_names_its_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = String::from("q1,q2\n");
+    for k in 0..50 {
+        csv += &format!("{},{}\n", k as f64 * 0.01, k as f64 * 0.02);
+    }
+    csv = csv.replace("0.1,0.2\n", "0.1,zero\n"); // row k = 10 is on line 12
+    write(dir.path(), "path.csv", &csv);
+    let problem = TWO_AXIS.replace(
+        "kind = \"line\"\nstart = [0.0, 0.0]\nend = [4.0, 1.0]",
+        "kind = \"csv\"\nfile = \"path.csv\"\ntolerance = 1e-3",
+    );
+    let p = write(dir.path(), "p.toml", &problem);
+    solve_fails(dir.path(), &p, 2, &["path.csv", "line 12", "q2", "not a number"]);
+}
+
+#[test]
+fn a_joint_count_mismatch_between_path_and_model_is_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "p.toml", &TWO_AXIS.replace("end = [4.0, 1.0]", "end = [4.0, 1.0, 2.0]"));
+    solve_fails(dir.path(), &p, 2, &["path.end", "3 entries", "2 joints"]);
+    let p = write(dir.path(), "q.toml", &TWO_AXIS.replace("input_max = [1.0, 1.0]", "input_max = [1.0, 1.0, 1.0]"));
+    solve_fails(dir.path(), &p, 2, &["limits.input_max", "3 entries", "2 joints"]);
+}
+
+#[test]
+fn non_finite_numbers_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "p.toml", &TWO_AXIS.replace("end = [4.0, 1.0]", "end = [nan, 1.0]"));
+    solve_fails(dir.path(), &p, 2, &["path.end", "joint 1", "not a finite number"]);
+    let p = write(dir.path(), "q.toml", &TWO_AXIS.replace("input_max = [1.0, 1.0]", "input_max = [1.0, inf]"));
+    solve_fails(dir.path(), &p, 2, &["limits.input_max", "joint 2"]);
+}
+
+#[test]
+fn a_lower_limit_not_below_the_upper_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(
+        dir.path(),
+        "p.toml",
+        &TWO_AXIS.replace("input_max = [1.0, 1.0]", "input_max = [1.0, 1.0]\ninput_min = [-1.0, 1.0]"),
+    );
+    solve_fails(dir.path(), &p, 2, &["joint 2", "lower limit 1 ≥ upper limit 1"]);
+}
+
+#[test]
+fn an_infeasible_problem_says_where_and_which_joint() {
+    let dir = tempfile::tempdir().unwrap();
+    // at ṡ = 10 the damping alone needs |τ1| = 4·0.5·10 = 20 > 1 at s = 0
+    let p = write(dir.path(), "p.toml", &format!("{TWO_AXIS}\n[boundary]\nstart_speed = 10.0\n"));
+    solve_fails(dir.path(), &p, 3, &["infeasible", "s = 0.0000", "q"]);
+}
+
+#[test]
+fn an_mcap_path_in_a_missing_directory_fails_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "p.toml", TWO_AXIS);
+    let mcap = dir.path().join("no_such_dir").join("run.mcap");
+    cli()
+        .arg("simulate")
+        .arg(&p)
+        .arg("--mcap")
+        .arg(&mcap)
+        .assert()
+        .failure()
+        .code(2)
+        .stderr(predicate::str::contains("no_such_dir").and(predicate::str::contains("does not exist")));
+    assert_only(dir.path(), &["p.toml"]);
+}
+
+#[test]
+fn a_run_that_fails_half_way_leaves_a_finished_mcap_with_the_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "p.toml", TWO_AXIS);
+    let mcap = dir.path().join("run.mcap");
+    cli()
+        .arg("simulate")
+        .arg(&p)
+        .args(["--t-max", "1.0", "--mcap"])
+        .arg(&mcap)
+        .assert()
+        .failure()
+        .code(4)
+        .stderr(predicate::str::contains("did not reach the end"));
+    let out = cli().arg("inspect").arg(&mcap).arg("--json").assert().success();
+    let info: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    let last = info["events"].as_array().unwrap().last().unwrap().clone();
+    assert_eq!(last["level"], 4);
+    assert!(last["message"].as_str().unwrap().contains("did not reach the end"));
+    assert_eq!(info["metadata"]["summary"]["reached_end"], "false");
+    assert_only(dir.path(), &["p.toml", "run.mcap"]);
+}

@@ -1,0 +1,91 @@
+//! The check after every solve: the exact nonlinear rows at every collocation point and on a
+//! grid `dense_factor`× denser, as violations relative to the bound. Never assumed.
+
+use crate::problem::Problem;
+use crate::rows::{GridRows, PathPoint, Row, RowLabel};
+use crate::solution::ConstraintCheck;
+
+/// Largest violation at the collocation points: node `k` with `(a_k, b_k)` and node `k+1`
+/// with `(a_k, b_{k+1})` for every interval `k`. Returns `(violation, node, row label)`.
+pub(crate) fn collocation(rows: &GridRows, b: &[f64], a: &[f64]) -> (f64, usize, Option<RowLabel>) {
+    let mut worst = (0.0, 0, None);
+    for (k, &ak) in a.iter().enumerate() {
+        for node in [k, k + 1] {
+            for r in rows.node(node) {
+                let v = r.relative_violation(ak, b[node]);
+                if v > worst.0 {
+                    worst = (v, node, Some(r.label));
+                }
+            }
+        }
+    }
+    worst
+}
+
+/// Largest violation on `factor` sub-intervals per interval (the interior points; the nodes
+/// are the collocation check's): `b` linear in `s`, `a = a_k`, rows from the path at each `s`.
+pub(crate) fn dense(problem: &Problem, s: &[f64], b: &[f64], a: &[f64], factor: usize) -> (f64, Option<(f64, RowLabel)>) {
+    let path = problem.path();
+    let n = path.dof();
+    let (mut q, mut dq, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut out: Vec<Row> = Vec::new();
+    let mut worst = (0.0, None);
+    for k in 0..a.len() {
+        for i in 1..factor {
+            let t = i as f64 / factor as f64;
+            let sk = s[k] + t * (s[k + 1] - s[k]);
+            let bk = b[k] + t * (b[k + 1] - b[k]);
+            path.eval(sk, &mut q, &mut dq, &mut ddq);
+            out.clear();
+            let point = PathPoint { s: sk, q: &q, dq: &dq, ddq: &ddq };
+            for c in problem.constraints() {
+                c.rows(&point, &mut out);
+            }
+            for r in &out {
+                let v = r.relative_violation(a[k], bk);
+                if v > worst.0 {
+                    worst = (v, Some((sk, r.label)));
+                }
+            }
+        }
+    }
+    worst
+}
+
+/// Both checks as reported in a solution.
+pub(crate) fn check(problem: &Problem, rows: &GridRows, b: &[f64], a: &[f64], factor: usize) -> (ConstraintCheck, (f64, usize, Option<RowLabel>)) {
+    let col = collocation(rows, b, a);
+    let (dense_max, worst) = if factor >= 2 { dense(problem, &rows.s, b, a, factor) } else { (0.0, None) };
+    let worst = match (worst, col.2) {
+        (Some(w), _) if dense_max >= col.0 => Some(w),
+        (_, Some(l)) if col.0 > 0.0 => Some((rows.s[col.1], l)),
+        (w, _) => w,
+    };
+    (ConstraintCheck { collocation_max: col.0, dense_max: dense_max.max(col.0), worst, dense_factor: factor }, col)
+}
+
+/// Per node, the row nearest its bound within `tol` relative, over the collocation points of
+/// the node (with the `a` of each adjacent interval).
+pub(crate) fn binding(rows: &GridRows, b: &[f64], a: &[f64], tol: f64) -> Vec<Option<RowLabel>> {
+    let n = a.len();
+    (0..b.len())
+        .map(|k| {
+            let mut best: Option<(f64, RowLabel)> = None;
+            let adjacent = [k.checked_sub(1), (k < n).then_some(k)];
+            for ak in adjacent.into_iter().flatten().map(|i| a[i]) {
+                for r in rows.node(k) {
+                    let v = r.value(ak, b[k]);
+                    for bound in [r.lo, r.hi] {
+                        if bound.is_finite() {
+                            let rel = (v - bound).abs() / bound.abs().max(1e-300);
+                            if rel <= tol && best.map_or(true, |x| rel < x.0) {
+                                best = Some((rel, r.label));
+                            }
+                        }
+                    }
+                }
+            }
+            best.map(|x| x.1)
+        })
+        .collect()
+}

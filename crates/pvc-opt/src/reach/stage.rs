@@ -1,0 +1,211 @@
+//! One stage of the sweep: interval `k` of [`GridRows`] as a 2-D feasible set in
+//! `(x, y) = (b_k, b_{k+1})`, with `a_k = (y − x)·h`, `h = 1/(2Δs_k)`.
+//!
+//! Rows with an `a` term become half-planes (node `k`'s row `m·a + c·b_k + g` reads
+//! `(c − m h)·x + m h·y + g`; node `k+1`'s reads `−m h·x + (m h + c)·y + g`), each finite
+//! bound one half-plane. Rows in `b` alone are folded once per node into an interval
+//! ([`NodeBox`]), which together with `b ≥ 0`, the interval's `b_cap` and the neighbours'
+//! sets forms the stage's box. Slots number the half-planes so that the same joint's row has
+//! the same slot at every stage (warm starts) and errors can name the row.
+
+use super::lp2::{self, Box2, HalfPlane, Lp, NONE};
+use super::{Binding, Bound, ReachError};
+use crate::rows::{GridRows, Row};
+
+/// Largest `b` the sweep works with where nothing bounds it (1/s²); a result reaching it is
+/// reported as unbounded.
+pub const BIG: f64 = 1e30;
+
+/// Where a bound of a stage's box came from (compact; [`Src::binding`] expands it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Src {
+    /// Row `row` of node `node`, its upper (`hi`) or lower (`lo`) bound.
+    Row { node: usize, row: usize, upper: bool },
+    NonNegative { node: usize },
+    SpeedCap { interval: usize },
+    Downstream { node: usize },
+    Upstream { node: usize },
+    /// The working bound [`BIG`] (nothing limits `b`).
+    Big,
+}
+
+impl Src {
+    /// The public description of this source.
+    pub fn binding(self, rows: &GridRows) -> Binding {
+        match self {
+            Src::Row { node, row, upper } => Binding::Row {
+                node,
+                s: rows.s[node],
+                label: rows.node(node)[row].label,
+                bound: if upper { Bound::Upper } else { Bound::Lower },
+            },
+            Src::NonNegative { node } => Binding::NonNegative { node },
+            Src::SpeedCap { interval } => Binding::SpeedCap { interval },
+            Src::Downstream { node } => Binding::Downstream { node },
+            Src::Upstream { node } => Binding::Upstream { node },
+            Src::Big => Binding::Unbounded,
+        }
+    }
+}
+
+/// A bound value and where it came from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Side {
+    pub v: f64,
+    pub src: Src,
+}
+
+impl Side {
+    /// The tighter of two upper bounds.
+    #[inline]
+    pub fn min(self, v: f64, src: Src) -> Self {
+        if v < self.v { Side { v, src } } else { self }
+    }
+
+    /// The tighter of two lower bounds.
+    #[inline]
+    pub fn max(self, v: f64, src: Src) -> Self {
+        if v > self.v { Side { v, src } } else { self }
+    }
+}
+
+/// The interval of `b` admitted at a node by its `b`-only rows and `b ≥ 0`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NodeBox {
+    pub lo: Side,
+    pub hi: Side,
+}
+
+/// Checks the rows of node `k` (finite coefficients, `d = 0`, `lo ≤ hi`) and folds its
+/// `b`-only ones and `b ≥ 0` into one interval; an empty interval is an infeasibility.
+pub fn node_box(rows: &GridRows, k: usize) -> Result<NodeBox, ReachError> {
+    let mut lo = Side { v: 0.0, src: Src::NonNegative { node: k } };
+    let mut hi = Side { v: BIG, src: Src::Big };
+    for (j, r) in rows.node(k).iter().enumerate() {
+        check_row(rows, k, r)?;
+        if r.m != 0.0 {
+            continue;
+        }
+        let (up, dn) = (Src::Row { node: k, row: j, upper: true }, Src::Row { node: k, row: j, upper: false });
+        if r.c > 0.0 {
+            hi = hi.min((r.hi - r.g) / r.c, up);
+            lo = lo.max((r.lo - r.g) / r.c, dn);
+        } else if r.c < 0.0 {
+            hi = hi.min((r.lo - r.g) / r.c, dn);
+            lo = lo.max((r.hi - r.g) / r.c, up);
+        } else if r.g > r.hi {
+            (lo, hi) = (Side { v: 1.0, src: up }, Side { v: 0.0, src: up });
+        } else if r.g < r.lo {
+            (lo, hi) = (Side { v: 1.0, src: dn }, Side { v: 0.0, src: dn });
+        }
+    }
+    if lo.v - hi.v > super::lp2::REL_TOL * (lo.v.abs() + hi.v.abs()) {
+        let causes = vec![lo.src.binding(rows), hi.src.binding(rows)];
+        return Err(ReachError::Infeasible { index: k, s: rows.s[k], causes });
+    }
+    Ok(NodeBox { lo, hi })
+}
+
+/// The error of the first node (from the start) whose rows are bad or admit no `b`, given
+/// that node `last` has one: the sweep meets nodes from the end, a user reads from the start.
+pub fn first_node_error(rows: &GridRows, last: usize, err: ReachError) -> ReachError {
+    (0..last).find_map(|k| node_box(rows, k).err()).unwrap_or(err)
+}
+
+fn check_row(rows: &GridRows, k: usize, r: &Row) -> Result<(), ReachError> {
+    let s = rows.s[k];
+    if r.d != 0.0 {
+        return Err(ReachError::SqrtTerm { index: k, s, label: r.label, d: r.d });
+    }
+    let finite = r.m.is_finite() && r.c.is_finite() && r.g.is_finite() && !r.lo.is_nan() && !r.hi.is_nan();
+    if !finite || r.lo > r.hi || r.lo == f64::INFINITY || r.hi == f64::NEG_INFINITY {
+        return Err(ReachError::BadRow { index: k, s, label: r.label });
+    }
+    Ok(())
+}
+
+/// Scratch for one stage, allocated once per solve.
+pub struct Stage {
+    /// Half-planes of the current stage.
+    pub hps: Vec<HalfPlane>,
+    /// Position in `hps` of each slot (`NONE` when the slot has no half-plane).
+    pos_of_slot: Vec<u32>,
+    /// Visiting order for the LP: the identity, but for the hint while an LP runs.
+    order: Vec<u16>,
+    /// Rows per node `R`; slots are `role·2R + 2j + side`.
+    per_node: usize,
+}
+
+impl Stage {
+    /// Scratch for grids with `per_node` rows per node.
+    pub fn new(per_node: usize) -> Self {
+        let n = 4 * per_node;
+        Self { hps: Vec::with_capacity(n), pos_of_slot: vec![NONE; n], order: Vec::with_capacity(n), per_node }
+    }
+
+    /// Where a slot's half-plane came from.
+    pub fn slot_src(&self, k: usize, slot: u32) -> Src {
+        let r2 = 2 * self.per_node;
+        let (role, rest) = (slot as usize / r2, slot as usize % r2);
+        Src::Row { node: k + role, row: rest / 2, upper: rest % 2 == 0 }
+    }
+
+    /// Builds the half-planes of interval `k` (rows with an `a` term at both end nodes).
+    pub fn build(&mut self, rows: &GridRows, k: usize) {
+        self.hps.clear();
+        self.order.clear();
+        self.pos_of_slot.fill(NONE);
+        let h = 0.5 / (rows.s[k + 1] - rows.s[k]);
+        let r2 = 2 * self.per_node;
+        for (role, node) in [(0usize, k), (1, k + 1)] {
+            for (j, r) in rows.node(node).iter().enumerate() {
+                if r.m == 0.0 {
+                    continue;
+                }
+                let mh = r.m * h;
+                let (ax, ay) = if role == 0 { (r.c - mh, mh) } else { (-mh, mh + r.c) };
+                let slot = role * r2 + 2 * j;
+                if r.hi.is_finite() {
+                    self.push(HalfPlane { ax, ay, r: r.hi - r.g, slot: slot as u32 });
+                }
+                if r.lo.is_finite() {
+                    self.push(HalfPlane { ax: -ax, ay: -ay, r: r.g - r.lo, slot: slot as u32 + 1 });
+                }
+            }
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, hp: HalfPlane) {
+        let pos = self.hps.len();
+        self.pos_of_slot[hp.slot as usize] = pos as u32;
+        self.order.push(pos as u16);
+        self.hps.push(hp);
+    }
+
+    /// [`lp2::maximize`] over this stage's half-planes and `bx`, visiting the half-planes of
+    /// the hinted slots first (the previous stage's active pair: usually still optimal, so the
+    /// rest costs one dot product each). [`order`](Self::order) is the identity between calls;
+    /// the hint is two swaps, undone afterwards.
+    pub fn maximize(&mut self, c: [f64; 2], hint: [u32; 2], bx: &Box2) -> Lp {
+        let mut swaps = [(0usize, 0usize); 2];
+        let mut front = 0;
+        for &slot in &hint {
+            let pos = match self.pos_of_slot.get(slot as usize) {
+                Some(&p) if p != NONE => p as usize,
+                _ => continue,
+            };
+            let at = self.order.iter().position(|&o| o as usize == pos).unwrap_or(front);
+            if at >= front {
+                self.order.swap(front, at);
+                swaps[front] = (front, at);
+                front += 1;
+            }
+        }
+        let out = lp2::maximize(c, &self.hps, &self.order, bx);
+        for &(i, j) in swaps[..front].iter().rev() {
+            self.order.swap(i, j);
+        }
+        out
+    }
+}

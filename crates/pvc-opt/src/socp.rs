@@ -1,0 +1,492 @@
+//! The lean SOCP of one convex stage, built directly as sparse CSC for Clarabel.
+//!
+//! Per interval `k` the constraints are inequalities in the interval's own unknowns
+//! ([`Ineq`]): `cx·b_k + cy·b_{k+1} + gx·c_k + gy·c_{k+1} ≤ h`, where `c_k ≤ √b_k` is the
+//! cone variable (`a_k = (b_{k+1} − b_k)/(2Δs_k)` is eliminated; `b_0`, `b_N` are constants).
+//! Inequalities without `c` are half-planes of the interval's 2-D `(b_k, b_{k+1})` space.
+//!
+//! [`prepare`] computes, by a forward and a backward sweep over these polygons, an upper
+//! bound `U_k` on every `b_k` (valid for the problem being solved, so it is imposed as a
+//! box), and drops exactly the redundant inequalities: a half-plane is kept iff it supports
+//! an edge of positive length of the interval's polygon (box ∩ half-planes); an inequality
+//! with `c` is kept unless it holds with margin at every vertex of that polygon with
+//! `c = √b` (its left side is convex in `b`, so its maximum over the polygon is at a
+//! vertex). `b_k` is scaled by `σ_k = U_k` to O(1).
+//!
+//! [`build`] writes the conic program (Verscheure et al. 2009):
+//! minimise `Σ 2Δs_k e_k` subject to the kept inequalities, `b_k ≤ U_k`,
+//! `c_k² ≤ b_k` (SOC `(b+1, 2c, b−1)`) and `e_k (c_k + c_{k+1}) ≥ 1` (SOC `(e+w, e−w, 2)`),
+//! so that `T = Σ 2Δs_k / (√b_k + √b_{k+1})` at the optimum.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SupportedConeT};
+
+use crate::solution::SolveStatus;
+
+/// `cx·b_k + cy·b_{k+1} + gx·c_k + gy·c_{k+1} ≤ h` on interval `k` (unscaled `b`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Ineq {
+    pub cx: f64,
+    pub cy: f64,
+    pub gx: f64,
+    pub gy: f64,
+    pub h: f64,
+    /// Where it came from: `(node_offset << 31) | (row << 1) | side`, node_offset 0 = left.
+    pub src: u32,
+}
+
+impl Ineq {
+    fn is_linear(&self) -> bool {
+        self.gx == 0.0 && self.gy == 0.0
+    }
+}
+
+/// Decodes [`Ineq::src`]: (node offset 0/1 within the interval, row index, upper side?).
+pub(crate) fn decode_src(src: u32) -> (usize, usize, bool) {
+    ((src >> 31) as usize, ((src & 0x7fff_ffff) >> 1) as usize, src & 1 == 0)
+}
+
+/// Inequalities of every interval, flat: interval `k` owns `ineqs[offsets[k]..offsets[k+1]]`.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Intervals {
+    pub ineqs: Vec<Ineq>,
+    pub offsets: Vec<usize>,
+}
+
+impl Intervals {
+    pub fn interval(&self, k: usize) -> &[Ineq] {
+        &self.ineqs[self.offsets[k]..self.offsets[k + 1]]
+    }
+}
+
+/// Why [`prepare`] found no problem to solve.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum PrepareError {
+    /// Interval `k` admits no `(b_k, b_{k+1})`; `src` is the inequality that emptied it
+    /// (`None`: the box from the neighbours alone).
+    Empty { interval: usize, src: Option<u32> },
+    /// Nothing bounds `b` at this node.
+    Unbounded { node: usize },
+}
+
+/// The pruned, bounded problem: what [`build`] needs.
+#[derive(Clone, Debug)]
+pub(crate) struct Prepared {
+    /// Upper bounds `U_k` (N+1; `U_0 = b_0`, `U_N = b_N`).
+    pub upper: Vec<f64>,
+    /// Kept inequalities per interval.
+    pub kept: Intervals,
+}
+
+type Vertex = ([f64; 2], u32);
+const BOX: u32 = u32::MAX - 4;
+
+/// Sutherland–Hodgman clip of a convex polygon by `a x + b y ≤ h`; every vertex carries the
+/// label of the edge leaving it, the new edge along the clip line gets `label`.
+fn clip(poly: &[Vertex], out: &mut Vec<Vertex>, a: f64, b: f64, h: f64, tol: f64, label: u32) {
+    out.clear();
+    let n = poly.len();
+    for i in 0..n {
+        let (p, lp) = poly[i];
+        let (q, _) = poly[(i + 1) % n];
+        let fp = a * p[0] + b * p[1] - h;
+        let fq = a * q[0] + b * q[1] - h;
+        let (pin, qin) = (fp <= tol, fq <= tol);
+        let cut = |fp: f64, fq: f64| {
+            let t = if fp == fq { 0.0 } else { (fp / (fp - fq)).clamp(0.0, 1.0) };
+            [p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])]
+        };
+        if pin {
+            out.push((p, lp));
+            if !qin {
+                out.push((cut(fp, fq), label));
+            }
+        } else if qin {
+            out.push((cut(fp, fq), lp));
+        }
+    }
+}
+
+fn area(poly: &[Vertex]) -> f64 {
+    let n = poly.len();
+    let mut a = 0.0;
+    for i in 0..n {
+        let (p, q) = (poly[i].0, poly[(i + 1) % n].0);
+        a += p[0] * q[1] - q[0] * p[1];
+    }
+    0.5 * a.abs()
+}
+
+struct Clipper {
+    poly: Vec<Vertex>,
+    tmp: Vec<Vertex>,
+}
+
+impl Clipper {
+    /// Clips the box `[x0, x1] × [y0, y1]` by the linear inequalities of `ineqs`; `Err(src)`
+    /// when the polygon becomes empty.
+    fn run(&mut self, ineqs: &[Ineq], x: [f64; 2], y: [f64; 2]) -> Result<(), Option<u32>> {
+        if x[0] > x[1] || y[0] > y[1] {
+            return Err(None);
+        }
+        self.poly.clear();
+        self.poly.extend_from_slice(&[([x[0], y[0]], BOX), ([x[1], y[0]], BOX + 1), ([x[1], y[1]], BOX + 2), ([x[0], y[1]], BOX + 3)]);
+        let (sx, sy) = (x[1].abs().max(x[0].abs()), y[1].abs().max(y[0].abs()));
+        for (i, q) in ineqs.iter().enumerate() {
+            if !q.is_linear() {
+                continue;
+            }
+            let tol = 1e-12 * (q.cx.abs() * sx + q.cy.abs() * sy + q.h.abs());
+            clip(&self.poly, &mut self.tmp, q.cx, q.cy, q.h, tol, i as u32);
+            std::mem::swap(&mut self.poly, &mut self.tmp);
+            if self.poly.is_empty() {
+                return Err(Some(q.src));
+            }
+        }
+        Ok(())
+    }
+
+    fn max(&self, axis: usize) -> f64 {
+        self.poly.iter().map(|v| v.0[axis]).fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// Marks the inequalities that must stay (see the module docs).
+    fn keep(&self, ineqs: &[Ineq], out: &mut Vec<Ineq>) {
+        let (sx, sy) = (self.max(0).abs(), self.max(1).abs());
+        let scale = (sx + sy).max(f64::MIN_POSITIVE);
+        let degenerate = self.poly.len() < 3 || area(&self.poly) <= 1e-14 * sx.max(1e-300) * sy.max(1e-300);
+        if degenerate {
+            out.extend_from_slice(ineqs);
+            return;
+        }
+        let n = self.poly.len();
+        let mut needed = vec![false; ineqs.len()];
+        for i in 0..n {
+            let (p, l) = self.poly[i];
+            let q = self.poly[(i + 1) % n].0;
+            let len = (q[0] - p[0]).abs() + (q[1] - p[1]).abs();
+            if (l as usize) < ineqs.len() && len > 1e-10 * scale {
+                needed[l as usize] = true;
+            }
+        }
+        for (i, q) in ineqs.iter().enumerate() {
+            if !q.is_linear() {
+                needed[i] = self.poly.iter().any(|v| {
+                    let [x, y] = v.0;
+                    let val = q.cx * x + q.cy * y + q.gx * x.max(0.0).sqrt() + q.gy * y.max(0.0).sqrt() - q.h;
+                    let tol = 1e-9 * (q.cx.abs() * sx + q.cy.abs() * sy + (q.gx.abs() + q.gy.abs()) * scale.sqrt() + q.h.abs());
+                    val > -tol
+                });
+            }
+            if needed[i] {
+                out.push(*q);
+            }
+        }
+    }
+}
+
+/// Bounds, prunes and checks the intervals (module docs). `cap[k]` bounds both `b_k` and
+/// `b_{k+1}` (the `b`-only rows' `b_cap`); `big` replaces an infinite bound while clipping.
+pub(crate) fn prepare(iv: &Intervals, cap: &[f64], b0: f64, bn: f64) -> Result<Prepared, PrepareError> {
+    let n = cap.len();
+    let finite_max = cap.iter().copied().filter(|c| c.is_finite()).fold(b0.max(bn).max(1.0), f64::max);
+    let big = 1e9 * finite_max;
+    let mut cl = Clipper { poly: Vec::with_capacity(16), tmp: Vec::with_capacity(16) };
+    // forward: upper bound of the b reachable from b_0
+    let mut fwd = vec![0.0; n + 1];
+    fwd[0] = b0;
+    for k in 0..n {
+        let c = cap[k].min(big);
+        let x = if k == 0 { [b0, b0] } else { [0.0, fwd[k].min(c)] };
+        let y = if k + 1 == n { [bn, bn] } else { [0.0, c] };
+        cl.run(iv.interval(k), x, y).map_err(|src| PrepareError::Empty { interval: k, src })?;
+        fwd[k + 1] = cl.max(1);
+    }
+    // backward: upper bound of the b that can still reach b_N; the last polygon is final
+    let mut upper = vec![0.0; n + 1];
+    upper[n] = bn;
+    let mut kept = Intervals { ineqs: Vec::with_capacity(iv.ineqs.len() / 3), offsets: vec![0; n + 1] };
+    let mut pieces: Vec<Vec<Ineq>> = vec![Vec::new(); n];
+    for k in (0..n).rev() {
+        let c = cap[k].min(big);
+        let x = if k == 0 { [b0, b0] } else { [0.0, fwd[k].min(c)] };
+        let y = if k + 1 == n { [bn, bn] } else { [0.0, upper[k + 1].min(c)] };
+        cl.run(iv.interval(k), x, y).map_err(|src| PrepareError::Empty { interval: k, src })?;
+        upper[k] = if k == 0 { b0 } else { cl.max(0) };
+        if k > 0 && upper[k] >= 0.5 * big {
+            return Err(PrepareError::Unbounded { node: k });
+        }
+        cl.keep(iv.interval(k), &mut pieces[k]);
+    }
+    for (k, p) in pieces.into_iter().enumerate() {
+        kept.ineqs.extend_from_slice(&p);
+        kept.offsets[k + 1] = kept.ineqs.len();
+    }
+    Ok(Prepared { upper, kept })
+}
+
+/// Quadratic objective of the smoothing stage in unscaled `b`: `Σ_r w_r (l_r·b + l0_r)²`,
+/// each `l_r` touching a few consecutive nodes (`nodes[r]..`).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Quadratic {
+    /// (first node, coefficients on nodes first.., constant, weight)
+    pub terms: Vec<(usize, [f64; 4], f64, f64)>,
+}
+
+/// Extra data of a stage: a time budget and a quadratic objective (smoothing), or neither.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Stage {
+    /// `T ≤ t_max` (s), smoothing only.
+    pub t_max: Option<f64>,
+    /// Objective replacing the time (smoothing only).
+    pub quadratic: Option<Quadratic>,
+}
+
+/// Result of one convex solve.
+#[derive(Clone, Debug)]
+pub(crate) struct ConvexResult {
+    pub b: Vec<f64>,
+    pub status: SolveStatus,
+    pub iterations: u32,
+}
+
+struct Entries {
+    rows: usize,
+    trip: Vec<(usize, usize, f64)>,
+    rhs: Vec<f64>,
+}
+
+impl Entries {
+    fn push_row(&mut self, cols: &[(usize, f64)], rhs: f64) {
+        for &(c, v) in cols {
+            if v != 0.0 {
+                self.trip.push((self.rows, c, v));
+            }
+        }
+        self.rhs.push(rhs);
+        self.rows += 1;
+    }
+
+    /// Column-compressed from entries pushed in row order (counting sort: O(nnz), and the
+    /// row indices of every column come out ascending).
+    fn csc(&self, ncols: usize) -> CscMatrix<f64> {
+        let mut colptr = vec![0usize; ncols + 1];
+        for &(_, c, _) in &self.trip {
+            colptr[c + 1] += 1;
+        }
+        for c in 0..ncols {
+            colptr[c + 1] += colptr[c];
+        }
+        let mut next = colptr.clone();
+        let mut rowval = vec![0usize; self.trip.len()];
+        let mut nzval = vec![0.0; self.trip.len()];
+        for &(r, c, v) in &self.trip {
+            rowval[next[c]] = r;
+            nzval[next[c]] = v;
+            next[c] += 1;
+        }
+        CscMatrix::new(self.rows, ncols, colptr, rowval, nzval)
+    }
+}
+
+/// Clarabel settings of a convex solve.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ClarabelOptions {
+    pub max_iter: u32,
+    pub tolerance: f64,
+}
+
+/// Builds and solves the stage's conic program on the prepared data (module docs).
+pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOptions) -> Result<ConvexResult, String> {
+    let n = ds.len();
+    let u = &prep.upper;
+    let (b0, bn) = (u[0], u[n]);
+    // per-node scale σ_k = U_k (b_k = σ_k β_k, β ∈ [0, 1]), floored for nodes forced to rest
+    let umax = u.iter().copied().fold(0.0, f64::max);
+    let sigma: Vec<f64> = (0..=n)
+        .map(|k| if k == 0 || k == n { u[k] } else { u[k].max(1e-12 * umax).max(f64::MIN_POSITIVE) })
+        .collect();
+    let root: Vec<f64> = sigma.iter().map(|s| s.sqrt()).collect();
+    let nv = 3 * n - 2;
+    let beta = |k: usize| k - 1;
+    let gam = |k: usize| n - 1 + k - 1;
+    let eta = |k: usize| 2 * (n - 1) + k;
+    let free = |k: usize| k > 0 && k < n;
+    let rho: Vec<f64> = (0..n).map(|k| root[k] + root[k + 1]).collect();
+    let tn: f64 = (0..n).map(|k| 2.0 * ds[k] / rho[k]).sum();
+    let mut e = Entries { rows: 0, trip: Vec::with_capacity(8 * prep.kept.ineqs.len() + 12 * n), rhs: Vec::new() };
+    let mut cols: Vec<(usize, f64)> = Vec::with_capacity(4);
+    // kept inequalities, each scaled to unit largest coefficient
+    for k in 0..n {
+        for q in prep.kept.interval(k) {
+            cols.clear();
+            let mut h = q.h;
+            for (node, cb, cg) in [(k, q.cx, q.gx), (k + 1, q.cy, q.gy)] {
+                if free(node) {
+                    cols.push((beta(node), cb * sigma[node]));
+                    cols.push((gam(node), cg * root[node]));
+                } else {
+                    h -= cb * sigma[node] + cg * root[node];
+                }
+            }
+            let scale = cols.iter().fold(0.0f64, |m, c| m.max(c.1.abs()));
+            if scale == 0.0 {
+                continue; // constant row: checked by prepare's clipping
+            }
+            cols.iter_mut().for_each(|c| c.1 /= scale);
+            e.push_row(&cols, h / scale);
+        }
+    }
+    for k in 1..n {
+        e.push_row(&[(beta(k), 1.0)], u[k] / sigma[k]);
+    }
+    if let Some(t_max) = stage.t_max {
+        let row: Vec<(usize, f64)> = (0..n).map(|k| (eta(k), 2.0 * ds[k] / rho[k] / tn)).collect();
+        e.push_row(&row, t_max / tn);
+    }
+    let nonneg = e.rows;
+    for k in 1..n {
+        e.push_row(&[(beta(k), -1.0)], 1.0);
+        e.push_row(&[(gam(k), -2.0)], 0.0);
+        e.push_row(&[(beta(k), -1.0)], -1.0);
+    }
+    for k in 0..n {
+        let mut w: Vec<(usize, f64)> = Vec::with_capacity(3);
+        let mut w0 = 0.0;
+        for node in [k, k + 1] {
+            if free(node) {
+                w.push((gam(node), root[node] / rho[k]));
+            } else {
+                w0 += root[node] / rho[k];
+            }
+        }
+        let mut r1 = vec![(eta(k), -1.0)];
+        r1.extend(w.iter().map(|&(c, v)| (c, -v)));
+        e.push_row(&r1, w0);
+        let mut r2 = vec![(eta(k), -1.0)];
+        r2.extend(w.iter().copied());
+        e.push_row(&r2, -w0);
+        e.push_row(&[], 2.0);
+    }
+    let a = e.csc(nv);
+    let mut cones = vec![SupportedConeT::NonnegativeConeT(nonneg)];
+    cones.extend(std::iter::repeat(SupportedConeT::SecondOrderConeT(3)).take(2 * n - 1));
+    let mut qv = vec![0.0; nv];
+    let p = match &stage.quadratic {
+        None => {
+            for k in 0..n {
+                qv[eta(k)] = 2.0 * ds[k] / rho[k] / tn;
+            }
+            CscMatrix::zeros((nv, nv))
+        }
+        Some(quad) => quadratic_csc(quad, n, &sigma, &mut qv),
+    };
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .max_iter(opt.max_iter)
+        .tol_gap_abs(opt.tolerance)
+        .tol_gap_rel(opt.tolerance)
+        .tol_feas(opt.tolerance)
+        .build()
+        .map_err(|e| e.to_string())?;
+    let mut solver = DefaultSolver::new(&p, &qv, &a, &e.rhs, &cones, settings).map_err(|e| e.to_string())?;
+    solver.solve();
+    let sol = &solver.solution;
+    let mut b = vec![0.0; n + 1];
+    b[0] = b0;
+    b[n] = bn;
+    for k in 1..n {
+        b[k] = (sol.x[beta(k)] * sigma[k]).max(0.0);
+    }
+    Ok(ConvexResult { b, status: sol.status.into(), iterations: sol.iterations })
+}
+
+/// `P` (upper triangle, CSC) and `q` of `Σ w (l·b + l0)²` in the scaled variables `β`:
+/// `½ βᵀPβ + qᵀβ` with `P = 2 Σ w l̂ l̂ᵀ`, `q = 2 Σ w l0 l̂` (`l̂` = `l` times `σ`, end nodes
+/// folded into `l0`).
+fn quadratic_csc(quad: &Quadratic, n: usize, sigma: &[f64], q: &mut [f64]) -> CscMatrix<f64> {
+    const BAND: usize = 4;
+    let nb = n - 1;
+    let mut band = vec![[0.0f64; BAND]; nb]; // band[i][o] = P[i][i+o]
+    let mut idx: Vec<(usize, f64)> = Vec::with_capacity(4);
+    for &(first, l, l0, w) in &quad.terms {
+        idx.clear();
+        let mut c0 = l0;
+        for (o, &v) in l.iter().enumerate() {
+            let node = first + o;
+            if v == 0.0 || node > n {
+                continue;
+            }
+            if node == 0 || node == n {
+                c0 += v * sigma[node];
+            } else {
+                idx.push((node - 1, v * sigma[node]));
+            }
+        }
+        for &(i, vi) in &idx {
+            q[i] += 2.0 * w * c0 * vi;
+            for &(j, vj) in &idx {
+                if j >= i && j - i < BAND {
+                    band[i][j - i] += 2.0 * w * vi * vj;
+                }
+            }
+        }
+    }
+    // column j holds rows j-3..=j
+    let mut colptr = vec![0usize; 3 * n - 1];
+    let (mut rowval, mut nzval) = (Vec::with_capacity(nb * BAND), Vec::with_capacity(nb * BAND));
+    for j in 0..nb {
+        for i in j.saturating_sub(BAND - 1)..=j {
+            let v = band[i][j - i];
+            if v != 0.0 {
+                rowval.push(i);
+                nzval.push(v);
+            }
+        }
+        colptr[j + 1] = rowval.len();
+    }
+    for j in nb..(3 * n - 2) {
+        colptr[j + 1] = rowval.len();
+    }
+    CscMatrix::new(3 * n - 2, 3 * n - 2, colptr, rowval, nzval)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lin(cx: f64, cy: f64, h: f64, src: u32) -> Ineq {
+        Ineq { cx, cy, gx: 0.0, gy: 0.0, h, src }
+    }
+
+    #[test]
+    fn redundant_half_planes_are_dropped_and_supporting_ones_kept() {
+        // box [0,1]², x + y ≤ 1 (supports an edge), x + y ≤ 3 (redundant), y ≤ 2 (outside box)
+        let ineqs = [lin(1.0, 1.0, 1.0, 0), lin(1.0, 1.0, 3.0, 2), lin(0.0, 1.0, 2.0, 4)];
+        let mut cl = Clipper { poly: vec![], tmp: vec![] };
+        cl.run(&ineqs, [0.0, 1.0], [0.0, 1.0]).unwrap();
+        let mut out = vec![];
+        cl.keep(&ineqs, &mut out);
+        assert_eq!(out, vec![ineqs[0]]);
+        assert!((area(&cl.poly) - 0.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn empty_polygon_names_the_emptying_inequality() {
+        let ineqs = [lin(1.0, 0.0, 0.5, 0), lin(-1.0, 0.0, -0.7, 6)];
+        let mut cl = Clipper { poly: vec![], tmp: vec![] };
+        assert_eq!(cl.run(&ineqs, [0.0, 1.0], [0.0, 1.0]), Err(Some(6)));
+    }
+
+    #[test]
+    fn convex_inequality_kept_only_when_it_can_bind() {
+        // x − √x ≤ h on box [0, 1]²: max of x − √x over the box is 0 (at x = 0 and x = 1)
+        let tight = Ineq { cx: 1.0, cy: 0.0, gx: -1.0, gy: 0.0, h: 0.0, src: 0 };
+        let loose = Ineq { h: 0.5, ..tight };
+        let mut cl = Clipper { poly: vec![], tmp: vec![] };
+        cl.run(&[tight, loose], [0.0, 1.0], [0.0, 1.0]).unwrap();
+        let mut out = vec![];
+        cl.keep(&[tight, loose], &mut out);
+        assert_eq!(out, vec![tight]);
+    }
+}

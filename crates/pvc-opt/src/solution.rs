@@ -1,0 +1,175 @@
+//! What a solve returns: the speed profile on the grid, inputs, time, status, iterations,
+//! and the proof that the constraints hold ([`ConstraintCheck`]).
+
+use std::time::Duration;
+
+use pvc_core::profile::{Profile, ProfileError};
+
+use crate::rows::RowLabel;
+
+/// How Clarabel's interior-point method ended: every status of `clarabel::solver::SolverStatus`,
+/// so a caller can never mistake a failure for a result. A [`Solution`] only carries
+/// `Solved` or `AlmostSolved` (the latter when accepted by the settings and proven feasible
+/// by the check); the others arrive in `SolveError::Solver`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SolveStatus {
+    /// The solver has not run.
+    Unsolved,
+    /// Solved to the requested accuracy.
+    Solved,
+    /// Primal infeasible (certificate found).
+    PrimalInfeasible,
+    /// Dual infeasible: the problem is unbounded.
+    DualInfeasible,
+    /// Solved to reduced accuracy.
+    AlmostSolved,
+    /// Primal infeasible at reduced accuracy.
+    AlmostPrimalInfeasible,
+    /// Dual infeasible at reduced accuracy.
+    AlmostDualInfeasible,
+    /// Iteration limit reached.
+    MaxIterations,
+    /// Time limit reached.
+    MaxTime,
+    /// Numerical error.
+    NumericalError,
+    /// Stopped for lack of progress.
+    InsufficientProgress,
+    /// Stopped by a user callback.
+    CallbackTerminated,
+}
+
+impl From<clarabel::solver::SolverStatus> for SolveStatus {
+    fn from(s: clarabel::solver::SolverStatus) -> Self {
+        use clarabel::solver::SolverStatus as C;
+        match s {
+            C::Unsolved => Self::Unsolved,
+            C::Solved => Self::Solved,
+            C::PrimalInfeasible => Self::PrimalInfeasible,
+            C::DualInfeasible => Self::DualInfeasible,
+            C::AlmostSolved => Self::AlmostSolved,
+            C::AlmostPrimalInfeasible => Self::AlmostPrimalInfeasible,
+            C::AlmostDualInfeasible => Self::AlmostDualInfeasible,
+            C::MaxIterations => Self::MaxIterations,
+            C::MaxTime => Self::MaxTime,
+            C::NumericalError => Self::NumericalError,
+            C::InsufficientProgress => Self::InsufficientProgress,
+            C::CallbackTerminated => Self::CallbackTerminated,
+        }
+    }
+}
+
+/// Which backend produced the solution.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BackendUsed {
+    /// One Clarabel SOCP (no velocity-linear terms).
+    Socp,
+    /// Sequential convex programming: a sequence of Clarabel SOCPs (`d ≠ 0`).
+    Scp,
+    /// The reachability sweep ([`crate::reach`]).
+    Reachability,
+}
+
+/// Iteration counts of a solve.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct SolverIterations {
+    /// Convex problems solved in the time-optimal stage (1 without `d` terms).
+    pub scp: usize,
+    /// True when the SCP stopped on its tolerance (always true for a single SOCP).
+    pub scp_converged: bool,
+    /// Convex problems solved in the smoothing stage (0 without smoothing).
+    pub smoothing: usize,
+    /// Interior-point iterations summed over every Clarabel solve.
+    pub clarabel_total: u32,
+}
+
+/// The largest violation of the exact nonlinear rows, relative to the bound (see
+/// [`crate::rows::Row::relative_violation`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ConstraintCheck {
+    /// At the collocation points: both end nodes of every interval with its `a`.
+    pub collocation_max: f64,
+    /// On a grid `dense_factor`× denser: `b` linear in `s` within an interval, `a` constant,
+    /// rows re-evaluated from the path at every dense `s`.
+    pub dense_max: f64,
+    /// Where the largest dense violation is: `(s, row)`; `None` when nothing is violated.
+    pub worst: Option<(f64, RowLabel)>,
+    /// Dense points per interval (`dense_factor`).
+    pub dense_factor: usize,
+}
+
+/// A solved speed profile on the grid `s_0 < … < s_N`.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct Solution {
+    /// Grid, N+1 points.
+    pub s: Vec<f64>,
+    /// `b = ṡ²` at the nodes (1/s²), N+1 values, ≥ 0.
+    pub b: Vec<f64>,
+    /// `v1 = ṡ = √b` at the nodes (1/s), N+1 values.
+    pub v1: Vec<f64>,
+    /// `a = s̈` per interval (1/s²), N values: `a_k = (b_{k+1} − b_k) / (2 Δs_k)`.
+    pub a: Vec<f64>,
+    /// `v2 = s̈` as a node table for the PVC (1/s², N+1 values): the mean of the two adjacent
+    /// intervals' `a` at interior nodes, the end interval's `a` at `s_0` and `s_N`.
+    pub v2: Vec<f64>,
+    /// Names of the `Input` rows' columns (their joints), in column order of `tau`.
+    pub tau_joints: Vec<usize>,
+    /// Values of the `Input` rows (torque, or the thesis's velocity reference) at the nodes,
+    /// evaluated with `(v2_k, b_k)`: (N+1) × `tau_joints.len()`, row-major. Empty without
+    /// `Input` rows.
+    pub tau: Vec<f64>,
+    /// `tau` mapped affinely from `[lo, hi]` to `[−1, 1]` (±1: on a bound).
+    pub tau_normalized: Vec<f64>,
+    /// Number of joints of the path.
+    pub dof: usize,
+    /// Traversal time `T = Σ 2Δs_k / (√b_k + √b_{k+1})` in s.
+    pub traversal_time: f64,
+    /// Clarabel's status of the last convex solve (`Solved`, or an accepted `AlmostSolved`).
+    pub status: SolveStatus,
+    /// Which backend solved it.
+    pub backend: BackendUsed,
+    /// Iteration counts.
+    pub iterations: SolverIterations,
+    /// Wall time of the whole solve (rows, convex solves, checks).
+    pub solve_time: Duration,
+    /// Largest violations of the exact constraints (collocation and dense).
+    pub check: ConstraintCheck,
+    /// Per node, the row closest to its bound within 1e-6 relative at the node's collocation
+    /// points (with the `a` of either adjacent interval); `None`: nothing binds there.
+    pub binding: Vec<Option<RowLabel>>,
+    /// Time-optimal traversal time `T*` before smoothing, s (equal to `traversal_time`
+    /// without smoothing).
+    pub time_optimal: f64,
+}
+
+impl Solution {
+    /// The `pvc-core` profile: tables `v1(s)`, `v2(s)` on `s`, borrowed from this solution.
+    /// Fails only if the public tables were edited into an invalid state.
+    pub fn profile(&self) -> Result<Profile<'_>, ProfileError> {
+        Profile::new(&self.s, &self.v1, &self.v2)
+    }
+
+    /// Number of intervals `N`.
+    pub fn intervals(&self) -> usize {
+        self.a.len()
+    }
+
+    /// Roughness of the profile (the smoothing stage's objective before weighting):
+    /// `(Σ_k (a_{k+1} − a_k)², Σ_k Σ_j (τ̂_j(k+1) − τ̂_j(k))²)` with `τ̂` the normalised inputs
+    /// at the nodes.
+    pub fn roughness(&self) -> (f64, f64) {
+        let ra = self.a.windows(2).map(|w| (w[1] - w[0]).powi(2)).sum();
+        let nj = self.tau_joints.len();
+        let mut rt = 0.0;
+        if nj > 0 {
+            for k in 0..self.s.len() - 1 {
+                for j in 0..nj {
+                    rt += (self.tau_normalized[(k + 1) * nj + j] - self.tau_normalized[k * nj + j]).powi(2);
+                }
+            }
+        }
+        (ra, rt)
+    }
+}

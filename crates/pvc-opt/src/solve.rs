@@ -1,0 +1,497 @@
+//! `solve`: from a [`Problem`] to a checked [`Solution`].
+//!
+//! Steps: validate the settings, the models and the path; rows on a uniform grid; located
+//! pre-checks (constant rows out of bounds, boundary speeds above the velocity limits, no
+//! admissible `a` at a fixed end); the backend — the lean SOCP ([`crate::socp`]), repeated as
+//! sequential convex restrictions while velocity-linear terms exist ([`crate::scp`]), or the
+//! reachability sweep; the optional smoothing stage ([`crate::smooth`]); then the check of the
+//! exact rows at the collocation points and on a denser grid ([`crate::check`]).
+
+use std::time::Instant;
+
+use crate::check;
+use crate::error::SolveError;
+use crate::problem::Problem;
+use crate::reach;
+use crate::rows::{GridRows, RowLabel};
+use crate::scp;
+use crate::smooth;
+use crate::socp::{self, ClarabelOptions, Intervals, PrepareError, Stage};
+use crate::solution::{BackendUsed, Solution, SolveStatus, SolverIterations};
+
+/// Which backend solves the time-optimal stage.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Backend {
+    /// The reachability sweep when no row has a `d` term, smoothing is off and the sweep
+    /// succeeds; the SOCP otherwise.
+    #[default]
+    Auto,
+    /// The Clarabel SOCP (with SCP where `d ≠ 0`).
+    Socp,
+    /// The reachability sweep only (an error where it does not apply).
+    Reachability,
+}
+
+/// Settings of the smoothing stage (thesis §4.3).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SmoothingSettings {
+    /// Allowed relative increase of the traversal time: `T ≤ (1+ε)·T*`. Default 0.02 (the
+    /// thesis's 2 %).
+    pub epsilon: f64,
+    /// Weight of the squared differences of `a`, relative to their time-optimal value.
+    /// Default 1.
+    pub weight_acceleration: f64,
+    /// Weight of the squared differences of the normalised inputs, relative to their
+    /// time-optimal value. Default 1.
+    pub weight_input: f64,
+    /// Convex solves at most in this stage where `d ≠ 0` (each re-linearised at the last
+    /// iterate). Default 4.
+    pub max_iterations: usize,
+}
+
+impl Default for SmoothingSettings {
+    fn default() -> Self {
+        Self { epsilon: 0.02, weight_acceleration: 1.0, weight_input: 1.0, max_iterations: 4 }
+    }
+}
+
+/// Settings of [`solve`]; every default is documented with its unit.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SolveSettings {
+    /// Number of grid intervals `N` (uniform in `s`), ≥ 1. Default 1000.
+    pub intervals: usize,
+    /// Backend of the time-optimal stage. Default [`Backend::Auto`].
+    pub backend: Backend,
+    /// SCP stops when the traversal time changes by at most this fraction between two
+    /// iterates (dimensionless). Default 1e-6.
+    pub scp_tolerance: f64,
+    /// SCP iterations at most; if reached, the (feasible) last iterate is returned with
+    /// `iterations.scp_converged = false`. Default 30.
+    pub scp_max_iterations: usize,
+    /// Sub-intervals per interval of the dense check, ≥ 1 (1: no dense check). Default 10.
+    pub dense_factor: usize,
+    /// Second stage; `None` (default) returns the time-optimal profile.
+    pub smoothing: Option<SmoothingSettings>,
+    /// Clarabel's interior-point iteration limit per convex solve. Default 200.
+    pub max_clarabel_iterations: u32,
+    /// Clarabel's gap and feasibility tolerances. Default 1e-8.
+    pub solver_tolerance: f64,
+    /// Accept Clarabel's `AlmostSolved` when the check proves the constraints hold; the
+    /// solution's status then says `AlmostSolved`. Default true.
+    pub accept_almost_solved: bool,
+    /// Largest relative violation of the exact rows at a collocation point for a solution
+    /// to be returned (else `SolveError::Violated`). Default 1e-6.
+    pub feasibility_tolerance: f64,
+}
+
+impl Default for SolveSettings {
+    fn default() -> Self {
+        Self {
+            intervals: 1000,
+            backend: Backend::Auto,
+            scp_tolerance: 1e-6,
+            scp_max_iterations: 30,
+            dense_factor: 10,
+            smoothing: None,
+            max_clarabel_iterations: 200,
+            solver_tolerance: 1e-8,
+            accept_almost_solved: true,
+            feasibility_tolerance: 1e-6,
+        }
+    }
+}
+
+/// Solves the problem; the result is checked (see [`Solution::check`]), never assumed.
+pub fn solve(problem: &Problem, settings: &SolveSettings) -> Result<Solution, SolveError> {
+    let start = Instant::now();
+    validate_settings(settings)?;
+    let (b0, bn) = validate_problem(problem)?;
+    let s = grid(problem, settings.intervals)?;
+    let rows = problem.grid_rows(&s);
+    validate_rows(&rows)?;
+    precheck(&rows, b0, bn)?;
+    let n = settings.intervals;
+    if n == 1 && b0 + bn == 0.0 {
+        return Err(SolveError::InvalidSettings { name: "intervals", reason: "rest to rest needs at least 2 intervals".into() });
+    }
+    let mut it = SolverIterations { scp_converged: true, ..Default::default() };
+    let (mut b, status, backend) = time_optimal(&rows, b0, bn, settings, &mut it)?;
+    let time_optimal = traversal_time(&s, &b);
+    if let Some(sm) = settings.smoothing {
+        b = smoothing(&rows, &b, time_optimal, &sm, settings, &mut it)?;
+    }
+    finish(problem, &rows, b, status, backend, it, time_optimal, settings, start)
+}
+
+fn validate_settings(st: &SolveSettings) -> Result<(), SolveError> {
+    let bad = |name: &'static str, reason: &str| Err(SolveError::InvalidSettings { name, reason: reason.into() });
+    if st.intervals < 1 {
+        return bad("intervals", "must be ≥ 1");
+    }
+    if st.intervals > (u32::MAX as usize) / 64 {
+        return bad("intervals", "too large");
+    }
+    if st.dense_factor < 1 {
+        return bad("dense_factor", "must be ≥ 1");
+    }
+    for (name, v) in [("scp_tolerance", st.scp_tolerance), ("solver_tolerance", st.solver_tolerance), ("feasibility_tolerance", st.feasibility_tolerance)] {
+        if !(v.is_finite() && v > 0.0) {
+            return bad(name, "must be finite and > 0");
+        }
+    }
+    if st.scp_max_iterations < 1 || st.max_clarabel_iterations < 1 {
+        return bad("scp_max_iterations / max_clarabel_iterations", "must be ≥ 1");
+    }
+    if let Some(sm) = st.smoothing {
+        if !(sm.epsilon.is_finite() && sm.epsilon > 0.0) {
+            return bad("smoothing.epsilon", "must be finite and > 0");
+        }
+        let w_ok = |w: f64| w.is_finite() && w >= 0.0;
+        if !w_ok(sm.weight_acceleration) || !w_ok(sm.weight_input) || sm.weight_acceleration + sm.weight_input == 0.0 {
+            return bad("smoothing weights", "must be finite, ≥ 0 and not both 0");
+        }
+        if sm.max_iterations < 1 {
+            return bad("smoothing.max_iterations", "must be ≥ 1");
+        }
+    }
+    Ok(())
+}
+
+/// Model errors, dimensions, boundary speeds; returns `(b_0, b_N)`.
+fn validate_problem(p: &Problem) -> Result<(f64, f64), SolveError> {
+    if let Some((name, e)) = p.model_error() {
+        return Err(SolveError::Model { constraint: name.clone(), source: e.clone() });
+    }
+    let dof = p.path().dof();
+    for c in p.constraints() {
+        if let Some(found) = c.dof() {
+            if found != dof {
+                return Err(SolveError::DimensionMismatch { constraint: c.name().to_string(), expected: dof, found });
+            }
+        }
+    }
+    let (sd0, sdn) = p.boundary();
+    for (name, v) in [("sd_start", sd0), ("sd_end", sdn)] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(SolveError::BoundarySpeed { name, value: v });
+        }
+    }
+    Ok((sd0 * sd0, sdn * sdn))
+}
+
+/// Uniform grid on the path's range, the path finite at every node.
+fn grid(p: &Problem, n: usize) -> Result<Vec<f64>, SolveError> {
+    let (s0, sf) = p.path().s_range();
+    if !(s0.is_finite() && sf.is_finite() && s0 < sf) {
+        return Err(SolveError::PathNonFinite { s: if s0.is_finite() { sf } else { s0 } });
+    }
+    let s: Vec<f64> = (0..=n).map(|k| if k == n { sf } else { s0 + (sf - s0) * k as f64 / n as f64 }).collect();
+    let dof = p.path().dof();
+    let (mut q, mut dq, mut ddq) = (vec![0.0; dof], vec![0.0; dof], vec![0.0; dof]);
+    for &sk in &s {
+        p.path().eval(sk, &mut q, &mut dq, &mut ddq);
+        if q.iter().chain(&dq).chain(&ddq).any(|v| !v.is_finite()) {
+            return Err(SolveError::PathNonFinite { s: sk });
+        }
+    }
+    Ok(s)
+}
+
+fn validate_rows(rows: &GridRows) -> Result<(), SolveError> {
+    for (k, &sk) in rows.s.iter().enumerate() {
+        for r in rows.node(k) {
+            let bad = |reason: String| Err(SolveError::BadRow { s: sk, index: k, label: r.label, reason });
+            if ![r.m, r.c, r.d, r.g].iter().all(|v| v.is_finite()) {
+                return bad(format!("non-finite coefficient (m {}, c {}, d {}, g {})", r.m, r.c, r.d, r.g));
+            }
+            if r.lo.is_nan() || r.hi.is_nan() || r.lo == f64::INFINITY || r.hi == f64::NEG_INFINITY {
+                return bad(format!("bad bounds [{}, {}]", r.lo, r.hi));
+            }
+            if r.lo >= r.hi {
+                return bad(format!("lower bound {} is not below upper bound {}", r.lo, r.hi));
+            }
+        }
+    }
+    if let Some(k) = rows.b_cap.iter().position(|c| c.is_nan()) {
+        return Err(SolveError::Infeasible { s: rows.s[k], index: k, label: None, reason: "velocity cap is NaN".into() });
+    }
+    Ok(())
+}
+
+/// Located infeasibilities found without a solver.
+fn precheck(rows: &GridRows, b0: f64, bn: f64) -> Result<(), SolveError> {
+    let n = rows.intervals();
+    for (k, &sk) in rows.s.iter().enumerate() {
+        for r in rows.node(k) {
+            if r.m == 0.0 && r.c == 0.0 && r.d == 0.0 && !(r.lo <= r.g && r.g <= r.hi) {
+                let reason = format!("the row does not depend on the motion and its value {} lies outside [{}, {}] (e.g. gravity beyond the torque bound)", r.g, r.lo, r.hi);
+                return Err(SolveError::Infeasible { s: sk, index: k, label: Some(r.label), reason });
+            }
+            if r.m == 0.0 && r.d == 0.0 && r.c != 0.0 {
+                let (lo, hi) = b_range(r.c, r.g, r.lo, r.hi);
+                if hi < 0.0 || lo > hi {
+                    return Err(SolveError::Infeasible { s: sk, index: k, label: Some(r.label), reason: "no speed satisfies this limit".into() });
+                }
+            }
+        }
+        if rows.b_cap.get(k.min(n.saturating_sub(1))).is_some_and(|&c| c < 0.0) {
+            return Err(SolveError::Infeasible { s: sk, index: k, label: None, reason: "the velocity limits admit no speed".into() });
+        }
+    }
+    for (k, bk, name) in [(0, b0, "start"), (n, bn, "end")] {
+        end_node_check(rows, k, bk, name)?;
+    }
+    Ok(())
+}
+
+/// `b`-interval of `lo ≤ c b + g ≤ hi` (`c ≠ 0`).
+fn b_range(c: f64, g: f64, lo: f64, hi: f64) -> (f64, f64) {
+    let (x, y) = ((lo - g) / c, (hi - g) / c);
+    if c > 0.0 {
+        (x, y)
+    } else {
+        (y, x)
+    }
+}
+
+/// At a fixed end `b` is given: the boundary speed must respect the `b`-only rows of the
+/// node and of the adjacent interval, and some `a` must satisfy every row.
+fn end_node_check(rows: &GridRows, k: usize, bk: f64, name: &str) -> Result<(), SolveError> {
+    let sk = rows.s[k];
+    let interval = if k == 0 { 0 } else { k - 1 };
+    let infeasible = |label: Option<RowLabel>, reason: String| Err(SolveError::Infeasible { s: sk, index: k, label, reason });
+    let (mut alo, mut ahi) = (f64::NEG_INFINITY, f64::INFINITY);
+    let (mut lo_row, mut hi_row) = (None, None);
+    for r in rows.node(k) {
+        let v = r.c * bk + r.d * bk.sqrt() + r.g;
+        if r.m == 0.0 {
+            let slack = 1e-12 * v.abs().max(1.0);
+            if v < r.lo - slack || v > r.hi + slack {
+                let what = if r.is_b_only() { "the boundary speed breaks this limit" } else { "no acceleration satisfies this row at the boundary speed" };
+                return infeasible(Some(r.label), format!("{what} at the {name} (value {v}, bounds [{}, {}])", r.lo, r.hi));
+            }
+            continue;
+        }
+        let (x, y) = ((r.lo - v) / r.m, (r.hi - v) / r.m);
+        let (l, h) = if r.m > 0.0 { (x, y) } else { (y, x) };
+        if l > alo {
+            alo = l;
+            lo_row = Some(r.label);
+        }
+        if h < ahi {
+            ahi = h;
+            hi_row = Some(r.label);
+        }
+    }
+    if alo > ahi + 1e-12 * alo.abs().max(ahi.abs()) {
+        return infeasible(lo_row.or(hi_row), format!("no path acceleration satisfies every row at the {name} speed (rows {lo_row:?} and {hi_row:?} conflict)"));
+    }
+    let cap = rows.b_cap[interval];
+    if bk > cap * (1.0 + 1e-12) {
+        let label = rows.node(k).iter().find(|r| r.is_b_only() && crate::rows::b_upper(r) < bk).map(|r| r.label);
+        return infeasible(label, format!("the {name} speed ṡ = {} 1/s is above the velocity limit ({} 1/s) next to s = {sk}", bk.sqrt(), cap.sqrt()));
+    }
+    Ok(())
+}
+
+/// `T = Σ 2Δs_k / (√b_k + √b_{k+1})`, s.
+pub fn traversal_time(s: &[f64], b: &[f64]) -> f64 {
+    s.windows(2)
+        .zip(b.windows(2))
+        .map(|(w, bb)| 2.0 * (w[1] - w[0]) / (bb[0].max(0.0).sqrt() + bb[1].max(0.0).sqrt()))
+        .sum()
+}
+
+fn options(st: &SolveSettings) -> ClarabelOptions {
+    ClarabelOptions { max_iter: st.max_clarabel_iterations, tolerance: st.solver_tolerance }
+}
+
+fn node_caps(rows: &GridRows) -> Vec<f64> {
+    let n = rows.intervals();
+    (0..=n)
+        .map(|k| {
+            let l = if k > 0 { rows.b_cap[k - 1] } else { f64::INFINITY };
+            let r = if k < n { rows.b_cap[k] } else { f64::INFINITY };
+            l.min(r)
+        })
+        .collect()
+}
+
+fn located(rows: &GridRows, e: PrepareError, iteration: usize, has_d: bool) -> SolveError {
+    let note = if has_d { format!(" (convex restriction of SCP iteration {iteration})") } else { String::new() };
+    match e {
+        PrepareError::Empty { interval, src } => {
+            let (label, index, side) = match src {
+                Some(src) => {
+                    let (off, ri, upper) = socp::decode_src(src);
+                    (Some(rows.node(interval + off)[ri].label), interval + off, if upper { "upper" } else { "lower" })
+                }
+                None => (None, interval, "velocity"),
+            };
+            let reason = format!(
+                "no speed on interval {interval} (s ∈ [{}, {}]) reachable from the start and able to reach the end satisfies the {side} bound{note}",
+                rows.s[interval],
+                rows.s[interval + 1]
+            );
+            SolveError::Infeasible { s: rows.s[index], index, label, reason }
+        }
+        PrepareError::Unbounded { node } => SolveError::Unbounded { s: rows.s[node], index: node },
+    }
+}
+
+/// One convex solve of a stage at the linearisation point `lin`.
+fn convex(rows: &GridRows, lin: &[f64], b0: f64, bn: f64, stage: &Stage, st: &SolveSettings, iteration: usize, iv: &mut Intervals, name: &'static str) -> Result<(Vec<f64>, SolveStatus, u32), SolveError> {
+    let ds: Vec<f64> = rows.s.windows(2).map(|w| w[1] - w[0]).collect();
+    scp::lower(rows, lin, b0, bn, iv);
+    let prep = socp::prepare(iv, &rows.b_cap, b0, bn).map_err(|e| located(rows, e, iteration, rows.has_sqrt_terms()))?;
+    let res = socp::solve(&prep, &ds, stage, options(st)).map_err(SolveError::SolverSetup)?;
+    let ok = res.status == SolveStatus::Solved || (res.status == SolveStatus::AlmostSolved && st.accept_almost_solved);
+    if !ok {
+        let hint = match res.status {
+            SolveStatus::PrimalInfeasible | SolveStatus::AlmostPrimalInfeasible => {
+                ": the constraints admit no speed profile; the located pre-checks found nothing, so the conflict couples several grid points (try the reachability backend or a finer grid to locate it)".to_string()
+            }
+            SolveStatus::DualInfeasible | SolveStatus::AlmostDualInfeasible => ": nothing bounds the speed".to_string(),
+            _ => String::new(),
+        };
+        return Err(SolveError::Solver { status: res.status, stage: name, scp_iteration: iteration, hint });
+    }
+    Ok((res.b, res.status, res.iterations))
+}
+
+/// The time-optimal stage: reachability, one SOCP, or SCP.
+fn time_optimal(rows: &GridRows, b0: f64, bn: f64, st: &SolveSettings, it: &mut SolverIterations) -> Result<(Vec<f64>, SolveStatus, BackendUsed), SolveError> {
+    let has_d = rows.has_sqrt_terms();
+    let try_reach = match st.backend {
+        Backend::Reachability => true,
+        Backend::Auto => !has_d && st.smoothing.is_none(),
+        Backend::Socp => false,
+    };
+    if try_reach {
+        match reach::solve(rows, b0, bn) {
+            Ok(r) => return Ok((r.b, SolveStatus::Solved, BackendUsed::Reachability)),
+            Err(e) if st.backend == Backend::Reachability => return Err(SolveError::BackendUnavailable(e.to_string())),
+            Err(_) => {}
+        }
+    }
+    let mut lin = scp::first_point(rows, &node_caps(rows));
+    let mut iv = Intervals::default();
+    let mut t_prev = f64::INFINITY;
+    let mut last = None;
+    it.scp_converged = false;
+    for i in 1..=st.scp_max_iterations {
+        let (b, status, k) = convex(rows, &lin, b0, bn, &Stage::default(), st, i, &mut iv, "time-optimal")?;
+        it.scp = i;
+        it.clarabel_total += k;
+        let t = traversal_time(&rows.s, &b);
+        let done = !has_d || (t_prev - t).abs() <= st.scp_tolerance * t;
+        t_prev = t;
+        lin = scp::next_point(&b, &lin);
+        last = Some((b, status));
+        if done {
+            it.scp_converged = true;
+            break;
+        }
+    }
+    let (b, status) = last.ok_or(SolveError::InvalidSettings { name: "scp_max_iterations", reason: "must be ≥ 1".into() })?;
+    Ok((b, status, if has_d { BackendUsed::Scp } else { BackendUsed::Socp }))
+}
+
+/// The smoothing stage from the time-optimal `b_opt` with `T ≤ (1+ε)·T*`.
+fn smoothing(rows: &GridRows, b_opt: &[f64], t_opt: f64, sm: &SmoothingSettings, st: &SolveSettings, it: &mut SolverIterations) -> Result<Vec<f64>, SolveError> {
+    let n = rows.intervals();
+    let (b0, bn) = (b_opt[0], b_opt[n]);
+    let has_d = rows.has_sqrt_terms();
+    let mut lin = scp::next_point(b_opt, &vec![1.0; n + 1]);
+    let mut iv = Intervals::default();
+    let mut best = b_opt.to_vec();
+    let mut obj_prev = f64::INFINITY;
+    for i in 1..=sm.max_iterations {
+        let quad = smooth::objective(rows, &lin, b_opt, sm.weight_acceleration, sm.weight_input);
+        let stage = Stage { t_max: Some((1.0 + sm.epsilon) * t_opt), quadratic: Some(quad.clone()) };
+        let (b, _status, k) = convex(rows, &lin, b0, bn, &stage, st, i, &mut iv, "smoothing-stage")?;
+        it.smoothing = i;
+        it.clarabel_total += k;
+        let obj = quad_value(&quad, &b);
+        best = b;
+        if !has_d || (obj_prev - obj).abs() <= st.scp_tolerance.max(1e-6) * obj.abs().max(1e-300) {
+            break;
+        }
+        obj_prev = obj;
+        lin = scp::next_point(&best, &lin);
+    }
+    Ok(best)
+}
+
+fn quad_value(q: &socp::Quadratic, b: &[f64]) -> f64 {
+    q.terms
+        .iter()
+        .map(|&(first, l, l0, w)| {
+            let v: f64 = l.iter().enumerate().map(|(o, &c)| b.get(first + o).map_or(0.0, |bk| c * bk)).sum();
+            w * (v + l0).powi(2)
+        })
+        .sum()
+}
+
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    problem: &Problem,
+    rows: &GridRows,
+    b: Vec<f64>,
+    status: SolveStatus,
+    backend: BackendUsed,
+    iterations: SolverIterations,
+    time_optimal: f64,
+    st: &SolveSettings,
+    start: Instant,
+) -> Result<Solution, SolveError> {
+    let s = rows.s.clone();
+    let n = s.len() - 1;
+    let a: Vec<f64> = (0..n).map(|k| (b[k + 1] - b[k]) / (2.0 * (s[k + 1] - s[k]))).collect();
+    let v2: Vec<f64> = (0..=n)
+        .map(|k| match k {
+            0 => a[0],
+            x if x == n => a[n - 1],
+            _ => 0.5 * (a[k - 1] + a[k]),
+        })
+        .collect();
+    let (chk, (col, node, label)) = check::check(problem, rows, &b, &a, st.dense_factor);
+    if col > st.feasibility_tolerance {
+        let label = label.unwrap_or(RowLabel { kind: crate::rows::RowKind::Other, joint: 0 });
+        return Err(SolveError::Violated { s: s[node], index: node, label, violation: col });
+    }
+    let inputs = smooth::input_rows(rows);
+    let nj = inputs.len();
+    let mut tau = Vec::with_capacity((n + 1) * nj);
+    let mut tau_normalized = Vec::with_capacity((n + 1) * nj);
+    for k in 0..=n {
+        for &(ri, mid, half) in &inputs {
+            let v = rows.node(k)[ri].value(v2[k], b[k]);
+            tau.push(v);
+            tau_normalized.push((v - mid) / half);
+        }
+    }
+    let tau_joints = inputs.iter().map(|&(ri, _, _)| rows.node(0)[ri].label.joint).collect();
+    let binding = check::binding(rows, &b, &a, 1e-6);
+    let v1 = b.iter().map(|x| x.max(0.0).sqrt()).collect();
+    Ok(Solution {
+        traversal_time: traversal_time(&s, &b),
+        s,
+        b,
+        v1,
+        a,
+        v2,
+        tau_joints,
+        tau,
+        tau_normalized,
+        dof: problem.path().dof(),
+        status,
+        backend,
+        iterations,
+        solve_time: start.elapsed(),
+        check: chk,
+        binding,
+        time_optimal,
+    })
+}

@@ -1,0 +1,418 @@
+//! Time-domain trajectories from a solved speed profile: `t, s, ṡ, s̈, q, q̇, q̈, τ` at a
+//! fixed sample time `dt`.
+//!
+//! Exact within the discretisation of [`crate::rows`]: on interval `k` the profile has
+//! `b = ṡ²` linear in `s` and `s̈ = a_k` constant, so in time
+//!
+//! ```text
+//! ṡ(t) = √b_k + a_k (t − t_k),   s(t) = s_k + √b_k (t − t_k) + a_k (t − t_k)² / 2,
+//! t_{k+1} − t_k = 2 Δs_k / (√b_k + √b_{k+1})          (DESIGN.md, the time objective)
+//! ```
+//!
+//! with `a_k = (b_{k+1} − b_k) / (2 Δs_k)`. Sampling forward in time needs no root of the
+//! quadratic, so `a_k ≈ 0` (constant speed) and `b = 0` at rest ends need no special case;
+//! only an interval with `b = 0` at both ends (never traversed) is an error. The joint-space
+//! values follow by the chain rule (thesis eq. 2.13): `q = f(s)`, `q̇ = f'(s) ṡ`,
+//! `q̈ = f'(s) s̈ + f''(s) ṡ²`; the inputs `τ` are the values of the constraints' rows of kind
+//! [`RowKind::Input`] at `(s, a = s̈, b = ṡ²)`.
+//!
+//! This file only converts; it does not check limits (that is the job of `crate::check`) and
+//! does no I/O.
+//!
+//! Units: `t` in s, `s` dimensionless, `ṡ` in 1/s, `s̈` in 1/s², `q` in rad, `q̇` in rad/s,
+//! `q̈` in rad/s², `τ` in the units of the model's input (N·m, or the thesis's velocity
+//! reference in rad/s).
+
+use crate::problem::Problem;
+use crate::rows::{Constraint, PathPoint, Row, RowKind};
+use crate::solution::Solution;
+use pvc_core::path::PathEval;
+
+/// Largest number of samples a trajectory may hold (guards against `dt` far too small for
+/// `T`; 10⁷ samples of a 6-axis trajectory take about 1.8 GB).
+pub const MAX_SAMPLES: usize = 10_000_000;
+
+/// Relative tolerance under which a negative `b_k` from a solver counts as round-off and is
+/// read as 0 (relative to `max(1, max_k b_k)`).
+pub const NEGATIVE_B_TOLERANCE: f64 = 1e-9;
+
+/// Why a trajectory could not be sampled. Indices are 0-based.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum TrajectoryError {
+    /// The sample time is not a finite positive number of seconds.
+    #[error("sample time dt = {dt} s is not finite and > 0")]
+    InvalidSampleTime {
+        /// The given `dt` in s.
+        dt: f64,
+    },
+    /// `T / dt` samples would exceed [`MAX_SAMPLES`].
+    #[error("dt = {dt} s over T = {traversal_time} s needs {samples} samples, more than the limit {max}")]
+    TooManySamples {
+        /// The given `dt` in s.
+        dt: f64,
+        /// The profile's traversal time in s.
+        traversal_time: f64,
+        /// Samples needed (saturating).
+        samples: f64,
+        /// [`MAX_SAMPLES`].
+        max: usize,
+    },
+    /// Fewer than two grid points.
+    #[error("a profile needs at least 2 grid points, got {got}")]
+    TooShort {
+        /// Grid points given.
+        got: usize,
+    },
+    /// The grid and the `b` table differ in length.
+    #[error("grid has {grid} points but b has {b}")]
+    LengthMismatch {
+        /// Length of `s`.
+        grid: usize,
+        /// Length of `b`.
+        b: usize,
+    },
+    /// A NaN or infinity in `s` or `b`.
+    #[error("non-finite {what} at grid index {index}")]
+    NonFinite {
+        /// `"s"` or `"b"`.
+        what: &'static str,
+        /// Grid index.
+        index: usize,
+    },
+    /// The grid is not strictly increasing.
+    #[error("grid not strictly increasing at index {index} (s = {s})")]
+    NotIncreasing {
+        /// First index with `s[index] <= s[index - 1]`.
+        index: usize,
+        /// `s[index]`.
+        s: f64,
+    },
+    /// `b = ṡ²` clearly negative (beyond round-off).
+    #[error("negative b = {b} (ṡ²) at grid index {index}, s = {s}")]
+    NegativeSpeed {
+        /// Grid index.
+        index: usize,
+        /// `s` there.
+        s: f64,
+        /// The negative `b`.
+        b: f64,
+    },
+    /// `b = 0` at both ends of an interval: the path would stop there forever.
+    #[error("interval {interval} (s = {s0} … {s1}) has zero speed at both ends: it is never traversed")]
+    Stall {
+        /// Interval index `k` (between nodes `k` and `k + 1`).
+        interval: usize,
+        /// `s_k`.
+        s0: f64,
+        /// `s_{k+1}`.
+        s1: f64,
+    },
+    /// The path's number of joints does not match what the trajectory was asked for.
+    #[error("path has {path} joints but the profile was solved for {expected}")]
+    DofMismatch {
+        /// `dof` of the path.
+        path: usize,
+        /// `dof` expected.
+        expected: usize,
+    },
+}
+
+/// The time law `s(t)` of a profile `(s_k, b_k)`: node times and per-interval acceleration.
+///
+/// Built once by [`TimeLaw::new`]; [`TimeLaw::at`] evaluates `(s, ṡ, s̈)` at any time,
+/// amortised O(1) when times increase.
+#[derive(Clone, Debug)]
+pub struct TimeLaw {
+    s: Vec<f64>,
+    /// `√b_k` (1/s), with round-off negatives read as 0.
+    sd: Vec<f64>,
+    /// `a_k = (b_{k+1} − b_k) / (2 Δs_k)` (1/s²), per interval.
+    a: Vec<f64>,
+    /// `t_k` (s), `t_0 = 0`.
+    t: Vec<f64>,
+}
+
+/// State along the path at one instant: `s`, `ṡ` (1/s), `s̈` (1/s²) and the interval used.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathState {
+    /// Path parameter.
+    pub s: f64,
+    /// Path speed `ṡ` in 1/s.
+    pub sd: f64,
+    /// Path acceleration `s̈` in 1/s² (the interval's `a_k`).
+    pub sdd: f64,
+    /// Interval `k` the instant lies in.
+    pub interval: usize,
+}
+
+impl TimeLaw {
+    /// Builds the time law of grid `s` (strictly increasing) and `b_k = ṡ²` at its nodes.
+    pub fn new(s: &[f64], b: &[f64]) -> Result<Self, TrajectoryError> {
+        validate_profile(s, b)?;
+        let b_max = b.iter().fold(1.0_f64, |m, &x| m.max(x));
+        let tol = NEGATIVE_B_TOLERANCE * b_max;
+        let mut b_clean = Vec::with_capacity(b.len());
+        for (index, &bk) in b.iter().enumerate() {
+            if bk < -tol {
+                return Err(TrajectoryError::NegativeSpeed { index, s: s[index], b: bk });
+            }
+            b_clean.push(bk.max(0.0));
+        }
+        let sd: Vec<f64> = b_clean.iter().map(|x| x.sqrt()).collect();
+        let n = s.len() - 1;
+        let (mut a, mut t) = (Vec::with_capacity(n), Vec::with_capacity(n + 1));
+        t.push(0.0);
+        for k in 0..n {
+            let ds = s[k + 1] - s[k];
+            let speed_sum = sd[k] + sd[k + 1];
+            if speed_sum <= 0.0 {
+                return Err(TrajectoryError::Stall { interval: k, s0: s[k], s1: s[k + 1] });
+            }
+            a.push((b_clean[k + 1] - b_clean[k]) / (2.0 * ds));
+            t.push(t[k] + 2.0 * ds / speed_sum);
+        }
+        Ok(Self { s: s.to_vec(), sd, a, t })
+    }
+
+    /// Node times `t_k` in s (`t_0 = 0`, last = traversal time `T`).
+    pub fn node_times(&self) -> &[f64] {
+        &self.t
+    }
+
+    /// Traversal time `T = Σ 2Δs_k / (√b_k + √b_{k+1})` in s.
+    pub fn traversal_time(&self) -> f64 {
+        self.t[self.t.len() - 1]
+    }
+
+    /// Path acceleration `a_k` (1/s²) on each interval, consistent with `b`.
+    pub fn interval_accelerations(&self) -> &[f64] {
+        &self.a
+    }
+
+    /// `(s, ṡ, s̈)` at time `t` (clamped to `[0, T]`), starting the interval search at
+    /// `hint` (pass the previous result's `interval`). An instant on a node belongs to the
+    /// interval that starts there (the last node to the last interval).
+    pub fn at(&self, t: f64, hint: usize) -> PathState {
+        let last = self.a.len() - 1;
+        let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, self.traversal_time()) };
+        let mut k = hint.min(last);
+        while k < last && t >= self.t[k + 1] {
+            k += 1;
+        }
+        while k > 0 && t < self.t[k] {
+            k -= 1;
+        }
+        let a = self.a[k];
+        if t >= self.t[k + 1] {
+            // only at t = T: the end node exactly, free of round-off in the quadratic
+            return PathState { s: self.s[k + 1], sd: self.sd[k + 1], sdd: a, interval: k };
+        }
+        let tau = (t - self.t[k]).max(0.0);
+        let sd = (self.sd[k] + a * tau).max(0.0);
+        let s = (self.s[k] + self.sd[k] * tau + 0.5 * a * tau * tau).clamp(self.s[k], self.s[k + 1]);
+        PathState { s, sd, sdd: a, interval: k }
+    }
+}
+
+fn validate_profile(s: &[f64], b: &[f64]) -> Result<(), TrajectoryError> {
+    if s.len() < 2 {
+        return Err(TrajectoryError::TooShort { got: s.len() });
+    }
+    if b.len() != s.len() {
+        return Err(TrajectoryError::LengthMismatch { grid: s.len(), b: b.len() });
+    }
+    for index in 0..s.len() {
+        if !s[index].is_finite() {
+            return Err(TrajectoryError::NonFinite { what: "s", index });
+        }
+        if !b[index].is_finite() {
+            return Err(TrajectoryError::NonFinite { what: "b", index });
+        }
+        if index > 0 && s[index] <= s[index - 1] {
+            return Err(TrajectoryError::NotIncreasing { index, s: s[index] });
+        }
+    }
+    Ok(())
+}
+
+/// A trajectory sampled in time. Matrices are row-major: sample `i`, joint `j` at
+/// `q[i * dof + j]`; inputs at `tau[i * inputs + j]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trajectory {
+    /// Sample times in s: `0, dt, 2dt, …` and a last sample at exactly `T` (unless `T` is a
+    /// multiple of `dt`, where the uniform grid already ends on it).
+    pub t: Vec<f64>,
+    /// Path parameter at each sample.
+    pub s: Vec<f64>,
+    /// Path speed `ṡ` in 1/s.
+    pub sd: Vec<f64>,
+    /// Path acceleration `s̈` in 1/s².
+    pub sdd: Vec<f64>,
+    /// Joint positions `q = f(s)` in rad, `len × dof`.
+    pub q: Vec<f64>,
+    /// Joint velocities `q̇ = f'(s) ṡ` in rad/s, `len × dof`.
+    pub qd: Vec<f64>,
+    /// Joint accelerations `q̈ = f'(s) s̈ + f''(s) ṡ²` in rad/s², `len × dof`.
+    pub qdd: Vec<f64>,
+    /// Values of the [`RowKind::Input`] rows (in the model's input units), `len × inputs`;
+    /// empty when no constraint has input rows.
+    pub tau: Vec<f64>,
+    /// Joint of each input column (`inputs` entries).
+    pub input_joints: Vec<usize>,
+    /// Number of joints.
+    pub dof: usize,
+    /// Number of input columns in [`tau`](Self::tau).
+    pub inputs: usize,
+    /// Traversal time `T` of the profile in s (equal to the last `t`).
+    pub traversal_time: f64,
+}
+
+impl Trajectory {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// True when there is no sample (never for a trajectory built by this module).
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// `q` of sample `i` (rad), `None` past the end.
+    pub fn q_at(&self, i: usize) -> Option<&[f64]> {
+        self.q.get(i * self.dof..(i + 1) * self.dof)
+    }
+
+    /// `q̇` of sample `i` (rad/s), `None` past the end.
+    pub fn qd_at(&self, i: usize) -> Option<&[f64]> {
+        self.qd.get(i * self.dof..(i + 1) * self.dof)
+    }
+
+    /// `q̈` of sample `i` (rad/s²), `None` past the end.
+    pub fn qdd_at(&self, i: usize) -> Option<&[f64]> {
+        self.qdd.get(i * self.dof..(i + 1) * self.dof)
+    }
+
+    /// Inputs of sample `i`, `None` past the end.
+    pub fn tau_at(&self, i: usize) -> Option<&[f64]> {
+        self.tau.get(i * self.inputs..(i + 1) * self.inputs)
+    }
+}
+
+/// Sample times `0, dt, 2dt, …` up to `T`, plus `T` itself when the uniform grid misses it.
+pub fn sample_times(traversal_time: f64, dt: f64) -> Result<Vec<f64>, TrajectoryError> {
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(TrajectoryError::InvalidSampleTime { dt });
+    }
+    let steps = (traversal_time / dt).floor();
+    let samples = steps + 2.0;
+    if !(samples <= MAX_SAMPLES as f64) {
+        return Err(TrajectoryError::TooManySamples { dt, traversal_time, samples, max: MAX_SAMPLES });
+    }
+    let steps = steps as usize;
+    let mut t: Vec<f64> = (0..=steps).map(|i| i as f64 * dt).filter(|&ti| ti <= traversal_time).collect();
+    // a last uniform sample within round-off of T is moved onto T; otherwise T is appended
+    let last = t.len() - 1;
+    if traversal_time - t[last] <= 1e-9 * dt {
+        t[last] = traversal_time;
+    } else {
+        t.push(traversal_time);
+    }
+    Ok(t)
+}
+
+/// Samples the trajectory of profile `(s, b)` along `path` every `dt` seconds, with the
+/// inputs `τ` taken from the [`RowKind::Input`] rows of `constraints`.
+pub fn sample_profile(
+    path: &dyn PathEval,
+    constraints: &[&dyn Constraint],
+    s: &[f64],
+    b: &[f64],
+    dt: f64,
+) -> Result<Trajectory, TrajectoryError> {
+    let law = TimeLaw::new(s, b)?;
+    sample_law(path, constraints, &law, dt)
+}
+
+/// Like [`sample_profile`] for a [`TimeLaw`] already built.
+pub fn sample_law(
+    path: &dyn PathEval,
+    constraints: &[&dyn Constraint],
+    law: &TimeLaw,
+    dt: f64,
+) -> Result<Trajectory, TrajectoryError> {
+    let t = sample_times(law.traversal_time(), dt)?;
+    let dof = path.dof();
+    let len = t.len();
+    let mut out = Trajectory {
+        s: Vec::with_capacity(len),
+        sd: Vec::with_capacity(len),
+        sdd: Vec::with_capacity(len),
+        q: vec![0.0; len * dof],
+        qd: vec![0.0; len * dof],
+        qdd: vec![0.0; len * dof],
+        tau: Vec::new(),
+        input_joints: Vec::new(),
+        dof,
+        inputs: 0,
+        traversal_time: law.traversal_time(),
+        t: Vec::new(),
+    };
+    let (mut dq, mut ddq) = (vec![0.0; dof], vec![0.0; dof]);
+    let mut rows: Vec<Row> = Vec::new();
+    let mut hint = 0;
+    for (i, &ti) in t.iter().enumerate() {
+        let st = law.at(ti, hint);
+        hint = st.interval;
+        let q = &mut out.q[i * dof..(i + 1) * dof];
+        path.eval(st.s, q, &mut dq, &mut ddq);
+        for j in 0..dof {
+            out.qd[i * dof + j] = dq[j] * st.sd;
+            out.qdd[i * dof + j] = dq[j] * st.sdd + ddq[j] * st.sd * st.sd;
+        }
+        rows.clear();
+        let point = PathPoint { s: st.s, q, dq: &dq, ddq: &ddq };
+        for c in constraints {
+            c.rows(&point, &mut rows);
+        }
+        push_inputs(&mut out, &rows, st, (i == 0).then_some(len));
+        out.s.push(st.s);
+        out.sd.push(st.sd);
+        out.sdd.push(st.sdd);
+    }
+    out.t = t;
+    Ok(out)
+}
+
+/// Appends the values of the input rows at `(a = s̈, b = ṡ²)`; the first sample fixes the
+/// column layout (`first` carries the number of samples, to reserve).
+fn push_inputs(out: &mut Trajectory, rows: &[Row], st: PathState, first: Option<usize>) {
+    let inputs = rows.iter().filter(|r| r.label.kind == RowKind::Input);
+    if let Some(len) = first {
+        out.input_joints = inputs.clone().map(|r| r.label.joint).collect();
+        out.inputs = out.input_joints.len();
+        out.tau.reserve(out.inputs * len);
+    }
+    let b = st.sd * st.sd;
+    out.tau.extend(inputs.take(out.inputs).map(|r| r.value(st.sdd, b)));
+}
+
+/// Samples the trajectory of `solution` along the path of `problem` every `dt` seconds; the
+/// inputs `τ` come from the [`RowKind::Input`] rows of the problem's constraints (the same
+/// rows the solver bounded). Uses `solution.s` and `solution.b` only (its `a` is derived
+/// from `b` in the same way).
+pub fn sample(solution: &Solution, problem: &Problem, dt: f64) -> Result<Trajectory, TrajectoryError> {
+    let path = problem.path();
+    if path.dof() != solution.dof {
+        return Err(TrajectoryError::DofMismatch { path: path.dof(), expected: solution.dof });
+    }
+    let constraints: Vec<&dyn Constraint> = problem.constraints().iter().map(|c| &**c).collect();
+    sample_profile(path, &constraints, &solution.s, &solution.b, dt)
+}
+
+impl Solution {
+    /// The time-domain trajectory sampled every `dt` seconds: see [`sample`].
+    pub fn trajectory(&self, problem: &Problem, dt: f64) -> Result<Trajectory, TrajectoryError> {
+        sample(self, problem, dt)
+    }
+}

@@ -1,0 +1,115 @@
+//! A 6-axis IRB140-like path (C2 spline through 8 waypoints): the thesis's joint models with
+//! SCP, and joint velocity + acceleration limits with one SOCP; the exact rows are checked
+//! independently here at every collocation point.
+
+use std::sync::Arc;
+
+use pvc_core::path::PathEval;
+use pvc_opt::models::{AccelerationLimits, JointModels, VelocityLimits};
+use pvc_opt::path::{CubicSpline, SplineOptions};
+use pvc_opt::{solve, Backend, BackendUsed, Problem, SolveSettings, SolveStatus};
+
+/// Eight joint configurations (rad) of a plausible pick-and-place motion.
+const WAYPOINTS: [[f64; 6]; 8] = [
+    [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [0.3, 0.2, -0.1, 0.4, 0.3, -0.5],
+    [0.7, 0.45, -0.3, 0.2, 0.6, -0.2],
+    [1.0, 0.3, -0.5, -0.3, 0.9, 0.4],
+    [0.8, 0.1, -0.2, -0.6, 0.5, 0.9],
+    [0.4, -0.1, 0.1, -0.2, 0.1, 0.6],
+    [0.1, 0.05, 0.3, 0.3, -0.2, 0.1],
+    [-0.2, 0.2, 0.1, 0.5, -0.4, -0.3],
+];
+
+fn spline() -> Arc<CubicSpline> {
+    let flat: Vec<f64> = WAYPOINTS.iter().flatten().copied().collect();
+    Arc::new(CubicSpline::through_waypoints(&flat, 6, &SplineOptions::default()).unwrap())
+}
+
+fn socp(n: usize) -> SolveSettings {
+    SolveSettings { intervals: n, backend: Backend::Socp, ..Default::default() }
+}
+
+/// `(u_i - bound)` of the thesis model recomputed here from the path: `K u = T q̈ + q̇`.
+fn max_input_violation(sol: &pvc_opt::Solution, path: &dyn PathEval, m: &JointModels) -> f64 {
+    let (mut q, mut dq, mut ddq) = ([0.0; 6], [0.0; 6], [0.0; 6]);
+    let mut worst: f64 = 0.0;
+    for k in 0..sol.intervals() {
+        for node in [k, k + 1] {
+            path.eval(sol.s[node], &mut q, &mut dq, &mut ddq);
+            let (a, b) = (sol.a[k], sol.b[node]);
+            for j in 0..6 {
+                let qd = dq[j] * b.sqrt();
+                let qdd = dq[j] * a + ddq[j] * b;
+                let u = (m.t[j] * qdd + qd) / m.k[j];
+                worst = worst.max((u - m.u_max[j]) / m.u_max[j]).max((m.u_min[j] - u) / m.u_max[j]);
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn thesis_models_solve_by_scp_and_hold_at_every_collocation_point() {
+    let path = spline();
+    let models = JointModels::irb140();
+    let p = Problem::new(path.clone()).with(models.clone());
+    let sol = solve(&p, &socp(1000)).unwrap();
+    assert_eq!(sol.status, SolveStatus::Solved);
+    assert_eq!(sol.backend, BackendUsed::Scp);
+    assert!(sol.iterations.scp_converged, "{:?}", sol.iterations);
+    assert!(sol.iterations.scp <= 10, "{:?}", sol.iterations);
+    let independent = max_input_violation(&sol, &*path, &models);
+    assert!(independent <= 1e-6, "exact rows broken by {independent:e}");
+    assert!(sol.check.collocation_max <= 1e-6);
+    assert!(sol.check.dense_max <= 1e-3, "{:?}", sol.check);
+    // at least one input is on its bound at every node (thesis Fig. 4.9), bar the rest ends
+    let on_bound = (1..sol.intervals()).filter(|&k| sol.binding[k].is_some()).count();
+    println!(
+        "T = {:.4} s, SCP {} it., Clarabel {} it., dense {:.2e}, nodes binding {on_bound}/{}",
+        sol.traversal_time,
+        sol.iterations.scp,
+        sol.iterations.clarabel_total,
+        sol.check.dense_max,
+        sol.intervals() - 1
+    );
+    assert!(on_bound as f64 >= 0.9 * (sol.intervals() - 1) as f64);
+}
+
+#[test]
+fn scp_is_monotone_and_each_iterate_feasible() {
+    // stopping after 1, 2, 3 iterations must give feasible profiles with T non-increasing
+    let path = spline();
+    let models = JointModels::irb140();
+    let p = Problem::new(path.clone()).with(models.clone());
+    let mut last = f64::INFINITY;
+    for iters in 1..=3 {
+        let st = SolveSettings { scp_max_iterations: iters, ..socp(200) };
+        let sol = solve(&p, &st).unwrap();
+        assert!(max_input_violation(&sol, &*path, &models) <= 1e-6);
+        assert!(sol.traversal_time <= last * (1.0 + 1e-9), "iteration {iters}: {} > {last}", sol.traversal_time);
+        last = sol.traversal_time;
+    }
+}
+
+#[test]
+fn velocity_and_acceleration_limits_solve_at_every_n() {
+    let path = spline();
+    let p = Problem::new(path)
+        .with(VelocityLimits::new(vec![3.49, 3.49, 4.53, 6.28, 6.28, 7.85]).unwrap())
+        .with(AccelerationLimits::symmetric(vec![20.0, 20.0, 25.0, 30.0, 30.0, 40.0]).unwrap());
+    let mut times = Vec::new();
+    for n in [100, 1000] {
+        let sol = solve(&p, &socp(n)).unwrap();
+        assert_eq!(sol.status, SolveStatus::Solved, "N = {n}");
+        assert_eq!(sol.backend, BackendUsed::Socp);
+        assert!(sol.check.collocation_max <= 1e-6, "N = {n}: {:?}", sol.check);
+        println!("N = {n}: T = {:.5} s, Clarabel {} it., dense {:.2e}", sol.traversal_time, sol.iterations.clarabel_total, sol.check.dense_max);
+        if n >= 1000 {
+            assert!(sol.check.dense_max <= 1e-3, "N = {n}: {:?}", sol.check);
+        }
+        times.push(sol.traversal_time);
+    }
+    // the discretisation error is first order in Δs: the two grids agree closely
+    assert!((times[1] - times[0]).abs() < 0.02 * times[1], "{times:?}");
+}

@@ -1,0 +1,586 @@
+"""Type stubs of the native module ``pvc._pvc`` (re-exported by ``pvc``).
+
+Units: SI and radians. ``s`` is the dimensionless path parameter, ``v1 = s_dot`` in 1/s,
+``v2 = s_ddot`` in 1/s², joint positions in rad, velocities in rad/s, accelerations in
+rad/s², times in s. Array arguments accept anything ``numpy.asarray`` turns into a real
+(float or integer) array; results are new float64 arrays.
+"""
+from __future__ import annotations
+
+from os import PathLike
+from typing import Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+ArrayLike = npt.ArrayLike
+FloatArray = npt.NDArray[np.float64]
+
+__version__: str
+
+# ---------------------------------------------------------------- errors
+
+class PvcError(ValueError):
+    """Base class of every error raised by pvc (a subclass of ValueError)."""
+
+class InputError(PvcError):
+    """An argument with the wrong type, dtype, shape or value."""
+
+class PathError(PvcError):
+    """A path could not be built (too few rows, NaN, repeated waypoint, ...)."""
+
+class ModelError(PvcError):
+    """A model or limit with bad parameters (wrong joint count, non-finite, lower >= upper)."""
+
+class SolveError(PvcError):
+    """The time-optimal solve failed."""
+
+class InfeasibleError(SolveError):
+    """No admissible speed profile exists; the message says at which s and which joint."""
+
+class ControllerError(PvcError):
+    """The PVC, controller, plant or closed loop refused its settings or inputs."""
+
+class LogError(PvcError):
+    """Writing an MCAP log failed."""
+
+class InternalError(PvcError):
+    """A bug inside pvc (a Rust panic caught at the boundary); please report it."""
+
+# ---------------------------------------------------------------- paths
+
+class Path:
+    """A joint-space path ``q = f(s)``; the base class of :class:`Spline` and :class:`Line`."""
+
+    @property
+    def dof(self) -> int:
+        """Number of joints ``n``."""
+    @property
+    def s_range(self) -> tuple[float, float]:
+        """The parameter interval ``(s0, sf)`` (``(0, 1)`` for every constructor here)."""
+    def evaluate(self, s: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """``(f(s), f'(s), f''(s))``: for a 1-D ``s`` three arrays of shape ``(len(s), n)``
+        (rad, rad per unit s, rad per unit s²); for a scalar three of shape ``(n,)``. ``s``
+        outside ``s_range`` is clamped."""
+
+class Spline(Path):
+    """A C2 piecewise cubic path."""
+
+    @staticmethod
+    def through_waypoints(
+        waypoints: ArrayLike,
+        *,
+        parametrisation: str = "chord_length",
+        boundary: str = "not_a_knot",
+        start_slope: Optional[ArrayLike] = None,
+        end_slope: Optional[ArrayLike] = None,
+    ) -> Spline:
+        """The C2 cubic spline through ``waypoints`` (shape ``(m, n)``, rad, ``m >= 2``) over
+        ``s`` in ``[0, 1]``.
+
+        parametrisation: ``"chord_length"`` (default: ``s_i`` the cumulative joint-space
+        distance, normalised) or ``"uniform"``.
+        boundary: ``"not_a_knot"`` (default, as scipy's CubicSpline), ``"natural"``
+        (``f'' = 0`` at both ends) or ``"clamped"`` with ``start_slope``/``end_slope``
+        (shape ``(n,)``, rad per unit s; zero when omitted).
+        Raises PathError (too few rows, NaN/inf, a repeated consecutive waypoint) or
+        InputError (dtype, shape, unknown option)."""
+    @staticmethod
+    def fit_recording(
+        samples: ArrayLike,
+        tolerance: float = 1e-3,
+        *,
+        initial_segments: int = 4,
+        max_knots: int = 1000,
+        min_samples_per_segment: int = 8,
+        smoothing_window: int = 25,
+        best_effort: bool = False,
+    ) -> tuple[Spline, FitReport]:
+        """Least-squares C2 cubic spline through a dense recording (``samples`` of shape
+        ``(k, n)``, rad), knots added until every sample is within ``tolerance`` (rad,
+        default 1e-3). ``max_knots`` caps the breakpoints (both ends included);
+        ``smoothing_window`` samples smooth the chord-length parameter only; with
+        ``best_effort`` the best fit is returned even when the tolerance is not met
+        (``report.tolerance_met`` is then False), otherwise PathError. Releases the GIL."""
+    @staticmethod
+    def from_coefficients(breaks: ArrayLike, coefficients: ArrayLike) -> Spline:
+        """A spline from breakpoints (shape ``(m+1,)``, strictly increasing) and coefficients
+        (shape ``(m, n, 4)``: ``c0 + c1 t + c2 t² + c3 t³`` with ``t = s - breaks[i]``)."""
+    @property
+    def breaks(self) -> FloatArray:
+        """Breakpoints ``s_0 < ... < s_m``, shape ``(m+1,)``."""
+    @property
+    def coefficients(self) -> FloatArray:
+        """Coefficients, shape ``(m, n, 4)`` (layout in :meth:`from_coefficients`)."""
+
+class Line(Path):
+    """The straight joint-space line ``f(s) = q0 + s (q1 - q0)``, ``s`` in ``[0, 1]``."""
+
+    def __init__(self, q0: ArrayLike, q1: ArrayLike) -> None:
+        """``q0``, ``q1``: shape ``(n,)``, rad, not equal."""
+
+class FitReport:
+    """What :meth:`Spline.fit_recording` achieved; deviations ``|f(s_k) - q_k|`` in rad."""
+
+    @property
+    def max_deviation(self) -> float:
+        """Largest deviation over all samples and joints (rad)."""
+    @property
+    def rms_deviation(self) -> float:
+        """Root mean square of the deviations (rad)."""
+    @property
+    def worst_sample(self) -> int:
+        """Sample (0-based row) with the largest deviation."""
+    @property
+    def worst_joint(self) -> int:
+        """Joint (0-based) with the largest deviation."""
+    @property
+    def knots(self) -> int:
+        """Breakpoints of the spline, both ends included."""
+    @property
+    def samples(self) -> int:
+        """Samples in the recording."""
+    @property
+    def iterations(self) -> int:
+        """Fits solved (refinement rounds)."""
+    @property
+    def tolerance_met(self) -> bool:
+        """Whether ``max_deviation <= tolerance``."""
+    @property
+    def sample_s(self) -> FloatArray:
+        """The parameter ``s_k`` in ``[0, 1]`` given to each sample, shape ``(k,)``."""
+
+# ---------------------------------------------------------------- models and limits
+
+class Constraint:
+    """A source of rows ``lo <= m s_ddot + c s_dot² + d s_dot + g <= hi`` along the path."""
+
+    @property
+    def num_rows(self) -> int:
+        """Rows written at every path point."""
+    @property
+    def dof(self) -> Optional[int]:
+        """Joints the constraint is written for (None: any)."""
+    @property
+    def name(self) -> str:
+        """Short name used in error messages."""
+
+class JointModels(Constraint):
+    """The thesis's identified joint models ``K_i u_i = T_i q̈_i + q̇_i`` (eq. 4.5): the input
+    ``u_i`` is a velocity reference in rad/s with ``u_min <= u <= u_max``."""
+
+    def __init__(self, K: ArrayLike, T: ArrayLike, u_min: ArrayLike, u_max: ArrayLike) -> None:
+        """``K``: gains (nonzero), shape ``(n,)``; ``T``: time constants in s (>= 0);
+        ``u_min < u_max`` in rad/s. ``T``, ``u_min``, ``u_max`` may be scalars (broadcast)."""
+    @staticmethod
+    def irb140() -> JointModels:
+        """The IRB140 models of the thesis (appendix D.1), bounds ±5 % of ABB's maximum joint
+        speeds (3.49, 3.49, 4.53, 6.28, 6.28, 7.85 rad/s)."""
+    @property
+    def K(self) -> FloatArray: ...
+    @property
+    def T(self) -> FloatArray: ...
+    @property
+    def u_min(self) -> FloatArray: ...
+    @property
+    def u_max(self) -> FloatArray: ...
+
+class LinearDynamics(Constraint):
+    """Constant-coefficient dynamics ``M q̈ + D q̇ = τ`` (thesis eq. 2.8), ``tau_min <= τ <= tau_max``."""
+
+    def __init__(self, M: ArrayLike, D: ArrayLike, tau_min: ArrayLike, tau_max: ArrayLike) -> None:
+        """``M``, ``D``: ``(n, n)`` matrices or 1-D diagonals; bounds: scalars or ``(n,)``, in
+        the input's unit (N·m for torques)."""
+
+class VelocityLimits(Constraint):
+    """Joint velocity limits ``|q̇_i| <= qd_max_i``."""
+
+    def __init__(self, qd_max: ArrayLike) -> None:
+        """``qd_max``: shape ``(n,)``, rad/s, positive."""
+
+class AccelerationLimits(Constraint):
+    """Joint acceleration limits ``qdd_min <= q̈ <= qdd_max``."""
+
+    def __init__(self, qdd_max: ArrayLike, qdd_min: Optional[ArrayLike] = None) -> None:
+        """``qdd_max``: shape ``(n,)``, rad/s²; ``qdd_min`` defaults to ``-qdd_max``."""
+
+class GridConstraint(Constraint):
+    """The generic form, for a user's own dynamics (pinocchio, Drake, by hand): the
+    coefficients of ``lo <= m s_ddot + c s_dot² + d s_dot + g <= hi`` given on a grid.
+
+    Between grid points the coefficients are interpolated linearly in ``s`` (and held outside
+    the grid); solve on the same grid (``pvc.solve(..., grid=gc.s)``) for the rows to be
+    exact at the collocation points. For rigid-body dynamics ``M(q) q̈ + C(q, q̇) q̇ + g(q) = τ``
+    along ``q = f(s)``: ``m = M f'``, ``c = M f'' + C(q, f') f'``, ``d = D f'`` (viscous
+    friction), ``g = g(q)``."""
+
+    def __init__(
+        self,
+        s: ArrayLike,
+        m: ArrayLike,
+        c: ArrayLike,
+        d: ArrayLike,
+        g: ArrayLike,
+        lo: ArrayLike,
+        hi: ArrayLike,
+        *,
+        kind: str = "input",
+    ) -> None:
+        """``s``: shape ``(N+1,)``, strictly increasing; ``m, c, d, g``: shape ``(N+1, n)``
+        (row ``k`` at ``s[k]``, one column per joint); ``lo``, ``hi``: scalars, ``(n,)`` or
+        ``(N+1, n)`` with ``lo < hi`` (``±inf`` allowed for one side). ``kind``:
+        ``"input"`` (default: reported in ``Result.tau``), ``"velocity"``,
+        ``"acceleration"`` or ``"other"``."""
+    @property
+    def s(self) -> FloatArray:
+        """The grid the coefficients are given on."""
+
+# ---------------------------------------------------------------- solve
+
+class Smoothing:
+    """The smoothing stage (thesis §4.3): with ``T <= (1 + epsilon) T*``, minimise the squared
+    differences of ``s_ddot`` and of the normalised inputs along the grid."""
+
+    def __init__(
+        self,
+        epsilon: float = 0.02,
+        *,
+        weight_acceleration: float = 1.0,
+        weight_input: float = 1.0,
+        max_iterations: int = 4,
+    ) -> None:
+        """epsilon: allowed relative increase of T (default 2 %, the thesis's); weights of the
+        two roughness sums relative to their time-optimal values; max_iterations: convex
+        solves at most where velocity-linear terms exist."""
+    epsilon: float
+    weight_acceleration: float
+    weight_input: float
+    max_iterations: int
+
+def solve(
+    path: Path,
+    *constraints: Union[Constraint, Sequence[Constraint]],
+    intervals: Optional[int] = None,
+    s_dot_start: float = 0.0,
+    s_dot_end: float = 0.0,
+    smoothing: Union[None, bool, float, Smoothing] = None,
+    backend: str = "auto",
+    dense_factor: int = 10,
+    scp_tolerance: float = 1e-6,
+    scp_max_iterations: int = 30,
+    max_clarabel_iterations: int = 200,
+    solver_tolerance: float = 1e-8,
+    accept_almost_solved: bool = True,
+    feasibility_tolerance: float = 1e-6,
+) -> Result:
+    """The minimum-time speed profile along ``path`` under every constraint given.
+
+    constraints: models and limits (or lists of them), at least one.
+    intervals: grid intervals N, uniform in s (default 1000, or the grid of the first
+    GridConstraint). s_dot_start / s_dot_end: boundary path speeds in 1/s (rest to rest by
+    default). smoothing: None/False (off), True (Smoothing()), a float (its epsilon) or a
+    Smoothing. backend: "auto" (the exact reachability sweep where no velocity-linear term
+    and no smoothing, else Clarabel), "socp" or "reachability". dense_factor: sub-intervals
+    per interval of the check between grid points. scp_tolerance: SCP stops when T changes
+    by at most this fraction; scp_max_iterations caps it. max_clarabel_iterations,
+    solver_tolerance: Clarabel's limits. accept_almost_solved: accept Clarabel's
+    AlmostSolved when the check proves the constraints hold. feasibility_tolerance: largest
+    relative violation at a collocation point for a result to be returned.
+
+    Releases the GIL while it runs. Raises InfeasibleError (where and which joint),
+    ModelError (joint counts), SolveError (settings, solver status), InputError."""
+
+class Result:
+    """A solved speed profile on the grid ``s_0 < ... < s_N`` (N+1 nodes)."""
+
+    @property
+    def s(self) -> FloatArray:
+        """Grid, shape ``(N+1,)``."""
+    @property
+    def b(self) -> FloatArray:
+        """``b = s_dot²`` at the nodes (1/s²), shape ``(N+1,)``."""
+    @property
+    def v1(self) -> FloatArray:
+        """Nominal path speed ``v1 = s_dot = sqrt(b)`` (1/s), shape ``(N+1,)``."""
+    @property
+    def v2(self) -> FloatArray:
+        """Nominal path acceleration ``v2 = s_ddot`` at the nodes (1/s²), shape ``(N+1,)``:
+        the mean of the two adjacent intervals' ``a``, the end interval's at the ends."""
+    @property
+    def a(self) -> FloatArray:
+        """``s_ddot`` per interval (1/s²), shape ``(N,)``: ``(b[k+1] - b[k]) / (2 Δs_k)``."""
+    @property
+    def tau(self) -> FloatArray:
+        """Values of the input rows (torque in N·m, or the thesis's velocity reference in rad/s)
+        at the nodes, shape ``(N+1, len(tau_joints))``."""
+    @property
+    def tau_normalized(self) -> FloatArray:
+        """``tau`` mapped from ``[lo, hi]`` to ``[-1, 1]`` (±1: on a bound)."""
+    @property
+    def tau_joints(self) -> list[int]:
+        """Joint of each column of ``tau``."""
+    @property
+    def T(self) -> float:
+        """Traversal time ``T = Σ 2 Δs_k / (sqrt(b_k) + sqrt(b_{k+1}))`` in s."""
+    @property
+    def traversal_time(self) -> float:
+        """Same as ``T``."""
+    @property
+    def time_optimal(self) -> float:
+        """The time-optimal ``T*`` before smoothing (s); equal to ``T`` without smoothing."""
+    @property
+    def status(self) -> str:
+        """How the last convex solve ended: ``"solved"`` or an accepted ``"almost_solved"``."""
+    @property
+    def backend(self) -> str:
+        """``"socp"``, ``"scp"`` (sequential convex programming, velocity-linear terms) or
+        ``"reachability"``."""
+    @property
+    def iterations(self) -> int:
+        """Interior-point iterations summed over every Clarabel solve (0 for reachability)."""
+    @property
+    def scp_iterations(self) -> int:
+        """Convex problems solved in the time-optimal stage."""
+    @property
+    def scp_converged(self) -> bool:
+        """Whether SCP stopped on its tolerance."""
+    @property
+    def smoothing_iterations(self) -> int:
+        """Convex problems solved in the smoothing stage (0 without smoothing)."""
+    @property
+    def solve_time(self) -> float:
+        """Wall time of the Rust solve (rows, convex solves, checks) in s."""
+    @property
+    def dense_violation(self) -> float:
+        """Largest relative violation of the exact constraints on a grid ``dense_factor``×
+        denser than the solve grid (between grid points)."""
+    @property
+    def collocation_violation(self) -> float:
+        """Largest relative violation at the collocation points."""
+    @property
+    def worst_violation(self) -> Optional[tuple[float, str, int]]:
+        """Where the largest dense violation is: ``(s, kind, joint)``, or None."""
+    @property
+    def binding(self) -> list[Optional[tuple[str, int]]]:
+        """Per node, the row closest to its bound as ``(kind, joint)``, or None."""
+    @property
+    def dof(self) -> int: ...
+    @property
+    def intervals(self) -> int:
+        """Number of grid intervals N."""
+    def roughness(self) -> tuple[float, float]:
+        """``(Σ (a_{k+1} - a_k)², Σ_k Σ_j (τ̂_j(k+1) - τ̂_j(k))²)``: the smoothing measures."""
+    def trajectory(self, dt: float) -> Trajectory:
+        """The time-domain trajectory sampled every ``dt`` seconds (exact within the
+        discretisation: ``s_ddot`` constant on each interval). Raises InputError for a bad
+        ``dt``."""
+
+class Trajectory:
+    """A trajectory sampled at ``t = 0, dt, 2 dt, ...`` and at exactly ``T``."""
+
+    t: FloatArray
+    """Sample times (s), shape ``(k,)``."""
+    s: FloatArray
+    """Path parameter, shape ``(k,)``."""
+    s_dot: FloatArray
+    """Path speed (1/s)."""
+    s_ddot: FloatArray
+    """Path acceleration (1/s²)."""
+    q: FloatArray
+    """Joint positions (rad), shape ``(k, n)``."""
+    qd: FloatArray
+    """Joint velocities (rad/s), shape ``(k, n)``."""
+    qdd: FloatArray
+    """Joint accelerations (rad/s²), shape ``(k, n)``."""
+    tau: FloatArray
+    """Inputs, shape ``(k, len(tau_joints))``."""
+    tau_joints: list[int]
+    T: float
+    """Traversal time (s)."""
+    def __len__(self) -> int: ...
+
+# ---------------------------------------------------------------- the PVC
+
+REASONS: list[str]
+"""Every reason a PVC step can give, in the order of ``Run.metrics["reason_counts"]``."""
+
+class PvcOutput:
+    """What one :meth:`Pvc.step` returns."""
+
+    @property
+    def sigma(self) -> float:
+        """``σ`` at the start of the period."""
+    @property
+    def sigma_dot(self) -> float:
+        """``σ̇`` at the start of the period (1/s, >= 0)."""
+    @property
+    def sigma_ddot(self) -> float:
+        """``σ̈`` applied over the period (1/s²): feed it to the controller
+        (``τ = β1 σ̈ + β2``)."""
+    @property
+    def gamma(self) -> float:
+        """Profile scaling ``γ`` at the start of the period, in [0, 1]."""
+    @property
+    def u(self) -> float:
+        """The unsaturated command ``u = γ² v2 + α/2 (γ² v1² - σ̇²)`` (eq. 3.14), 1/s²."""
+    @property
+    def lower(self) -> float:
+        """``σ̈min`` from the joint bounds (eq. 3.4–3.5), 1/s²."""
+    @property
+    def upper(self) -> float:
+        """``σ̈max``, 1/s²."""
+    @property
+    def limits_active(self) -> bool:
+        """Listing D.6's LimitsActive."""
+    @property
+    def limiting_joint(self) -> Optional[int]:
+        """The joint (from 0) whose bound set ``σ̈``."""
+    @property
+    def v1(self) -> float:
+        """Nominal speed ``v1(σ)`` (1/s)."""
+    @property
+    def v2(self) -> float:
+        """Nominal acceleration ``v2(σ)`` (1/s²)."""
+    @property
+    def reason(self) -> str:
+        """One of :data:`REASONS`: ``"nominal"``, ``"saturated_low"``, ``"saturated_high"``,
+        ``"bounds_inverted"``, ``"scaling"``, ``"stopping"``, ``"stopped"``, ``"off"``,
+        ``"stalled"``, ``"invalid_input"``."""
+    def to_dict(self) -> dict[str, Union[float, bool, int, str, None]]: ...
+
+class Pvc:
+    """The Path Velocity Controller (thesis ch. 3): tracks a profile ``v1(s), v2(s)``, slowing
+    down along the path when the joints' limits would be broken.
+
+    Settings (keyword arguments, defaults of pvc-core's ``PvcSettings``):
+
+    - ``preset``: ``"default"`` or ``"thesis"`` (forward Euler, linear lookup, inverted bounds
+      passed through, no terminal landing: the thesis's Simulink model);
+    - ``h`` sample time, s (0.004); ``alpha`` internal feedback gain of eq. 3.14 (0);
+      ``k`` profile-scaling gain of eq. 3.10 (0: no scaling); ``sfeps`` stopper tolerance
+      (1e-6); ``beta1_tolerance`` (1e-9);
+    - ``bounds_policy``: ``"decelerate"`` (default), ``"pass_through"`` (the thesis),
+      ``"hardest_joint"`` — what to do when ``σ̈min > σ̈max``;
+    - ``integrator``: ``"exact"`` (constant ``σ̈`` over the period, default) or
+      ``"forward_euler"``; ``interpolation``: ``"squared_speed"`` (default) or ``"linear"``;
+    - ``beta_filter_time_constant``: s, or None (default) for no filter on ``β1, β2``;
+    - ``stall_steps`` (25), ``stall_speed`` (1e-6 1/s), ``accel_limit`` (1e6 1/s²),
+      ``terminal_landing`` (True).
+
+    Unknown or out-of-range settings raise InputError / ControllerError.
+    """
+
+    def __init__(
+        self,
+        result: Result,
+        *,
+        preset: str = "default",
+        h: float = 0.004,
+        alpha: float = 0.0,
+        k: float = 0.0,
+        sfeps: float = 1e-6,
+        beta1_tolerance: float = 1e-9,
+        bounds_policy: str = "decelerate",
+        integrator: str = "exact",
+        interpolation: str = "squared_speed",
+        beta_filter_time_constant: Optional[float] = None,
+        stall_steps: int = 25,
+        stall_speed: float = 1e-6,
+        accel_limit: float = 1e6,
+        terminal_landing: bool = True,
+    ) -> None: ...
+    @staticmethod
+    def from_profile(s: ArrayLike, v1: ArrayLike, v2: ArrayLike, **settings: object) -> Pvc:
+        """A PVC on tables ``s`` (strictly increasing), ``v1 >= 0`` (1/s), ``v2`` (1/s²)."""
+    def step(self, beta1: ArrayLike, beta2: ArrayLike, tau_min: ArrayLike, tau_max: ArrayLike) -> PvcOutput:
+        """One control period: from the controller's ``β1, β2`` (``τ = β1 σ̈ + β2`` per joint,
+        eq. 3.2) and the input limits, returns the output and advances ``σ, σ̇, γ`` by ``h``.
+        Non-finite values never raise: the step reports ``"invalid_input"`` and holds."""
+    def reset(self) -> None:
+        """Back to ``σ = s0``, ``σ̇ = 0``, ``γ = 1``, enabled."""
+    def set_state(self, sigma: float, sigma_dot: float, gamma: float) -> None: ...
+    @property
+    def sigma(self) -> float: ...
+    @property
+    def sigma_dot(self) -> float: ...
+    @property
+    def gamma(self) -> float: ...
+    enabled: bool
+    """The on/off switch; off holds every integrator at rest."""
+    @property
+    def finished(self) -> bool:
+        """Stopped at ``sf``."""
+    @property
+    def stalled(self) -> bool: ...
+    @property
+    def h(self) -> float: ...
+    @property
+    def s_range(self) -> tuple[float, float]: ...
+    def __len__(self) -> int: ...
+
+# ---------------------------------------------------------------- closed loop
+
+def simulate(
+    result: Result,
+    *,
+    models: Optional[JointModels] = None,
+    gain_factors: Optional[ArrayLike] = None,
+    noise_std: tuple[float, float] = (0.0, 0.0),
+    seed: int = 0,
+    kp: Optional[ArrayLike] = None,
+    ki: Optional[ArrayLike] = None,
+    kv: Optional[ArrayLike] = None,
+    kinematics: Optional[str] = "auto",
+    t_max: Optional[float] = None,
+    settle_time: float = 0.0,
+    record: bool = True,
+    **settings: object,
+) -> Run:
+    """Runs the closed loop PVC → thesis controller (eq. 4.6–4.10) → thesis plant
+    (``K/((T s + 1) s)`` per joint, exact zero-order hold, inputs saturated at the models'
+    bounds) on ``result``'s profile, from rest at ``f(s0)``, in Rust with the GIL released.
+
+    models: the controller's and plant's JointModels (default: those the result was solved
+    with). gain_factors: plant gain errors per joint (thesis Simulation 4: ``[0.8, 1, ...]``).
+    noise_std: measurement noise (rad, rad/s), seeded by ``seed``. kp, ki, kv: PID gains
+    (scalars or per joint; default the thesis's 20, 1, 0.5/0.3). kinematics: ``"auto"``
+    (IRB140 TCP error for 6 joints), ``"irb140"`` or None. t_max: time limit in s (default
+    ``10 T + 1``). settle_time: s simulated after the end. record: keep per-period arrays
+    (False: metrics only, faster). ``**settings``: the PVC's, as for :class:`Pvc`."""
+
+class Run:
+    """A simulated run: per-period arrays (attributes) and its metrics.
+
+    Arrays (one entry per control period k, at ``t = k h``): ``t``, ``sigma``, ``sigma_dot``,
+    ``sigma_ddot``, ``gamma``, ``u``, ``lower``, ``upper``, ``v1``, ``v2`` (nominal at σ),
+    ``joint_error`` (rad), ``limits_active`` (bool), ``limiting_joint`` (int, -1: none),
+    ``reason`` (str); shape ``(steps, n)``: ``q_ref``, ``qd_ref``, ``q``, ``qd``, ``q_meas``,
+    ``beta1``, ``beta2``, ``tau`` (the controller's input, rad/s); ``tcp_error_mm``
+    (``(steps, 3)``, mm, or None without kinematics).
+    """
+
+    @property
+    def outcome(self) -> str:
+        """``"reached_end"``, ``"time_limit"`` or ``"stalled"``."""
+    @property
+    def reached_end(self) -> bool: ...
+    @property
+    def T(self) -> float:
+        """Traversal time (s): when ``sf`` was reached, else the time simulated."""
+    @property
+    def time_ratio(self) -> Optional[float]:
+        """``T / T*`` (None unless ``sf`` was reached)."""
+    @property
+    def metrics(self) -> dict[str, object]:
+        """``outcome``, ``T``, ``T_star``, ``time_ratio``, ``steps``, ``max_joint_error`` (rad)
+        and ``max_joint_error_joint``, ``max_tcp_error_mm``, ``max_tcp_error_settling_mm``,
+        ``limits_active_share`` (0..1), ``final_gamma``, ``final_sigma``, ``reason_counts``
+        (dict reason → periods)."""
+    def array_names(self) -> list[str]: ...
+    def write_mcap(self, path: Union[str, PathLike[str]], *, command: str = "python") -> str:
+        """Writes the run as MCAP in the CLI's layout (``/pvc/state``, ``/joints``,
+        ``/tcp_error``, ``/profile/nominal``, ``/log``; JSON messages on jsonschema channels,
+        log times in simulated time) through the same writer as ``pvc-cli``. The file appears
+        only when complete. Returns the path. Raises LogError."""
+    def __len__(self) -> int: ...
+    def __getattr__(self, name: str) -> FloatArray: ...

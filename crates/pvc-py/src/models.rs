@@ -1,0 +1,349 @@
+//! Models and limits for Python: `pvc.Constraint` (the base) and its subclasses
+//! `JointModels`, `LinearDynamics`, `VelocityLimits`, `AccelerationLimits`, and
+//! `GridConstraint`, the generic form that takes the coefficients `m, c, d, g` of
+//! `lo ≤ m·s̈ + c·ṡ² + d·ṡ + g ≤ hi` on a grid as arrays (for a user's own dynamics from
+//! pinocchio, Drake or by hand).
+//!
+//! Every constructor validates eagerly, so a bad model raises `pvc.ModelError` where it is
+//! built, not later in `solve`. Units: SI and radians (inputs in the model's unit: N·m, or
+//! the thesis's velocity reference in rad/s).
+
+use std::sync::Arc;
+
+use numpy::PyArray1;
+use pvc_opt::error::ModelError as RustModelError;
+use pvc_opt::models::{AccelerationLimits as RAcc, JointModels as RJoint, LinearDynamics as RLin, VelocityLimits as RVel};
+use pvc_opt::rows::{Constraint as RConstraint, PathPoint, Row, RowKind, RowLabel};
+use pyo3::prelude::*;
+
+use crate::arrays::{matrix, require_finite, scalar_or_vector_n, to_py1, vector, Matrix};
+use crate::errors::{guarded, input_err, ModelError};
+
+fn model_err(e: RustModelError) -> PyErr {
+    ModelError::new_err(e.to_string())
+}
+
+/// A source of constraint rows along the path: the base class of every model and limit.
+#[pyclass(subclass, frozen, module = "pvc")]
+pub struct Constraint {
+    pub inner: Arc<dyn RConstraint>,
+}
+
+impl Constraint {
+    fn init(c: impl RConstraint + 'static) -> PyClassInitializer<Self> {
+        PyClassInitializer::from(Constraint { inner: Arc::new(c) })
+    }
+}
+
+#[pymethods]
+impl Constraint {
+    /// Rows written at every path point.
+    #[getter]
+    fn num_rows(&self) -> usize {
+        self.inner.num_rows()
+    }
+
+    /// Joints the constraint is written for (`None`: any).
+    #[getter]
+    fn dof(&self) -> Option<usize> {
+        self.inner.dof()
+    }
+
+    /// Short name used in error messages.
+    #[getter]
+    fn name(&self) -> String {
+        self.inner.name().to_string()
+    }
+
+    fn __repr__(&self) -> String {
+        format!("<pvc constraint {:?}: {} rows>", self.inner.name(), self.inner.num_rows())
+    }
+}
+
+/// The thesis's identified joint models `K u = T q̈ + q̇` (eq. 4.5), input bounds in rad/s.
+#[pyclass(extends = Constraint, frozen, module = "pvc")]
+pub struct JointModels(pub RJoint);
+
+#[pymethods]
+impl JointModels {
+    /// From gains `K` (nonzero), time constants `T` (s, ≥ 0) and input bounds `u_min < u_max`
+    /// (rad/s; scalars are broadcast).
+    #[new]
+    #[pyo3(signature = (K, T, u_min, u_max))]
+    #[allow(non_snake_case)]
+    fn new(K: &Bound<'_, PyAny>, T: &Bound<'_, PyAny>, u_min: &Bound<'_, PyAny>, u_max: &Bound<'_, PyAny>) -> PyResult<PyClassInitializer<Self>> {
+        let k = vector(K, "K")?;
+        let n = k.len();
+        let t = scalar_or_vector_n(T, "T", n)?;
+        let lo = scalar_or_vector_n(u_min, "u_min", n)?;
+        let hi = scalar_or_vector_n(u_max, "u_max", n)?;
+        let m = guarded("building joint models", || RJoint::new(k, t, lo, hi).map_err(model_err))?;
+        Ok(Constraint::init(m.clone()).add_subclass(JointModels(m)))
+    }
+
+    /// The IRB140 models of the thesis (appendix D.1), input bounds ±5 % of ABB's maximum
+    /// joint speeds (3.49, 3.49, 4.53, 6.28, 6.28, 7.85 rad/s).
+    #[staticmethod]
+    fn irb140(py: Python<'_>) -> PyResult<Py<JointModels>> {
+        let m = RJoint::irb140();
+        Py::new(py, Constraint::init(m.clone()).add_subclass(JointModels(m)))
+    }
+
+    /// Static gains `K_i`, shape `(n,)`.
+    #[getter(K)]
+    fn k<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        to_py1(py, self.0.k.clone())
+    }
+    /// Time constants `T_i` (s), shape `(n,)`.
+    #[getter(T)]
+    fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        to_py1(py, self.0.t.clone())
+    }
+    /// Lower input bounds (rad/s), shape `(n,)`.
+    #[getter]
+    fn u_min<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        to_py1(py, self.0.u_min.clone())
+    }
+    /// Upper input bounds (rad/s), shape `(n,)`.
+    #[getter]
+    fn u_max<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        to_py1(py, self.0.u_max.clone())
+    }
+}
+
+/// `numpy.ndim(obj)`.
+pub fn ndim(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
+    obj.py().import("numpy")?.call_method1("ndim", (obj,))?.extract()
+}
+
+/// Reads `M` or `D`: an `(n, n)` matrix, or a 1-D array of its diagonal.
+fn square(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Matrix> {
+    if ndim(obj)? == 1 {
+        let v = vector(obj, name)?;
+        let n = v.len();
+        let mut data = vec![0.0; n * n];
+        for (i, x) in v.iter().enumerate() {
+            data[i * n + i] = *x;
+        }
+        return Ok(Matrix { data, rows: n, cols: n });
+    }
+    matrix(obj, name)
+}
+
+/// Constant-coefficient linear dynamics `M q̈ + D q̇ = τ` (thesis eq. 2.8), `tau_min ≤ τ ≤ tau_max`.
+#[pyclass(extends = Constraint, frozen, module = "pvc")]
+pub struct LinearDynamics;
+
+#[pymethods]
+impl LinearDynamics {
+    /// `M`, `D`: `(n, n)` matrices or 1-D diagonals; `tau_min`, `tau_max`: scalars or `(n,)`.
+    #[new]
+    #[pyo3(signature = (M, D, tau_min, tau_max))]
+    #[allow(non_snake_case)]
+    fn new(M: &Bound<'_, PyAny>, D: &Bound<'_, PyAny>, tau_min: &Bound<'_, PyAny>, tau_max: &Bound<'_, PyAny>) -> PyResult<PyClassInitializer<Self>> {
+        let (m, d) = (square(M, "M")?, square(D, "D")?);
+        let n = m.rows;
+        let lo = scalar_or_vector_n(tau_min, "tau_min", n)?;
+        let hi = scalar_or_vector_n(tau_max, "tau_max", n)?;
+        let dm = |x: &Matrix| nalgebra_matrix(x);
+        let model = guarded("building linear dynamics", || RLin::new(dm(&m), dm(&d), lo, hi).map_err(model_err))?;
+        Ok(Constraint::init(model).add_subclass(LinearDynamics))
+    }
+}
+
+fn nalgebra_matrix(x: &Matrix) -> nalgebra::DMatrix<f64> {
+    nalgebra::DMatrix::from_row_slice(x.rows, x.cols, &x.data)
+}
+
+/// Joint velocity limits `|q̇_i| ≤ qd_max_i` (rad/s, > 0).
+#[pyclass(extends = Constraint, frozen, module = "pvc")]
+pub struct VelocityLimits;
+
+#[pymethods]
+impl VelocityLimits {
+    /// `qd_max`: shape `(n,)`, rad/s, positive.
+    #[new]
+    fn new(qd_max: &Bound<'_, PyAny>) -> PyResult<PyClassInitializer<Self>> {
+        let v = vector(qd_max, "qd_max")?;
+        let c = guarded("building velocity limits", || RVel::new(v).map_err(model_err))?;
+        Ok(Constraint::init(c).add_subclass(VelocityLimits))
+    }
+}
+
+/// Joint acceleration limits `qdd_min ≤ q̈ ≤ qdd_max` (rad/s²).
+#[pyclass(extends = Constraint, frozen, module = "pvc")]
+pub struct AccelerationLimits;
+
+#[pymethods]
+impl AccelerationLimits {
+    /// `qdd_max`: shape `(n,)`, rad/s²; `qdd_min` defaults to `-qdd_max` (symmetric).
+    #[new]
+    #[pyo3(signature = (qdd_max, qdd_min=None))]
+    fn new(qdd_max: &Bound<'_, PyAny>, qdd_min: Option<&Bound<'_, PyAny>>) -> PyResult<PyClassInitializer<Self>> {
+        let hi = vector(qdd_max, "qdd_max")?;
+        let lo = match qdd_min {
+            Some(o) => scalar_or_vector_n(o, "qdd_min", hi.len())?,
+            None => hi.iter().map(|x| -x).collect(),
+        };
+        let c = guarded("building acceleration limits", || RAcc::new(lo, hi).map_err(model_err))?;
+        Ok(Constraint::init(c).add_subclass(AccelerationLimits))
+    }
+}
+
+/// Coefficients of `lo ≤ m·a + c·b + d·√b + g ≤ hi` given on a grid, interpolated linearly
+/// in `s` between grid points and held constant outside.
+#[derive(Debug)]
+pub struct GridRowsTable {
+    s: Vec<f64>,
+    n: usize,
+    /// Per grid point, per row: `[m, c, d, g, lo, hi]`.
+    coeffs: Vec<[f64; 6]>,
+    kind: RowKind,
+}
+
+impl GridRowsTable {
+    fn at(&self, s: f64) -> (usize, f64) {
+        let last = self.s.len() - 1;
+        let s = if s.is_nan() { self.s[0] } else { s.clamp(self.s[0], self.s[last]) };
+        let i = self.s.partition_point(|&x| x <= s).saturating_sub(1).min(last - 1);
+        (i, (s - self.s[i]) / (self.s[i + 1] - self.s[i]))
+    }
+}
+
+impl RConstraint for GridRowsTable {
+    fn num_rows(&self) -> usize {
+        self.n
+    }
+
+    fn rows(&self, point: &PathPoint<'_>, out: &mut Vec<Row>) {
+        let (i, t) = self.at(point.s);
+        for j in 0..self.n {
+            let (p, q) = (&self.coeffs[i * self.n + j], &self.coeffs[(i + 1) * self.n + j]);
+            let l = |k: usize| p[k] + t * (q[k] - p[k]);
+            // infinite bounds stay infinite (no inf - inf)
+            let bound = |k: usize| if p[k] == q[k] { p[k] } else { l(k) };
+            out.push(Row { m: l(0), c: l(1), d: l(2), g: l(3), lo: bound(4), hi: bound(5), label: RowLabel { kind: self.kind, joint: j } });
+        }
+    }
+
+    fn dof(&self) -> Option<usize> {
+        Some(self.n)
+    }
+
+    fn name(&self) -> &str {
+        "grid constraint"
+    }
+}
+
+/// The generic form: coefficients `m, c, d, g` of `lo ≤ m·s̈ + c·ṡ² + d·ṡ + g ≤ hi` given on a
+/// grid `s` (shape `(N+1,)`), each of shape `(N+1, n)`; `lo`, `hi` scalars, `(n,)` or `(N+1, n)`.
+#[pyclass(extends = Constraint, frozen, module = "pvc")]
+pub struct GridConstraint {
+    s: Vec<f64>,
+}
+
+fn kind_from(name: &str) -> PyResult<RowKind> {
+    match name {
+        "input" => Ok(RowKind::Input),
+        "velocity" => Ok(RowKind::Velocity),
+        "acceleration" => Ok(RowKind::Acceleration),
+        "other" => Ok(RowKind::Other),
+        other => Err(input_err(format!(
+            "kind: expected 'input', 'velocity', 'acceleration' or 'other', got {other:?}"
+        ))),
+    }
+}
+
+/// A bound given as a scalar, `(n,)` or `(N+1, n)`, expanded to `(N+1) × n`.
+fn bound_table(obj: &Bound<'_, PyAny>, name: &str, points: usize, n: usize) -> PyResult<Vec<f64>> {
+    if ndim(obj)? == 2 {
+        let m = crate::arrays::matrix_shape(obj, name, points, n, "(one row per grid point)")?;
+        return Ok(m.data);
+    }
+    let v = scalar_or_vector_n(obj, name, n)?;
+    Ok((0..points).flat_map(|_| v.iter().copied()).collect())
+}
+
+#[pymethods]
+impl GridConstraint {
+    #[new]
+    #[pyo3(signature = (s, m, c, d, g, lo, hi, *, kind="input"))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        s: &Bound<'_, PyAny>,
+        m: &Bound<'_, PyAny>,
+        c: &Bound<'_, PyAny>,
+        d: &Bound<'_, PyAny>,
+        g: &Bound<'_, PyAny>,
+        lo: &Bound<'_, PyAny>,
+        hi: &Bound<'_, PyAny>,
+        kind: &str,
+    ) -> PyResult<PyClassInitializer<Self>> {
+        let s = vector(s, "s")?;
+        if s.len() < 2 {
+            return Err(input_err(format!("s: need at least 2 grid points, got {}", s.len())));
+        }
+        require_finite(&s, "s")?;
+        if let Some(k) = (1..s.len()).find(|&k| s[k] <= s[k - 1]) {
+            return Err(input_err(format!("s: not strictly increasing at index {k} ({} after {})", s[k], s[k - 1])));
+        }
+        let points = s.len();
+        let mm = matrix(m, "m")?;
+        let n = mm.cols;
+        if mm.rows != points || n == 0 {
+            return Err(input_err(format!("m: expected shape ({points}, n) for {points} grid points, got ({}, {n})", mm.rows)));
+        }
+        let mut tables = vec![mm.data];
+        for (obj, name) in [(c, "c"), (d, "d"), (g, "g")] {
+            tables.push(crate::arrays::matrix_shape(obj, name, points, n, "(like m)")?.data);
+        }
+        for (t, name) in tables.iter().zip(["m", "c", "d", "g"]) {
+            if let Some(i) = t.iter().position(|x| !x.is_finite()) {
+                return Err(ModelError::new_err(format!(
+                    "{name}: non-finite value {} at grid index {}, joint {}", t[i], i / n, i % n
+                )));
+            }
+        }
+        let (lo, hi) = (bound_table(lo, "lo", points, n)?, bound_table(hi, "hi", points, n)?);
+        for i in 0..points * n {
+            if lo[i].is_nan() || hi[i].is_nan() || !(lo[i] < hi[i]) {
+                return Err(ModelError::new_err(format!(
+                    "grid index {}, joint {}: lower bound {} is not below upper bound {}", i / n, i % n, lo[i], hi[i]
+                )));
+            }
+        }
+        let coeffs = (0..points * n).map(|i| [tables[0][i], tables[1][i], tables[2][i], tables[3][i], lo[i], hi[i]]).collect();
+        let table = GridRowsTable { s: s.clone(), n, coeffs, kind: kind_from(kind)? };
+        Ok(Constraint::init(table).add_subclass(GridConstraint { s }))
+    }
+
+    /// The grid the coefficients are given on, shape `(N+1,)`.
+    #[getter(s)]
+    fn s_py<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        to_py1(py, self.s.clone())
+    }
+
+    /// Intervals of the coefficient grid (`len(s) - 1`).
+    #[getter(intervals)]
+    fn intervals_py(&self) -> usize {
+        self.intervals()
+    }
+}
+
+impl GridConstraint {
+    /// Intervals of the coefficient grid (`len(s) - 1`).
+    pub fn intervals(&self) -> usize {
+        self.s.len() - 1
+    }
+}
+
+/// Registers the model classes.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Constraint>()?;
+    m.add_class::<JointModels>()?;
+    m.add_class::<LinearDynamics>()?;
+    m.add_class::<VelocityLimits>()?;
+    m.add_class::<AccelerationLimits>()?;
+    m.add_class::<GridConstraint>()?;
+    Ok(())
+}

@@ -1,0 +1,503 @@
+//! `pvc.solve(...)` → `pvc.Result`, its `trajectory(dt)`, and `pvc.Smoothing`.
+//!
+//! The solve runs with the GIL released. A `Result` keeps its path and constraints (shared,
+//! not copied), so `trajectory`, `pvc.Pvc` and `pvc.simulate` read them without the caller
+//! passing them again. Arrays are converted to numpy once, when the result is built.
+
+use std::sync::Arc;
+
+use numpy::{PyArray1, PyArray2};
+use pvc_opt::rows::{Constraint as RConstraint, RowKind, RowLabel};
+use pvc_opt::solution::{BackendUsed, Solution};
+use pvc_opt::trajectory::{sample_profile, Trajectory as RTrajectory};
+use pvc_opt::{Backend, Problem, SmoothingSettings, SolveError as RSolveError, SolveSettings, SolveStatus};
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+
+use crate::arrays::{count, to_py1, to_py2};
+use crate::errors::{guarded, input_err, InfeasibleError, ModelError, SolveError};
+use crate::models::{Constraint, GridConstraint, JointModels};
+use pvc_opt::models::JointModels as RJoint;
+use crate::paths::{Path, PathKind};
+
+/// Maps a solver error to the Python class that says what went wrong, with its message.
+pub fn solve_err(e: RSolveError) -> PyErr {
+    let msg = e.to_string();
+    match e {
+        RSolveError::Infeasible { .. } => InfeasibleError::new_err(msg),
+        RSolveError::Solver { status: SolveStatus::PrimalInfeasible | SolveStatus::AlmostPrimalInfeasible, .. } => {
+            InfeasibleError::new_err(msg)
+        }
+        RSolveError::Model { .. } | RSolveError::DimensionMismatch { .. } => ModelError::new_err(msg),
+        _ => SolveError::new_err(msg),
+    }
+}
+
+/// `CamelCase` → `snake_case`, for enum names given to Python as strings.
+pub fn snake(name: &str) -> String {
+    let mut out = String::with_capacity(name.len() + 4);
+    for (i, ch) in name.chars().enumerate() {
+        if ch.is_ascii_uppercase() {
+            if i > 0 {
+                out.push('_');
+            }
+            out.push(ch.to_ascii_lowercase());
+        } else {
+            out.push(ch);
+        }
+    }
+    out
+}
+
+fn kind_name(kind: RowKind) -> &'static str {
+    match kind {
+        RowKind::Input => "input",
+        RowKind::Velocity => "velocity",
+        RowKind::Acceleration => "acceleration",
+        RowKind::Other => "other",
+    }
+}
+
+fn label_tuple(l: &RowLabel) -> (&'static str, usize) {
+    (kind_name(l.kind), l.joint)
+}
+
+/// Settings of the smoothing stage (thesis §4.3): with `T <= (1 + epsilon) T*`, minimise the
+/// squared differences of `s_ddot` and of the normalised inputs along the grid.
+#[pyclass(frozen, module = "pvc", from_py_object)]
+#[derive(Clone, Copy)]
+pub struct Smoothing(pub SmoothingSettings);
+
+#[pymethods]
+impl Smoothing {
+    #[new]
+    #[pyo3(signature = (epsilon=0.02, *, weight_acceleration=1.0, weight_input=1.0, max_iterations=4))]
+    fn new(epsilon: f64, weight_acceleration: f64, weight_input: f64, max_iterations: i64) -> PyResult<Self> {
+        let max_iterations = count("max_iterations", max_iterations, 1)?;
+        Ok(Smoothing(SmoothingSettings { epsilon, weight_acceleration, weight_input, max_iterations }))
+    }
+    /// Allowed relative increase of the traversal time (default 0.02, the thesis's 2 %).
+    #[getter]
+    fn epsilon(&self) -> f64 {
+        self.0.epsilon
+    }
+    /// Weight of the squared differences of `s_ddot` (default 1).
+    #[getter]
+    fn weight_acceleration(&self) -> f64 {
+        self.0.weight_acceleration
+    }
+    /// Weight of the squared differences of the normalised inputs (default 1).
+    #[getter]
+    fn weight_input(&self) -> f64 {
+        self.0.weight_input
+    }
+    /// Convex solves at most where velocity-linear terms exist (default 4).
+    #[getter]
+    fn max_iterations(&self) -> usize {
+        self.0.max_iterations
+    }
+    fn __repr__(&self) -> String {
+        let s = &self.0;
+        format!(
+            "Smoothing(epsilon={}, weight_acceleration={}, weight_input={}, max_iterations={})",
+            s.epsilon, s.weight_acceleration, s.weight_input, s.max_iterations
+        )
+    }
+}
+
+/// `smoothing=`: None/False (off), True (defaults), a float (epsilon) or a `Smoothing`.
+fn smoothing_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<SmoothingSettings>> {
+    let Some(obj) = obj else { return Ok(None) };
+    if obj.is_none() {
+        return Ok(None);
+    }
+    if let Ok(s) = obj.cast::<Smoothing>() {
+        return Ok(Some(s.get().0));
+    }
+    if let Ok(b) = obj.cast::<pyo3::types::PyBool>() {
+        return Ok(b.is_true().then(SmoothingSettings::default));
+    }
+    if let Ok(eps) = obj.extract::<f64>() {
+        return Ok(Some(SmoothingSettings { epsilon: eps, ..SmoothingSettings::default() }));
+    }
+    Err(input_err("smoothing: expected None, a bool, a float (epsilon) or pvc.Smoothing(...)"))
+}
+
+fn backend_arg(name: &str) -> PyResult<Backend> {
+    match name {
+        "auto" => Ok(Backend::Auto),
+        "socp" => Ok(Backend::Socp),
+        "reachability" => Ok(Backend::Reachability),
+        other => Err(input_err(format!("backend: expected 'auto', 'socp' or 'reachability', got {other:?}"))),
+    }
+}
+
+/// Flattens `*constraints` (each a `pvc.Constraint` or a list/tuple of them).
+fn collect_constraints(args: &Bound<'_, PyTuple>) -> PyResult<Collected> {
+    let mut out = Vec::new();
+    let mut grid_intervals = None;
+    let mut joint_models = None;
+    let mut push = |item: &Bound<'_, PyAny>| -> PyResult<()> {
+        let c = item.cast::<Constraint>().map_err(|_| {
+            let ty = item.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+            input_err(format!("constraints: expected pvc.Constraint objects (models, limits), got {ty}"))
+        })?;
+        if let Ok(g) = item.cast::<GridConstraint>() {
+            grid_intervals.get_or_insert(g.get().intervals());
+        }
+        if let Ok(j) = item.cast::<JointModels>() {
+            joint_models.get_or_insert(j.get().0.clone());
+        }
+        out.push(c.get().inner.clone());
+        Ok(())
+    };
+    for arg in args.iter() {
+        if arg.cast::<pyo3::types::PyList>().is_ok() || arg.cast::<PyTuple>().is_ok() {
+            for item in arg.try_iter()? {
+                push(&item?)?;
+            }
+        } else {
+            push(&arg)?;
+        }
+    }
+    Ok(Collected { constraints: out, grid_intervals, joint_models })
+}
+
+/// The constraints of a `solve` call and what the bindings remember about them.
+struct Collected {
+    constraints: Vec<Arc<dyn RConstraint>>,
+    /// Intervals of the first `GridConstraint`'s grid (the default `intervals`).
+    grid_intervals: Option<usize>,
+    /// The first `JointModels` (the default controller and plant of `simulate`).
+    joint_models: Option<RJoint>,
+}
+
+/// Solves the minimum-time problem (see `_pvc.pyi` for the arguments).
+#[pyfunction]
+#[pyo3(signature = (
+    path, *constraints, intervals=None, s_dot_start=0.0, s_dot_end=0.0, smoothing=None,
+    backend="auto", dense_factor=10, scp_tolerance=1e-6, scp_max_iterations=30,
+    max_clarabel_iterations=200, solver_tolerance=1e-8, accept_almost_solved=true,
+    feasibility_tolerance=1e-6
+))]
+#[allow(clippy::too_many_arguments)]
+pub fn solve(
+    py: Python<'_>,
+    path: &Bound<'_, PyAny>,
+    constraints: &Bound<'_, PyTuple>,
+    intervals: Option<i64>,
+    s_dot_start: f64,
+    s_dot_end: f64,
+    smoothing: Option<&Bound<'_, PyAny>>,
+    backend: &str,
+    dense_factor: i64,
+    scp_tolerance: f64,
+    scp_max_iterations: i64,
+    max_clarabel_iterations: i64,
+    solver_tolerance: f64,
+    accept_almost_solved: bool,
+    feasibility_tolerance: f64,
+) -> PyResult<SolveResult> {
+    let path = path
+        .cast::<Path>()
+        .map_err(|_| input_err("path: expected a pvc.Path (pvc.Spline, pvc.Line)"))?
+        .get()
+        .inner
+        .clone();
+    let Collected { constraints: cs, grid_intervals, joint_models } = collect_constraints(constraints)?;
+    if cs.is_empty() {
+        return Err(input_err("solve: give at least one constraint (a model or a limit)"));
+    }
+    let settings = SolveSettings {
+        intervals: count("intervals", intervals.unwrap_or(grid_intervals.unwrap_or(1000) as i64), 1)?,
+        backend: backend_arg(backend)?,
+        scp_tolerance,
+        scp_max_iterations: count("scp_max_iterations", scp_max_iterations, 1)?,
+        dense_factor: count("dense_factor", dense_factor, 1)?,
+        smoothing: smoothing_arg(smoothing)?,
+        max_clarabel_iterations: u32::try_from(count("max_clarabel_iterations", max_clarabel_iterations, 1)?)
+            .map_err(|_| input_err("max_clarabel_iterations: too large"))?,
+        solver_tolerance,
+        accept_almost_solved,
+        feasibility_tolerance,
+    };
+    let mut problem = Problem::new(path.clone()).boundary_speeds(s_dot_start, s_dot_end);
+    for c in &cs {
+        problem = problem.with_shared(c.clone());
+    }
+    let solution = py.detach(|| guarded("solving", || pvc_opt::solve(&problem, &settings).map_err(solve_err)))?;
+    let mut result = SolveResult::new(py, solution, path, cs)?;
+    result.joint_models = joint_models;
+    Ok(result)
+}
+
+/// A solved speed profile on the grid `s_0 < … < s_N` (see `_pvc.pyi`).
+#[pyclass(frozen, module = "pvc", name = "Result")]
+pub struct SolveResult {
+    pub solution: Arc<Solution>,
+    pub path: Arc<PathKind>,
+    pub constraints: Vec<Arc<dyn RConstraint>>,
+    /// The `JointModels` solved with, if any (the default models of `simulate`).
+    pub joint_models: Option<RJoint>,
+    arrays: ResultArrays,
+}
+
+struct ResultArrays {
+    s: Py<PyArray1<f64>>,
+    b: Py<PyArray1<f64>>,
+    v1: Py<PyArray1<f64>>,
+    v2: Py<PyArray1<f64>>,
+    a: Py<PyArray1<f64>>,
+    tau: Py<PyArray2<f64>>,
+    tau_normalized: Py<PyArray2<f64>>,
+}
+
+impl SolveResult {
+    pub fn new(py: Python<'_>, sol: Solution, path: Arc<PathKind>, constraints: Vec<Arc<dyn RConstraint>>) -> PyResult<Self> {
+        let nj = sol.tau_joints.len();
+        let matrix = |v: &[f64]| -> PyResult<Py<PyArray2<f64>>> {
+            if nj == 0 {
+                return Ok(to_py2(py, Vec::new(), 1)?.reshape_with_order([sol.s.len(), 0], numpy::npyffi::NPY_ORDER::NPY_CORDER)?.unbind());
+            }
+            Ok(to_py2(py, v.to_vec(), nj)?.unbind())
+        };
+        let arrays = ResultArrays {
+            s: to_py1(py, sol.s.clone()).unbind(),
+            b: to_py1(py, sol.b.clone()).unbind(),
+            v1: to_py1(py, sol.v1.clone()).unbind(),
+            v2: to_py1(py, sol.v2.clone()).unbind(),
+            a: to_py1(py, sol.a.clone()).unbind(),
+            tau: matrix(&sol.tau)?,
+            tau_normalized: matrix(&sol.tau_normalized)?,
+        };
+        Ok(Self { solution: Arc::new(sol), path, constraints, joint_models: None, arrays })
+    }
+}
+
+use numpy::PyArrayMethods;
+
+#[pymethods]
+impl SolveResult {
+    /// Grid `s_0 < … < s_N`, shape `(N+1,)`.
+    #[getter]
+    fn s(&self, py: Python<'_>) -> Py<PyArray1<f64>> {
+        self.arrays.s.clone_ref(py)
+    }
+    /// `b = s_dot²` at the nodes (1/s²), shape `(N+1,)`.
+    #[getter]
+    fn b(&self, py: Python<'_>) -> Py<PyArray1<f64>> {
+        self.arrays.b.clone_ref(py)
+    }
+    /// Nominal path speed `v1 = s_dot` at the nodes (1/s), shape `(N+1,)`.
+    #[getter]
+    fn v1(&self, py: Python<'_>) -> Py<PyArray1<f64>> {
+        self.arrays.v1.clone_ref(py)
+    }
+    /// Nominal path acceleration `v2 = s_ddot` at the nodes (1/s²), shape `(N+1,)`.
+    #[getter]
+    fn v2(&self, py: Python<'_>) -> Py<PyArray1<f64>> {
+        self.arrays.v2.clone_ref(py)
+    }
+    /// `s_ddot` per interval (1/s²), shape `(N,)`: `(b[k+1] - b[k]) / (2 Δs_k)`.
+    #[getter]
+    fn a(&self, py: Python<'_>) -> Py<PyArray1<f64>> {
+        self.arrays.a.clone_ref(py)
+    }
+    /// Inputs (rows of kind "input") at the nodes, shape `(N+1, len(tau_joints))`.
+    #[getter]
+    fn tau(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
+        self.arrays.tau.clone_ref(py)
+    }
+    /// `tau` mapped from `[lo, hi]` to `[-1, 1]` (±1: on a bound).
+    #[getter]
+    fn tau_normalized(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
+        self.arrays.tau_normalized.clone_ref(py)
+    }
+    /// Joint of each column of `tau`.
+    #[getter]
+    fn tau_joints(&self) -> Vec<usize> {
+        self.solution.tau_joints.clone()
+    }
+    /// Traversal time `T = Σ 2Δs_k / (√b_k + √b_{k+1})` in s.
+    #[getter(T)]
+    fn t(&self) -> f64 {
+        self.solution.traversal_time
+    }
+    /// Same as `T`.
+    #[getter]
+    fn traversal_time(&self) -> f64 {
+        self.solution.traversal_time
+    }
+    /// Time-optimal `T*` before smoothing (s); equal to `T` without smoothing.
+    #[getter]
+    fn time_optimal(&self) -> f64 {
+        self.solution.time_optimal
+    }
+    /// How the last convex solve ended: "solved" or an accepted "almost_solved".
+    #[getter]
+    fn status(&self) -> String {
+        snake(&format!("{:?}", self.solution.status))
+    }
+    /// Which backend solved it: "socp", "scp" or "reachability".
+    #[getter]
+    fn backend(&self) -> &'static str {
+        match self.solution.backend {
+            BackendUsed::Socp => "socp",
+            BackendUsed::Scp => "scp",
+            BackendUsed::Reachability => "reachability",
+        }
+    }
+    /// Interior-point iterations summed over every Clarabel solve (0 for reachability).
+    #[getter]
+    fn iterations(&self) -> u32 {
+        self.solution.iterations.clarabel_total
+    }
+    /// Convex problems solved in the time-optimal stage (1 without velocity-linear terms).
+    #[getter]
+    fn scp_iterations(&self) -> usize {
+        self.solution.iterations.scp
+    }
+    /// Whether SCP stopped on its tolerance.
+    #[getter]
+    fn scp_converged(&self) -> bool {
+        self.solution.iterations.scp_converged
+    }
+    /// Convex problems solved in the smoothing stage (0 without smoothing).
+    #[getter]
+    fn smoothing_iterations(&self) -> usize {
+        self.solution.iterations.smoothing
+    }
+    /// Wall time of the whole Rust solve in s (rows, convex solves, checks).
+    #[getter]
+    fn solve_time(&self) -> f64 {
+        self.solution.solve_time.as_secs_f64()
+    }
+    /// Largest relative violation of the exact constraints on the grid `dense_factor`×
+    /// denser than the solve grid (between grid points).
+    #[getter]
+    fn dense_violation(&self) -> f64 {
+        self.solution.check.dense_max
+    }
+    /// Largest relative violation at the collocation points.
+    #[getter]
+    fn collocation_violation(&self) -> f64 {
+        self.solution.check.collocation_max
+    }
+    /// Where the largest dense violation is: `(s, kind, joint)`, or None.
+    #[getter]
+    fn worst_violation(&self) -> Option<(f64, &'static str, usize)> {
+        self.solution.check.worst.map(|(s, l)| (s, kind_name(l.kind), l.joint))
+    }
+    /// Per node, the row closest to its bound as `(kind, joint)`, or None where nothing binds.
+    #[getter]
+    fn binding(&self) -> Vec<Option<(&'static str, usize)>> {
+        self.solution.binding.iter().map(|b| b.as_ref().map(label_tuple)).collect()
+    }
+    /// Number of joints.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.solution.dof
+    }
+    /// Number of grid intervals `N`.
+    #[getter]
+    fn intervals(&self) -> usize {
+        self.solution.intervals()
+    }
+    /// `(Σ (a_{k+1} - a_k)², Σ Σ (τ̂_{k+1} - τ̂_k)²)`: the smoothing stage's measures.
+    fn roughness(&self) -> (f64, f64) {
+        self.solution.roughness()
+    }
+    /// The trajectory sampled every `dt` seconds (see `Trajectory`).
+    fn trajectory(&self, py: Python<'_>, dt: f64) -> PyResult<Trajectory> {
+        let sol = self.solution.clone();
+        let path = self.path.clone();
+        let cs = self.constraints.clone();
+        let traj = py.detach(|| {
+            guarded("sampling a trajectory", || {
+                let refs: Vec<&dyn RConstraint> = cs.iter().map(|c| &**c).collect();
+                sample_profile(&*path, &refs, &sol.s, &sol.b, dt).map_err(|e| input_err(e.to_string()))
+            })
+        })?;
+        Trajectory::new(py, traj)
+    }
+    fn __repr__(&self) -> String {
+        let s = &self.solution;
+        format!(
+            "Result(T={:.6} s, status={:?}, backend={:?}, intervals={}, iterations={}, dense_violation={:.2e}, solve_time={:.4} s)",
+            s.traversal_time,
+            self.status(),
+            self.backend(),
+            s.intervals(),
+            s.iterations.clarabel_total,
+            s.check.dense_max,
+            s.solve_time.as_secs_f64()
+        )
+    }
+}
+
+/// A time-domain trajectory sampled every `dt` (the last sample at exactly `T`).
+#[pyclass(frozen, module = "pvc")]
+pub struct Trajectory {
+    #[pyo3(get)]
+    t: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    s: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    s_dot: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    s_ddot: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    q: Py<PyArray2<f64>>,
+    #[pyo3(get)]
+    qd: Py<PyArray2<f64>>,
+    #[pyo3(get)]
+    qdd: Py<PyArray2<f64>>,
+    #[pyo3(get)]
+    tau: Py<PyArray2<f64>>,
+    #[pyo3(get)]
+    tau_joints: Vec<usize>,
+    #[pyo3(get, name = "T")]
+    traversal_time: f64,
+}
+
+impl Trajectory {
+    fn new(py: Python<'_>, tr: RTrajectory) -> PyResult<Self> {
+        let len = tr.t.len();
+        let tau = if tr.inputs == 0 {
+            numpy::PyArray2::<f64>::zeros(py, [len, 0], false).unbind()
+        } else {
+            to_py2(py, tr.tau, tr.inputs)?.unbind()
+        };
+        Ok(Self {
+            t: to_py1(py, tr.t).unbind(),
+            s: to_py1(py, tr.s).unbind(),
+            s_dot: to_py1(py, tr.sd).unbind(),
+            s_ddot: to_py1(py, tr.sdd).unbind(),
+            q: to_py2(py, tr.q, tr.dof)?.unbind(),
+            qd: to_py2(py, tr.qd, tr.dof)?.unbind(),
+            qdd: to_py2(py, tr.qdd, tr.dof)?.unbind(),
+            tau,
+            tau_joints: tr.input_joints,
+            traversal_time: tr.traversal_time,
+        })
+    }
+}
+
+#[pymethods]
+impl Trajectory {
+    fn __len__(&self, py: Python<'_>) -> usize {
+        self.t.bind(py).len().unwrap_or(0)
+    }
+    fn __repr__(&self, py: Python<'_>) -> String {
+        format!("Trajectory(samples={}, T={:.6} s)", self.__len__(py), self.traversal_time)
+    }
+}
+
+/// Registers `solve`, `Result`, `Trajectory`, `Smoothing`.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(solve, m)?)?;
+    m.add_class::<SolveResult>()?;
+    m.add_class::<Trajectory>()?;
+    m.add_class::<Smoothing>()?;
+    Ok(())
+}

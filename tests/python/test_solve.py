@@ -1,0 +1,167 @@
+"""solve() from Python: the generic coefficient form against the built-in models, smoothing,
+the IRB140 example, GIL release, and every bad input raising a PvcError with a message."""
+import threading
+
+import numpy as np
+import pytest
+
+import pvc
+
+QD_MAX = np.array([1.0, 1.2, 1.5])
+QDD_MAX = np.array([4.0, 5.0, 6.0])
+
+
+@pytest.fixture(scope="module")
+def spline():
+    w = np.array([[0.0, 0.0, 0.0], [0.5, 0.3, -0.2], [0.9, 0.2, 0.4], [1.2, -0.3, 0.6]])
+    return pvc.Spline.through_waypoints(w)
+
+
+def rigid_coefficients(path, s, M, D):
+    """m, c, d, g of M q'' + D q' = tau along the path, computed in numpy (eq. 2.14-2.15)."""
+    _, dq, ddq = path.evaluate(s)
+    return dq @ M.T, ddq @ M.T, dq @ D.T, np.zeros_like(dq)
+
+
+def test_generic_coefficient_form_reproduces_linear_dynamics(spline):
+    M = np.array([[1.0, 0.2, 0.0], [0.2, 1.5, 0.1], [0.0, 0.1, 0.8]])
+    D = np.diag([0.5, 0.3, 0.4])
+    n_int = 300
+    s = np.linspace(0.0, 1.0, n_int + 1)
+    m, c, d, g = rigid_coefficients(spline, s, M, D)
+    generic = pvc.GridConstraint(s, m, c, d, g, lo=-2.0, hi=2.0)
+    builtin = pvc.LinearDynamics(M, D, -2.0, 2.0)
+    ours = pvc.solve(spline, generic)  # intervals default to the coefficient grid
+    ref = pvc.solve(spline, builtin, intervals=n_int)
+    assert ours.intervals == n_int == generic.intervals
+    np.testing.assert_allclose(ours.s, s, atol=1e-15)
+    # rows are identical at every collocation point, so the two problems are the same
+    assert ours.T == pytest.approx(ref.T, rel=1e-6)
+    np.testing.assert_allclose(ours.v1, ref.v1, atol=1e-5)
+    np.testing.assert_allclose(ours.tau, ref.tau, atol=1e-5)
+    assert ours.tau_joints == [0, 1, 2]
+
+
+def test_generic_form_accepts_per_point_bounds_and_other_kinds(spline):
+    s = np.linspace(0.0, 1.0, 101)
+    _, dq, _ = spline.evaluate(s)
+    zeros = np.zeros_like(dq)
+    # joint velocity limits written as rows on b: (f')^2 b <= qd_max^2
+    vel = pvc.GridConstraint(s, zeros, dq**2, zeros, zeros, lo=-np.inf, hi=np.tile(QD_MAX**2, (101, 1)), kind="velocity")
+    a = pvc.solve(spline, vel, pvc.AccelerationLimits(QDD_MAX))
+    b = pvc.solve(spline, pvc.VelocityLimits(QD_MAX), pvc.AccelerationLimits(QDD_MAX), intervals=100)
+    assert a.T == pytest.approx(b.T, rel=2e-3)  # b-caps are interpolated between nodes
+    assert a.tau.shape == (101, 0)
+
+
+def test_smoothing_keeps_time_within_epsilon_and_is_smoother(spline):
+    limits = (pvc.VelocityLimits(QD_MAX), pvc.AccelerationLimits(QDD_MAX))
+    opt = pvc.solve(spline, *limits, intervals=200, backend="socp")
+    smooth = pvc.solve(spline, limits, intervals=200, smoothing=pvc.Smoothing(0.02))
+    assert smooth.time_optimal == pytest.approx(opt.T, rel=1e-6)
+    assert opt.T < smooth.T <= 1.02 * opt.T * (1 + 1e-6)
+    assert smooth.roughness()[0] < opt.roughness()[0]
+    assert smooth.smoothing_iterations >= 1
+    assert pvc.solve(spline, *limits, intervals=50, smoothing=True).smoothing_iterations >= 1
+    assert pvc.solve(spline, *limits, intervals=50, smoothing=0.05).T <= 1.05 * pvc.solve(spline, *limits, intervals=50).T * (1 + 1e-6)
+
+
+def test_irb140_example_solves_with_the_thesis_models():
+    import pathlib
+    csv = pathlib.Path(__file__).resolve().parents[2] / "examples" / "irb140_path.csv"
+    samples = np.loadtxt(csv, delimiter=",", skiprows=1)
+    path, report = pvc.Spline.fit_recording(samples, 1e-3)
+    models = pvc.JointModels.irb140()
+    np.testing.assert_allclose(models.u_max, 0.05 * np.array([3.49, 3.49, 4.53, 6.28, 6.28, 7.85]))
+    r = pvc.solve(path, models, intervals=200)
+    assert r.backend == "scp" and r.scp_converged
+    assert r.collocation_violation <= 1e-6
+    assert np.all(np.abs(r.tau_normalized) <= 1 + 1e-6)
+    assert r.T > 0 and r.solve_time > 0 and r.iterations > 0
+
+
+def test_solve_releases_the_gil_while_it_runs(spline):
+    started, progressed = threading.Event(), []
+    limits = (pvc.VelocityLimits(QD_MAX), pvc.AccelerationLimits(QDD_MAX))
+
+    def work():
+        started.set()
+        pvc.solve(spline, *limits, intervals=20000, backend="socp")
+
+    thread = threading.Thread(target=work)
+    thread.start()
+    started.wait()
+    while thread.is_alive():  # runs only if the solver thread does not hold the GIL
+        progressed.append(1)
+        thread.join(0.001)
+    assert len(progressed) > 1
+
+
+BAD_SOLVES = [
+    (lambda sp: pvc.solve(sp), pvc.InputError, "at least one constraint"),
+    (lambda sp: pvc.solve("path", pvc.VelocityLimits(QD_MAX)), pvc.InputError, "expected a pvc.Path"),
+    (lambda sp: pvc.solve(sp, "limits"), pvc.InputError, "expected pvc.Constraint"),
+    (lambda sp: pvc.solve(sp, pvc.VelocityLimits([1.0, 1.0])), pvc.ModelError, "2 joints but the path has 3"),
+    (lambda sp: pvc.solve(sp, pvc.VelocityLimits(QD_MAX), intervals=0), pvc.InputError, "intervals: must be >= 1"),
+    (lambda sp: pvc.solve(sp, pvc.VelocityLimits(QD_MAX), intervals=-5), pvc.InputError, "intervals"),
+    (lambda sp: pvc.solve(sp, pvc.AccelerationLimits(QDD_MAX), s_dot_start=-1.0), pvc.SolveError, "sd_start"),
+    (lambda sp: pvc.solve(sp, pvc.AccelerationLimits(QDD_MAX), s_dot_end=float("nan")), pvc.SolveError, "sd_end"),
+    (lambda sp: pvc.solve(sp, pvc.VelocityLimits(QD_MAX), pvc.AccelerationLimits(QDD_MAX), s_dot_start=100.0), pvc.InfeasibleError, "start"),
+    (lambda sp: pvc.solve(sp, pvc.VelocityLimits(QD_MAX), backend="ipopt"), pvc.InputError, "backend"),
+    (lambda sp: pvc.solve(sp, pvc.VelocityLimits(QD_MAX), smoothing="yes"), pvc.InputError, "smoothing"),
+    (lambda sp: pvc.solve(sp, pvc.VelocityLimits(QD_MAX), pvc.AccelerationLimits(QDD_MAX), smoothing=-0.1), pvc.SolveError, "epsilon"),
+    (lambda sp: pvc.solve(sp, pvc.VelocityLimits(QD_MAX), scp_tolerance=0.0), pvc.SolveError, "scp_tolerance"),
+    (lambda sp: pvc.solve(sp, pvc.VelocityLimits(QD_MAX), dense_factor=0), pvc.InputError, "dense_factor"),
+    (lambda sp: pvc.solve(sp, pvc.GridConstraint([0, 1], *([[[0.0] * 3] * 2] * 4), -1, 1), intervals=10), pvc.SolveError, "nothing limits the speed"),
+    (lambda sp: pvc.solve(sp, pvc.GridConstraint([0, 1], [[0.0] * 3] * 2, [[0.0] * 3] * 2, [[0.0] * 3] * 2, [[5.0] * 3] * 2, -1, 1)), pvc.InfeasibleError, "infeasible at s = 0"),
+]
+
+
+@pytest.mark.parametrize("call, error, words", BAD_SOLVES)
+def test_bad_solve_input_raises_a_pvc_error_with_a_message(spline, call, error, words):
+    with pytest.raises(error) as info:
+        call(spline)
+    assert words in str(info.value), str(info.value)
+
+
+BAD_MODELS = [
+    (lambda: pvc.JointModels([1.0, 0.0], 0.02, -1, 1), pvc.ModelError, "joint 1"),
+    (lambda: pvc.JointModels([1.0, 1.0], [0.02, -0.01], -1, 1), pvc.ModelError, "joint 1"),
+    (lambda: pvc.JointModels([1.0, 1.0], 0.02, [1, -1], [-1, 1]), pvc.ModelError, "lower bound 1 is not below upper bound -1"),
+    (lambda: pvc.JointModels([1.0, 1.0], 0.02, -1, [1, 1, 1]), pvc.InputError, "u_max: expected 2 values"),
+    (lambda: pvc.JointModels([1.0, np.nan], 0.02, -1, 1), pvc.ModelError, "not finite"),
+    (lambda: pvc.LinearDynamics(np.eye(2), np.eye(3), -1, 1), pvc.ModelError, "D"),
+    (lambda: pvc.LinearDynamics(np.ones((2, 3)), np.eye(2), -1, 1), pvc.ModelError, "M"),
+    (lambda: pvc.LinearDynamics([1.0, 1.0], [0.0, 0.0], 1, -1), pvc.ModelError, "not below"),
+    (lambda: pvc.LinearDynamics([[1.0, np.inf], [0, 1]], np.zeros((2, 2)), -1, 1), pvc.ModelError, "not finite"),
+    (lambda: pvc.VelocityLimits([1.0, 0.0]), pvc.ModelError, "must be positive"),
+    (lambda: pvc.VelocityLimits([1.0, -2.0]), pvc.ModelError, "joint 1"),
+    (lambda: pvc.VelocityLimits([[1.0]]), pvc.InputError, "1-D"),
+    (lambda: pvc.AccelerationLimits([1.0, 2.0], [-1.0, 3.0]), pvc.ModelError, "joint 1"),
+    (lambda: pvc.GridConstraint([0, 1], [[1.0]], [[0.0]], [[0.0]], [[0.0]], -1, 1), pvc.InputError, "m: expected shape (2, n)"),
+    (lambda: pvc.GridConstraint([0, 1], [[1.0]] * 2, [[0.0]] * 3, [[0.0]] * 2, [[0.0]] * 2, -1, 1), pvc.InputError, "c: expected shape (2, 1)"),
+    (lambda: pvc.GridConstraint([0, 0], [[1.0]] * 2, [[0.0]] * 2, [[0.0]] * 2, [[0.0]] * 2, -1, 1), pvc.InputError, "not strictly increasing"),
+    (lambda: pvc.GridConstraint([0, 1], [[1.0]] * 2, [[np.nan]] * 2, [[0.0]] * 2, [[0.0]] * 2, -1, 1), pvc.ModelError, "c: non-finite"),
+    (lambda: pvc.GridConstraint([0, 1], [[1.0]] * 2, [[0.0]] * 2, [[0.0]] * 2, [[0.0]] * 2, 1, 1), pvc.ModelError, "not below"),
+    (lambda: pvc.GridConstraint([0, 1], [[1.0]] * 2, [[0.0]] * 2, [[0.0]] * 2, [[0.0]] * 2, -1, 1, kind="torque"), pvc.InputError, "kind"),
+    (lambda: pvc.GridConstraint([0], [[1.0]], [[0.0]], [[0.0]], [[0.0]], -1, 1), pvc.InputError, "at least 2 grid points"),
+    (lambda: pvc.Smoothing(0.02, max_iterations=0), pvc.InputError, "max_iterations"),
+]
+
+
+@pytest.mark.parametrize("make, error, words", BAD_MODELS)
+def test_bad_model_input_raises_where_the_model_is_built(make, error, words):
+    with pytest.raises(error) as info:
+        make()
+    assert words in str(info.value), str(info.value)
+
+
+def test_model_arguments_accept_scalars_lists_ints_and_non_contiguous_arrays(spline):
+    qd = np.array([[1.0, 9.0], [1.2, 9.0], [1.5, 9.0]])[:, 0]  # non-contiguous view
+    assert not qd.flags.c_contiguous
+    a = pvc.solve(spline, pvc.VelocityLimits(qd), pvc.AccelerationLimits([4, 5, 6]), intervals=100)
+    b = pvc.solve(spline, pvc.VelocityLimits(QD_MAX), pvc.AccelerationLimits(QDD_MAX), intervals=100)
+    assert a.T == b.T
+    m = pvc.JointModels(np.array([1, 1, 1]), 0.02, -0.5, np.float32(0.5))
+    np.testing.assert_array_equal(m.u_min, [-0.5] * 3)
+    np.testing.assert_array_equal(m.T, [0.02] * 3)
