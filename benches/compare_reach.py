@@ -36,6 +36,7 @@ import tempfile
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import compare_peers  # noqa: E402
 from compare_peers import Problem, dense_violation, run_copp_ra, run_toppra  # noqa: E402
 
 
@@ -44,9 +45,11 @@ def binary(name: str) -> str:
     return os.path.join(target, "release", "examples", name)
 
 
-def run_json(cmd: list[str]) -> dict:
-    out = subprocess.run(cmd, check=True, capture_output=True, text=True)
-    return json.loads(out.stdout)
+def run_json(cmd: list[str], check: bool = True) -> dict:
+    """The example's JSON line; with `check=False` a failed run's JSON (it prints one with
+    an "error" field) is returned too."""
+    out = subprocess.run(cmd, check=check, capture_output=True, text=True)
+    return json.loads(out.stdout.splitlines()[0]) if out.stdout.strip() else {"error": out.stderr.strip()}
 
 
 def main() -> int:
@@ -58,8 +61,8 @@ def main() -> int:
     args = ap.parse_args()
 
     rows = []
-    print("| tool | N | time (ms) | × pvc sweep | T (s) | T / T_pvc − 1 | dense violation | note |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| tool | N | wall (ms) | CPU (ms) | × pvc sweep (CPU) | T (s) | T / T_pvc − 1 | dense violation | note |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for n in args.intervals:
         repeat = args.repeat if n <= 1000 else max(3, args.repeat // 4)
         with tempfile.TemporaryDirectory() as tmp:
@@ -68,24 +71,33 @@ def main() -> int:
             with open(export, encoding="utf-8") as fh:
                 prob = Problem.from_json(json.load(fh))
         t_ref, T_ref = ours["sweep_time_s"], ours["traversal_time_s"]
+        cpu_ref = ours.get("sweep_cpu_s") or math.nan
+        cpu_rows = ours.get("rows_cpu_s") or math.nan
         dense = dense_violation(prob, np.asarray(prob.ours["b"]))  # the export carries our b
         gap = ours["optimality_gap_bound_s"]
         note = f"gap bound {gap:.1e} s, {ours['nodes_below_envelope']} nodes below envelope" if gap else "certified optimal"
         entries = [
-            ("pvc reach (sweep)", t_ref, T_ref, dense, note),
-            ("pvc reach (rows + sweep)", ours["rows_time_s"] + t_ref, T_ref, dense, f"rows {ours['rows_time_s'] * 1e3:.2f} ms"),
+            ("pvc reach (sweep)", t_ref, cpu_ref, T_ref, dense, note),
+            ("pvc reach (rows + sweep)", ours["rows_time_s"] + t_ref, cpu_rows + cpu_ref, T_ref, dense,
+             f"rows {cpu_rows * 1e3:.2f} ms CPU"),
         ]
         if args.socp:
-            s = run_json([binary("solve_problem"), "--intervals", str(n), "--backend", "socp", "--repeat", "1"])
-            entries.append(("pvc SOCP (Clarabel)", s["solve_time_s"], s["traversal_time_s"], s["dense_violation"],
-                            f"{s['status']}, {s['clarabel_iterations']} it"))
+            s = run_json([binary("solve_problem"), "--intervals", str(n), "--backend", "socp", "--repeat", "1"], check=False)
+            if "error" in s:
+                entries.append(("pvc SOCP (Clarabel)", s.get("solve_time_s", math.nan), s.get("cpu_time_s") or math.nan,
+                                math.nan, math.nan, f"error: {s['error']}"))
+            else:
+                entries.append(("pvc SOCP (Clarabel)", s["solve_time_s"], s.get("cpu_time_s") or math.nan, s["traversal_time_s"],
+                                s["dense_violation"], f"{s['status']}, {s['clarabel_iterations']} it"))
         for runner in (run_toppra, run_copp_ra):
-            r = runner(prob, repeat)
-            entries.append((r.tool, r.time_s, r.T, r.dense, r.status))
-        for tool, t, T, dv, note in entries:
-            ratio = t / t_ref if t_ref > 0 else math.nan
-            print(f"| {tool} | {n} | {t * 1e3:.3f} | {ratio:.1f} | {T:.9f} | {T / T_ref - 1:+.2e} | {dv:.2e} | {note} |", flush=True)
-            rows.append({"tool": tool, "intervals": n, "time_s": t, "T": T, "dense": dv, "note": note})
+            compare_peers.LAST_CPU[0] = math.nan
+            r = runner(prob, repeat)  # best_of leaves its minimum CPU time in LAST_CPU
+            entries.append((r.tool, r.time_s, compare_peers.LAST_CPU[0], r.T, r.dense, r.status))
+        for tool, t, cpu, T, dv, note in entries:
+            ratio = cpu / cpu_ref if cpu_ref > 0 else math.nan
+            print(f"| {tool} | {n} | {t * 1e3:.3f} | {cpu * 1e3:.3f} | {ratio:.1f} | {T:.9f} | {T / T_ref - 1:+.2e} "
+                  f"| {dv:.2e} | {note} |", flush=True)
+            rows.append({"tool": tool, "intervals": n, "wall_s": t, "cpu_s": cpu, "T": T, "dense": dv, "note": note})
     if args.json:
         with open(args.json, "w", encoding="utf-8") as fh:
             json.dump(rows, fh, indent=1)

@@ -42,9 +42,10 @@ pub const WAYPOINTS: [[f64; DOF]; 8] = [
 pub const QD_MAX: [f64; DOF] = IRB140_MAX_JOINT_SPEED;
 
 /// Symmetric joint acceleration limits (rad/s²). ABB publishes none; these are plausible
-/// for an arm of this size (wrist axes faster) and chosen so that velocity and acceleration
-/// limits both bind along the path.
-pub const QDD_MAX: [f64; DOF] = [12.0, 10.0, 14.0, 25.0, 25.0, 35.0];
+/// for an arm of this size (wrist axes faster) and chosen so that both kinds bind along the
+/// path: the time-optimal motion reaches the velocity limits of axes 1 and 4 and the
+/// acceleration limits elsewhere (a test below checks both).
+pub const QDD_MAX: [f64; DOF] = [24.0, 20.0, 28.0, 50.0, 50.0, 70.0];
 
 /// Interval counts of the SOCP benchmark (issue 2 §7).
 pub const SOCP_INTERVALS: [usize; 3] = [100, 1_000, 10_000];
@@ -114,5 +115,54 @@ impl Fixture {
             Fixture::Limits => limits_problem(),
             Fixture::ThesisModels => thesis_problem(),
         }
+    }
+}
+
+/// IRB140 joint ranges (rad) the waypoints must respect: `(min, max)` per axis (ABB's
+/// product specification: ±180°, −90…+110°, −230…+50°, ±200°, ±115°, ±400°).
+pub const IRB140_JOINT_RANGES: [(f64, f64); DOF] =
+    [(-3.14, 3.14), (-1.57, 1.92), (-4.01, 0.87), (-3.49, 3.49), (-2.01, 2.01), (-6.98, 6.98)];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pvc_core::path::PathEval;
+    use pvc_opt::solve::{solve, Backend, SolveSettings};
+
+    #[test]
+    fn waypoints_lie_inside_the_irb140_ranges() {
+        for (i, w) in WAYPOINTS.iter().enumerate() {
+            for (j, (&q, &(lo, hi))) in w.iter().zip(&IRB140_JOINT_RANGES).enumerate() {
+                assert!(lo < q && q < hi, "waypoint {i} joint {j}: {q} outside [{lo}, {hi}]");
+            }
+        }
+    }
+
+    #[test]
+    fn spline_passes_through_every_waypoint() {
+        let spline = waypoint_spline();
+        let (mut q, mut dq, mut ddq) = ([0.0; DOF], [0.0; DOF], [0.0; DOF]);
+        for (i, &s) in spline.breaks().iter().enumerate() {
+            spline.eval(s, &mut q, &mut dq, &mut ddq);
+            for j in 0..DOF {
+                assert!((q[j] - WAYPOINTS[i][j]).abs() < 1e-12, "waypoint {i} joint {j}");
+            }
+        }
+    }
+
+    #[test]
+    fn both_limit_kinds_bind_in_the_limits_fixture() {
+        // the fixture is meant to exercise both kinds: the sampled motion of the solution
+        // reaches (within 2 %) some joint's velocity limit and some joint's acceleration limit
+        let problem = limits_problem();
+        let settings = SolveSettings { intervals: 200, backend: Backend::Socp, ..SolveSettings::default() };
+        let sol = solve(&problem, &settings).unwrap();
+        let traj = sol.trajectory(&problem, 1e-3).unwrap();
+        let peak = |values: &[f64], limit: &[f64; DOF]| {
+            values.chunks(DOF).flat_map(|row| row.iter().zip(limit).map(|(v, l)| v.abs() / l)).fold(0.0, f64::max)
+        };
+        let (vel, acc) = (peak(&traj.qd, &QD_MAX), peak(&traj.qdd, &QDD_MAX));
+        assert!(vel > 0.98, "largest |q̇|/q̇max = {vel}");
+        assert!(acc > 0.98, "largest |q̈|/q̈max = {acc}");
     }
 }

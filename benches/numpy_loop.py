@@ -11,9 +11,11 @@ controller (section 4.5 gains), the joint models K/((T s + 1) s) of table 4.2 di
 exactly (zero-order hold) with input saturation, and the IRB140 forward kinematics (DH) for
 the TCP error each period.
 
-Usage: python benches/numpy_loop.py [repeats]     (numpy only; units SI and radians)
+Usage: python benches/numpy_loop.py [repeats] [--no-tcp]   (numpy only; units SI and radians)
+--no-tcp skips the forward kinematics (to compare with the Rust benchmark without TCP error).
 Prints the traversal time and periods of the run (to compare with the Rust fixture run that
-`cargo bench -p pvc-benches --bench closed_loop` prints) and the wall time per run.
+`cargo bench -p pvc-benches --bench closed_loop` prints), and the wall time and the CPU time
+of the thread per run (the latter is what to compare on a loaded machine).
 """
 
 import sys
@@ -65,7 +67,7 @@ def fk(q):
     return t[:3, 3]
 
 
-def run(breaks, coeffs, sgrid, v1tab, t_max=60.0):
+def run(breaks, coeffs, sgrid, v1tab, tcp=True, t_max=60.0):
     sigma, sd, gamma = 0.0, 0.0, 1.0
     c = coeffs[0]
     q, w, z = c[:, 0].copy(), np.zeros(6), np.zeros(6)
@@ -114,7 +116,8 @@ def run(breaks, coeffs, sgrid, v1tab, t_max=60.0):
         tau = b1 * sdd + b2
         ku = K * np.clip(tau, TAU_MIN, TAU_MAX)
         dw = w - ku
-        max_tcp = max(max_tcp, 1e3 * np.linalg.norm(fk(q) - fk(f)))
+        if tcp:
+            max_tcp = max(max_tcp, 1e3 * np.linalg.norm(fk(q) - fk(f)))
         z += H * (f - q)
         q, w = q + ku * H + dw * T * one_minus, ku + dw * decay
         sigma, sd = sigma_new, sd_new
@@ -123,16 +126,20 @@ def run(breaks, coeffs, sgrid, v1tab, t_max=60.0):
 
 
 def main():
-    repeats = int(sys.argv[1]) if len(sys.argv) > 1 else 5
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    repeats = int(args[0]) if args else 5
+    tcp = "--no-tcp" not in sys.argv
     data = fixture()
-    times = []
+    times, cpu = [], []
     for _ in range(repeats):
-        t0 = time.perf_counter()
-        t_end, steps, tcp = run(*data)
+        t0, c0 = time.perf_counter(), time.thread_time()
+        t_end, steps, max_tcp = run(*data, tcp=tcp)
         times.append(time.perf_counter() - t0)
-    print(f"NumPy loop: T = {t_end:.3f} s, {steps} periods, max TCP error {tcp:.3f} mm")
+        cpu.append(time.thread_time() - c0)
+    print(f"NumPy loop (TCP error {'on' if tcp else 'off'}): T = {t_end:.3f} s, {steps} periods, max TCP error {max_tcp:.3f} mm")
     print(f"wall time per run: median {np.median(times) * 1e3:.1f} ms, min {min(times) * 1e3:.1f} ms over {repeats} runs")
-    print(f"per period: {np.median(times) / steps * 1e6:.1f} us")
+    print(f"CPU time of the thread per run: median {np.median(cpu) * 1e3:.1f} ms, min {min(cpu) * 1e3:.1f} ms")
+    print(f"per period (CPU, median): {np.median(cpu) / steps * 1e6:.1f} us")
 
 
 if __name__ == "__main__":

@@ -6,18 +6,38 @@
 //! `f_j(s) = A_j sin(π (1 + 0.3 j) s + 0.2 j)` as a 40-segment cubic Hermite spline, and the
 //! rest-to-rest profile `v1 = (π/T) √(s(1 − s))` on 201 points with `T = 11 s`, about 1.25
 //! times faster than the thesis's input limits allow at its peak, so the PVC saturates.
-//! PVC: α = 500, k = 50, the defaults otherwise.
+//! PVC: α = 500, k = 50, the defaults otherwise. Each benchmark runs without and with the
+//! IRB140 forward kinematics for the TCP error (`_with_tcp_error`; `numpy_loop.py` computes it).
 //!
 //! Run: `cargo bench -p pvc-benches --bench closed_loop`.
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, Criterion};
 use pvc_core::closed_loop::{LoopSettings, NullSink};
 use pvc_core::irb140::{self, Irb140Options};
 use pvc_core::path::CubicSplineRef;
 use pvc_core::profile::Profile;
 use pvc_core::pvc::PvcSettings;
 use std::hint::black_box;
-use std::time::Instant;
+use std::time::{Duration, Instant};
+
+/// CPU time of the calling thread in ns, from `/proc/thread-self/schedstat` (its first
+/// field); falls back to a monotonic clock where that file does not exist.
+fn thread_cpu_ns() -> u64 {
+    static START: std::sync::OnceLock<Instant> = std::sync::OnceLock::new();
+    let from_proc = std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|t| t.split_whitespace().next().and_then(|f| f.parse::<u64>().ok()));
+    from_proc.unwrap_or_else(|| START.get_or_init(Instant::now).elapsed().as_nanos() as u64)
+}
+
+/// Runs `f` `iters` times and returns the CPU time of this thread it took.
+fn cpu_time(iters: u64, mut f: impl FnMut()) -> Duration {
+    let t0 = thread_cpu_ns();
+    for _ in 0..iters {
+        f();
+    }
+    Duration::from_nanos(thread_cpu_ns() - t0)
+}
 
 /// Joint amplitudes (rad), the same as `numpy_loop.py`.
 const AMPLITUDE: [f64; 6] = [0.495, 0.385, 0.385, 0.44, 0.385, 0.44];
@@ -61,40 +81,147 @@ fn settings() -> PvcSettings {
     PvcSettings { alpha: 500.0, k: 50.0, ..PvcSettings::default() }
 }
 
-fn options() -> Irb140Options {
-    Irb140Options { loop_settings: LoopSettings { t_max: 60.0, ..LoopSettings::default() }, ..Default::default() }
+fn options(tcp_error: bool) -> Irb140Options {
+    Irb140Options { tcp_error, loop_settings: LoopSettings { t_max: 60.0, ..LoopSettings::default() }, ..Default::default() }
 }
 
 fn bench_closed_loop(c: &mut Criterion) {
     let fx = fixture();
     let path = CubicSplineRef::new(&fx.breaks, &fx.coeffs, 6).unwrap();
     let profile = Profile::new(&fx.s, &fx.v1, &fx.v2).unwrap();
-    let make = || irb140::standard_loop(&path, profile, settings(), &options()).unwrap();
-    let m = make().run(&mut NullSink);
-    eprintln!("fixture run: T = {:.3} s, {} steps, limits active {:.1} %, reached end {}", m.traversal_time, m.steps, 100.0 * m.limits_active_share, m.reached_end());
+    for (suffix, tcp) in [("", false), ("_with_tcp_error", true)] {
+        let make = || irb140::standard_loop(&path, profile, settings(), &options(tcp)).unwrap();
+        let m = make().run(&mut NullSink);
+        eprintln!(
+            "fixture run{suffix}: T = {:.3} s, {} steps, limits active {:.1} %, max TCP error {:?} mm, reached end {}",
+            m.traversal_time,
+            m.steps,
+            100.0 * m.limits_active_share,
+            m.max_tcp_error_mm,
+            m.reached_end()
+        );
 
-    c.bench_function("closed_loop_step_6dof", |b| {
-        b.iter_custom(|iters| {
-            // a fresh loop every 2750-odd steps: its setup (~1 step) is amortised, not excluded
-            let mut lp = make();
-            let t0 = Instant::now();
-            for _ in 0..iters {
-                if lp.done() {
-                    lp = make();
+        c.bench_function(&format!("closed_loop_step_6dof{suffix}"), |b| {
+            b.iter_custom(|iters| {
+                // a fresh loop every 2982 steps: its setup (~1 step) is amortised, not excluded
+                let mut lp = make();
+                let t0 = Instant::now();
+                for _ in 0..iters {
+                    if lp.done() {
+                        lp = make();
+                    }
+                    lp.step(black_box(&mut NullSink));
                 }
-                lp.step(black_box(&mut NullSink));
-            }
-            t0.elapsed()
+                t0.elapsed()
+            })
+        });
+        c.bench_function(&format!("cpu/closed_loop_step_6dof{suffix}"), |b| {
+            b.iter_custom(|iters| {
+                let mut lp = make();
+                cpu_time(iters, || {
+                    if lp.done() {
+                        lp = make();
+                    }
+                    lp.step(black_box(&mut NullSink));
+                })
+            })
+        });
+        c.bench_function(&format!("closed_loop_run_11s_h4ms{suffix}"), |b| {
+            b.iter(|| {
+                let mut lp = make();
+                black_box(lp.run(&mut NullSink))
+            })
+        });
+        c.bench_function(&format!("cpu/closed_loop_run_11s_h4ms{suffix}"), |b| {
+            b.iter_custom(|iters| {
+                cpu_time(iters, || {
+                    let mut lp = make();
+                    black_box(lp.run(&mut NullSink));
+                })
+            })
+        });
+    }
+}
+
+/// The parts of one period, each alone (same fixture, mid-path state).
+fn bench_parts(c: &mut Criterion) {
+    use pvc_core::closed_loop::HintedPath;
+    use pvc_core::controller::{Controller, PathPoint, ThesisController};
+    use pvc_core::kinematics::{ForwardKinematics, Irb140};
+    use pvc_core::plant::{JointPlant, Plant};
+    use pvc_core::pvc::Pvc;
+    let fx = fixture();
+    let path = CubicSplineRef::new(&fx.breaks, &fx.coeffs, 6).unwrap();
+    let profile = Profile::new(&fx.s, &fx.v1, &fx.v2).unwrap();
+    let mut r = PathPoint::zero(6);
+    r.sigma = 0.4;
+    r.sigma_dot = 0.2;
+    let mut hint = 0;
+    c.bench_function("cpu/part_path_eval_hinted", |b| {
+        b.iter_custom(|iters| cpu_time(iters, || path.eval_hinted(&mut hint, black_box(0.4), &mut r.f[..6], &mut r.df[..6], &mut r.ddf[..6])))
+    });
+    let mut ctrl = ThesisController::new(&irb140::GAIN, &irb140::TIME_CONSTANT, &irb140::pid_gains()).unwrap();
+    let (q, qd) = ([0.1; 6], [0.01; 6]);
+    let (mut b1, mut b2, mut tau) = ([0.0; 6], [0.0; 6], [0.0; 6]);
+    c.bench_function("cpu/part_controller_beta_input_update", |b| {
+        b.iter_custom(|iters| {
+            cpu_time(iters, || {
+                ctrl.beta(black_box(&r), &q, &qd, &mut b1, &mut b2);
+                ctrl.input(black_box(0.1), &b1, &b2, &mut tau);
+                ctrl.update(&r, &q, &qd, 0.004);
+            })
         })
     });
-
-    c.bench_function("closed_loop_run_11s_h4ms", |b| {
-        b.iter(|| {
-            let mut lp = make();
-            black_box(lp.run(&mut NullSink))
+    let lim = irb140::input_limit();
+    let lo = lim.map(|x| -x);
+    let mut plant = JointPlant::new(&irb140::GAIN, &irb140::TIME_CONSTANT, &[0.0; 6]).unwrap().with_input_limits(&lo, &lim).unwrap();
+    let (mut qm, mut qdm) = ([0.0; 6], [0.0; 6]);
+    c.bench_function("cpu/part_plant_measure_step", |b| {
+        b.iter_custom(|iters| {
+            cpu_time(iters, || {
+                plant.measure(&mut qm, &mut qdm);
+                plant.step(black_box(&tau), 0.004);
+            })
+        })
+    });
+    let pvc0 = Pvc::new(settings(), (0.0, 1.0)).unwrap();
+    let mut pvc = pvc0.clone();
+    c.bench_function("cpu/part_pvc_step", |b| {
+        b.iter_custom(|iters| {
+            cpu_time(iters, || {
+                if pvc.finished() {
+                    pvc = pvc0.clone();
+                }
+                black_box(pvc.step(&profile, &b1, &b2, &lo, &lim));
+            })
+        })
+    });
+    let robot = Irb140::default();
+    c.bench_function("cpu/part_irb140_forward_kinematics", |b| {
+        b.iter_custom(|iters| {
+            cpu_time(iters, || {
+                black_box(robot.tcp_position(black_box(&q)));
+            })
         })
     });
 }
 
-criterion_group!(benches, bench_closed_loop);
-criterion_main!(benches);
+criterion_group!(benches, bench_closed_loop, bench_parts);
+
+/// `PVC_LOOP_RUNS=n` runs the whole fixture run `n` times and exits, without criterion: for
+/// counting instructions with `valgrind --tool=callgrind` (figures in `benches/README.md`).
+fn main() {
+    if let Some(n) = std::env::var("PVC_LOOP_RUNS").ok().and_then(|v| v.parse::<u32>().ok()) {
+        let tcp = std::env::var("PVC_LOOP_TCP").is_ok_and(|v| v == "1");
+        let fx = fixture();
+        let path = CubicSplineRef::new(&fx.breaks, &fx.coeffs, 6).unwrap();
+        let profile = Profile::new(&fx.s, &fx.v1, &fx.v2).unwrap();
+        for _ in 0..n {
+            let mut lp = irb140::standard_loop(&path, profile, settings(), &options(tcp)).unwrap();
+            black_box(lp.run(&mut NullSink));
+        }
+        return;
+    }
+    benches();
+    criterion::Criterion::default().configure_from_args().final_summary();
+}

@@ -8,12 +8,27 @@
 //! the PVC finishes it is reset (once per traversal), so the figure is the average over
 //! whole traversals.
 //!
+//! Each case is measured in wall time (`pvc_step/…`) and in CPU time of the benchmark thread
+//! (`pvc_step_cpu/…`, from Linux's `/proc/thread-self/schedstat`, read once per criterion
+//! sample of many periods), which stays meaningful when other jobs share the cores.
+//!
 //! Run: `cargo bench -p pvc-benches --bench pvc_step`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use pvc_core::profile::Profile;
 use pvc_core::pvc::{Pvc, PvcSettings};
 use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+/// CPU time of the calling thread in ns, from `/proc/thread-self/schedstat` (its first
+/// field); falls back to a monotonic clock where that file does not exist.
+fn thread_cpu_ns() -> u64 {
+    static START: std::sync::OnceLock<Instant> = std::sync::OnceLock::new();
+    let from_proc = std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|t| t.split_whitespace().next().and_then(|f| f.parse::<u64>().ok()));
+    from_proc.unwrap_or_else(|| START.get_or_init(Instant::now).elapsed().as_nanos() as u64)
+}
 
 const BETA1: [f64; 6] = [0.30, -0.25, 0.20, 0.15, -0.10, 0.05];
 const BETA2: [f64; 6] = [0.0, 0.02, 0.04, 0.06, 0.08, 0.10];
@@ -35,21 +50,29 @@ fn bench_case(c: &mut Criterion, name: &str, settings: PvcSettings) {
     let p = Profile::new(&s, &v1, &v2).expect("fixture profile is valid");
     let mut pvc = Pvc::for_profile(settings, &p).expect("fixture settings are valid");
     let beta2: [f64; 6] = std::array::from_fn(|j| BETA2[j] * 1e-3);
-    c.bench_function(name, |b| {
-        b.iter(|| {
-            if pvc.finished() {
-                pvc.reset();
+    let mut period = |pvc: &mut Pvc| {
+        if pvc.finished() {
+            pvc.reset();
+        }
+        black_box(pvc.step(&p, black_box(&BETA1), black_box(&beta2), &TAU_MIN, &TAU_MAX))
+    };
+    c.bench_function(&format!("pvc_step/{name}"), |b| b.iter(|| period(&mut pvc)));
+    c.bench_function(&format!("pvc_step_cpu/{name}"), |b| {
+        b.iter_custom(|iters| {
+            let start = thread_cpu_ns();
+            for _ in 0..iters {
+                period(&mut pvc);
             }
-            black_box(pvc.step(&p, black_box(&BETA1), black_box(&beta2), &TAU_MIN, &TAU_MAX))
+            Duration::from_nanos(thread_cpu_ns().saturating_sub(start))
         })
     });
 }
 
 fn pvc_step(c: &mut Criterion) {
     let tuned = PvcSettings { alpha: 500.0, k: 50.0, ..PvcSettings::default() };
-    bench_case(c, "pvc_step/6dof_default", tuned);
-    bench_case(c, "pvc_step/6dof_thesis", PvcSettings::thesis(500.0, 50.0));
-    bench_case(c, "pvc_step/6dof_beta_filter", PvcSettings { beta_filter_time_constant: Some(0.02), ..tuned });
+    bench_case(c, "6dof_default", tuned);
+    bench_case(c, "6dof_thesis", PvcSettings::thesis(500.0, 50.0));
+    bench_case(c, "6dof_beta_filter", PvcSettings { beta_filter_time_constant: Some(0.02), ..tuned });
 }
 
 criterion_group!(benches, pvc_step);

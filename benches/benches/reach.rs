@@ -10,10 +10,15 @@
 //! and `reach_dof/D`: the sweep at N = 1 000 on a D-joint spline (the fixture's waypoints
 //! tiled over D joints), to show the cost is linear in the number of joints.
 //!
+//! Times are CPU time of the benchmark thread (Linux `/proc/thread-self/schedstat`, read
+//! around each batch of iterations through criterion's `iter_custom`), which stays meaningful
+//! when other jobs share the cores; where that file is missing, wall time.
+//!
 //! Run: `cargo bench -p pvc-benches --bench reach`. Figures: `benches/README.md`.
 
 use std::hint::black_box;
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use pvc_benches::{limits_problem, QDD_MAX, QD_MAX, WAYPOINTS};
@@ -21,6 +26,28 @@ use pvc_opt::models::{AccelerationLimits, VelocityLimits};
 use pvc_opt::path::{CubicSpline, SplineOptions};
 use pvc_opt::reach;
 use pvc_opt::Problem;
+
+/// CPU time of this thread (ns), or wall time where `/proc/thread-self/schedstat` is missing.
+fn cpu_ns(start: Instant) -> u64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|t| t.split_whitespace().next().and_then(|f| f.parse().ok()))
+        .unwrap_or_else(|| start.elapsed().as_nanos() as u64)
+}
+
+/// CPU time of `iters` calls of `f` on this thread. The kernel's counter may advance only at
+/// scheduler ticks, so at least 50 ms of calls are made and the time is scaled to `iters`.
+fn cpu_time<T>(iters: u64, mut f: impl FnMut() -> T) -> Duration {
+    let start = Instant::now();
+    let c0 = cpu_ns(start);
+    let mut done = 0u64;
+    while done < iters || start.elapsed() < Duration::from_millis(50) {
+        black_box(f());
+        done += 1;
+    }
+    let ns = cpu_ns(start).saturating_sub(c0) as f64 * iters as f64 / done as f64;
+    Duration::from_nanos(ns as u64)
+}
 
 /// The uniform grid of `pvc_opt::solve` on `[0, 1]`.
 fn grid(n: usize) -> Vec<f64> {
@@ -42,9 +69,9 @@ fn rows_and_sweep(c: &mut Criterion) {
     for n in [100usize, 1_000, 10_000] {
         let s = grid(n);
         let rows = problem.grid_rows(&s);
-        c.bench_with_input(BenchmarkId::new("reach_rows", n), &s, |b, s| b.iter(|| problem.grid_rows(black_box(s))));
+        c.bench_with_input(BenchmarkId::new("reach_rows", n), &s, |b, s| b.iter_custom(|it| cpu_time(it, || problem.grid_rows(black_box(s)))));
         c.bench_with_input(BenchmarkId::new("reach_sweep", n), &rows, |b, rows| {
-            b.iter(|| reach::solve(black_box(rows), 0.0, 0.0).expect("the fixture is feasible"))
+            b.iter_custom(|it| cpu_time(it, || reach::solve(black_box(rows), 0.0, 0.0).expect("the fixture is feasible")))
         });
     }
 }
@@ -54,14 +81,14 @@ fn dof_scaling(c: &mut Criterion) {
     for dof in [1usize, 3, 6, 12, 24] {
         let rows = tiled_problem(dof).grid_rows(&s);
         c.bench_with_input(BenchmarkId::new("reach_dof", dof), &rows, |b, rows| {
-            b.iter(|| reach::solve(black_box(rows), 0.0, 0.0).expect("the tiled problem is feasible"))
+            b.iter_custom(|it| cpu_time(it, || reach::solve(black_box(rows), 0.0, 0.0).expect("the tiled problem is feasible")))
         });
     }
 }
 
 criterion_group! {
     name = benches;
-    config = Criterion::default().sample_size(30).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
+    config = Criterion::default().sample_size(20).warm_up_time(Duration::from_millis(300)).measurement_time(Duration::from_secs(2));
     targets = rows_and_sweep, dof_scaling
 }
 criterion_main!(benches);

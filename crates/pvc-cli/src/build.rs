@@ -125,9 +125,12 @@ fn waypoints(points: &[Vec<f64>], param: &Option<String>, boundary: &Option<Stri
     Ok(BuiltPath { path: CliPath::Spline(spline), note: format!("spline through {} waypoints", points.len()) })
 }
 
+/// Gains `K_i` and time constants `T_i` (s) of joint models.
+pub type JointParameters = (Vec<f64>, Vec<f64>);
+
 /// The model as the thesis's joint-model parameters `K`, `T`, when it has that form: joint
 /// models, or a diagonal linear model (`K = 1/d`, `T = m/d`). `None` for a coupled `M`, `D`.
-pub fn joint_parameters(model: &ModelSpec, n: usize) -> Result<Option<(Vec<f64>, Vec<f64>)>, CliError> {
+pub fn joint_parameters(model: &ModelSpec, n: usize) -> Result<Option<JointParameters>, CliError> {
     match model {
         ModelSpec::JointModels { .. } => {
             let (k, t) = joint_models(model, n)?;

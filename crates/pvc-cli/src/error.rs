@@ -91,7 +91,7 @@ impl CliError {
         match self {
             CliError::Read { .. } | CliError::Toml { .. } | CliError::Csv { .. } => 2,
             CliError::Invalid { .. } | CliError::Path(_) | CliError::Result { .. } | CliError::OutputDir { .. } => 2,
-            CliError::Log(pvc_log::LogError::MissingDirectory { .. }) => 2,
+            CliError::Log(pvc_log::LogError::MissingDirectory { .. } | pvc_log::LogError::NotMcap { .. }) => 2,
             CliError::Solve(_) => 3,
             CliError::Simulation(_) => 4,
             CliError::Write { .. } | CliError::Log(_) => 1,

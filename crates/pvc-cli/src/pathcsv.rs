@@ -14,6 +14,7 @@ pub struct Samples {
     pub data: Vec<f64>,
 }
 
+#[cfg(test)]
 impl Samples {
     /// Number of rows.
     pub fn rows(&self) -> usize {

@@ -112,6 +112,19 @@ fn range(values: impl Iterator<Item = f64>, pad: bool) -> (f64, f64) {
     }
 }
 
+/// Tick labels with as many decimals as the axis span needs, and no `-0`.
+fn tick_format(span: f64) -> impl Fn(&f64) -> String {
+    let decimals = if span > 0.0 { (1.0 - span.log10().floor()).clamp(0.0, 9.0) as usize } else { 2 };
+    move |v: &f64| {
+        let text = format!("{v:.decimals$}");
+        if text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+            text.trim_start_matches('-').to_string()
+        } else {
+            text
+        }
+    }
+}
+
 fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, plotters::coord::Shift>, panel: &Panel) -> Result<(), String> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let xr = range(panel.series.iter().flat_map(|s| s.x.iter().copied()), false);
@@ -123,8 +136,11 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, plotters::coord::Shift>
         .y_label_area_size(70)
         .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
         .map_err(err)?;
+    let (xf, yf) = (tick_format(xr.1 - xr.0), tick_format(yr.1 - yr.0));
     chart
         .configure_mesh()
+        .x_label_formatter(&xf)
+        .y_label_formatter(&yf)
         .x_desc(&panel.x_label)
         .y_desc(&panel.y_label)
         .label_style(("sans-serif", 14))
@@ -187,4 +203,36 @@ pub fn save(fig: &Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf>, CliErr
         .map_err(|message| CliError::Write { file: png_path.clone(), message })?;
     crate::output::persist(temp, &png_path)?;
     Ok(vec![svg_path, png_path])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_figure_is_saved_as_svg_with_its_labels_and_as_png() {
+        let dir = tempfile::tempdir().unwrap();
+        let x: Vec<f64> = (0..50).map(|i| i as f64 / 49.0).collect();
+        let y: Vec<f64> = x.iter().map(|s| s * (1.0 - s)).collect();
+        let panel = Panel {
+            title: "test panel".into(),
+            x_label: "path parameter s [-]".into(),
+            y_label: "v1 [1/s]".into(),
+            series: vec![Series::new("v1", x.clone(), y, 0, Stroke::Solid), Series::new("", x, vec![0.1; 50], 7, Stroke::Dashed)],
+        };
+        let files = save(&Figure { panels: vec![panel] }, dir.path(), "f").unwrap();
+        let svg = std::fs::read_to_string(&files[0]).unwrap();
+        assert!(svg.contains("v1 [1/s]") && svg.contains("path parameter s [-]"));
+        let png = std::fs::read(&files[1]).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2, "no temporary file left");
+    }
+
+    #[test]
+    fn ranges_are_padded_and_flat_data_stays_drawable() {
+        assert_eq!(range([0.0, 1.0].into_iter(), false), (0.0, 1.0));
+        let (lo, hi) = range([2.0, 2.0, f64::NAN].into_iter(), true);
+        assert!(lo < 2.0 && hi > 2.0);
+        assert_eq!(range(std::iter::empty(), true), (0.0, 1.0));
+    }
 }

@@ -294,7 +294,7 @@ fn locate(text: &str, e: &toml::de::Error) -> String {
     let message = e.message().trim().to_string();
     match e.span() {
         Some(span) => {
-            let before = &text[..span.start.min(text.len())];
+            let before = text.get(..span.start).unwrap_or(text);
             let line = before.matches('\n').count() + 1;
             let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
             format!("line {line}, column {column}: {message}")
@@ -340,9 +340,9 @@ pub fn input_limits(l: &LimitsSpec, n: usize) -> Result<(Vec<f64>, Vec<f64>), Cl
         }
         None => l.input_max.iter().map(|x| -x).collect(),
     };
-    for j in 0..n {
-        if min[j] >= l.input_max[j] {
-            let msg = format!("joint {}: lower limit {} ≥ upper limit {}", j + 1, min[j], l.input_max[j]);
+    for (j, (lo, hi)) in min.iter().zip(&l.input_max).enumerate() {
+        if lo >= hi {
+            let msg = format!("joint {}: lower limit {lo} ≥ upper limit {hi}", j + 1);
             return Err(CliError::invalid("limits.input_min/input_max", msg));
         }
     }

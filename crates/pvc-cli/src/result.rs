@@ -220,8 +220,8 @@ impl ResultFile {
             out += &format!(",tau_normalized_q{j}");
         }
         out.push('\n');
-        for k in 0..self.s.len() {
-            out += &format!("{},{},{},{},{}", self.s[k], t[k], self.v1[k], self.v2[k], self.b[k]);
+        for (k, tk) in t.iter().enumerate() {
+            out += &format!("{},{tk},{},{},{}", self.s[k], self.v1[k], self.v2[k], self.b[k]);
             for row in [&self.tau, &self.tau_normalized] {
                 if let Some(r) = row.get(k) {
                     for x in r {

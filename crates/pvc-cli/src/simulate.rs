@@ -15,7 +15,7 @@ use pvc_core::path::PathEval;
 use pvc_core::plant::JointPlant;
 use pvc_core::profile::Profile;
 use pvc_core::pvc::{BoundsPolicy, Integrator, Interpolation, Pvc, PvcSettings, Reason};
-use pvc_log::{Joints, Level, LogError, NominalPoint, PvcState, RunInfo, RunLog, TcpError};
+use pvc_log::{reason_name, Level, LogError, NominalPoint, RunInfo, RunLog};
 
 use crate::build::{self, CliPath};
 use crate::error::CliError;
@@ -173,6 +173,10 @@ struct LoopParts {
 
 fn loop_parts(prep: &Prepared, o: &Overrides) -> Result<LoopParts, CliError> {
     let n = prep.dof;
+    if n > pvc_core::pvc::MAX_DOF {
+        let m = format!("has {n} joints; the PVC simulates at most {}", pvc_core::pvc::MAX_DOF);
+        return Err(CliError::invalid("path", m));
+    }
     let sim = &prep.loaded.problem.simulate;
     let Some((gain, time_constant)) = build::joint_parameters(&prep.loaded.problem.model, n)? else {
         let m = "simulate needs joint models or a diagonal linear model with positive M, D (coupled M, D cannot be simulated yet)";
@@ -202,7 +206,7 @@ fn loop_parts(prep: &Prepared, o: &Overrides) -> Result<LoopParts, CliError> {
         return Err(CliError::invalid("simulate.plant.noise_*", "standard deviations must be ≥ 0"));
     }
     let seed = o.seed.or(sim.plant.seed).unwrap_or(1);
-    let noise = nq.iter().chain(&nqd).any(|&x| x > 0.0).then(|| (nq, nqd, seed));
+    let noise = nq.iter().chain(&nqd).any(|&x| x > 0.0).then_some((nq, nqd, seed));
     let kinematics = match sim.kinematics.as_deref() {
         None if n == 6 => Some(Irb140 { tool: sim.tool.unwrap_or([0.0; 3]) }),
         None | Some("none") => None,
@@ -269,21 +273,6 @@ struct Recorder<'a> {
 
 const MAX_TRANSITION_EVENTS: usize = 40;
 
-fn reason_name(r: Reason) -> &'static str {
-    match r {
-        Reason::Nominal => "nominal",
-        Reason::SaturatedLow => "saturated_low",
-        Reason::SaturatedHigh => "saturated_high",
-        Reason::BoundsInverted => "bounds_inverted",
-        Reason::Scaling => "scaling",
-        Reason::Stopping => "stopping",
-        Reason::Stopped => "stopped",
-        Reason::Off => "off",
-        Reason::Stalled => "stalled",
-        Reason::InvalidInput => "invalid_input",
-    }
-}
-
 impl Recorder<'_> {
     fn put(&mut self, f: impl FnOnce(&mut RunLog) -> Result<(), LogError>) {
         if self.error.is_some() {
@@ -335,7 +324,6 @@ impl Recorder<'_> {
 
 impl Sink for Recorder<'_> {
     fn record(&mut self, rec: &StepRecord) {
-        let n = rec.dof;
         self.flush_nominal(rec.t);
         self.events(rec);
         let o = &rec.pvc;
@@ -344,41 +332,14 @@ impl Sink for Recorder<'_> {
                 self.limiting[j] += 1;
             }
         }
-        let norm: Vec<f64> = (0..n).map(|j| normalize(rec.tau[j], self.lo[j], self.hi[j])).collect();
-        let state = PvcState {
-            t: rec.t,
-            sigma: o.sigma,
-            sigma_dot: o.sigma_dot,
-            sigma_ddot: o.sigma_ddot,
-            gamma: o.gamma,
-            u: o.u,
-            sigma_ddot_min: o.lower,
-            sigma_ddot_max: o.upper,
-            v1_nominal: o.v1,
-            v2_nominal: o.v2,
-            limits_active: o.limits_active,
-            reason: reason_name(o.reason).into(),
-        };
-        let joints = Joints {
-            t: rec.t,
-            sigma: rec.sigma,
-            q_ref: rec.q_ref[..n].to_vec(),
-            q: rec.q[..n].to_vec(),
-            dq_ref: rec.qd_ref[..n].to_vec(),
-            dq: rec.qd[..n].to_vec(),
-            error: (0..n).map(|j| rec.q_ref[j] - rec.q[j]).collect(),
-            input: rec.tau[..n].to_vec(),
-            input_min: self.lo.clone(),
-            input_max: self.hi.clone(),
-            input_normalized: norm.clone(),
-        };
+        let state = pvc_log::state_message(rec);
+        let joints = pvc_log::joints_message(rec, &self.lo, &self.hi);
+        let norm = joints.input_normalized.clone();
         self.put(|log| log.state(&state));
         self.put(|log| log.joints(&joints));
-        if let Some(e) = rec.tcp_error_mm {
-            let m = [e[0] * 1e-3, e[1] * 1e-3, e[2] * 1e-3];
-            let tcp = TcpError { t: rec.t, sigma: rec.sigma, x: m[0], y: m[1], z: m[2], norm: (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]).sqrt() };
+        if let (Some(tcp), Some(mm)) = (pvc_log::tcp_message(rec), rec.tcp_error_mm) {
             self.put(|log| log.tcp_error(&tcp));
-            self.series.tcp_mm.push(e);
+            self.series.tcp_mm.push(mm);
         }
         let s = &mut self.series;
         s.sigma.push(o.sigma);
@@ -388,15 +349,6 @@ impl Sink for Recorder<'_> {
         s.v2.push(o.v2);
         s.gamma.push(o.gamma);
         s.tau_normalized.push(norm);
-    }
-}
-
-/// `τ` mapped from `[lo, hi]` to `[−1, 1]`.
-fn normalize(x: f64, lo: f64, hi: f64) -> f64 {
-    if lo.is_finite() && hi.is_finite() && hi > lo {
-        (2.0 * x - (hi + lo)) / (hi - lo)
-    } else {
-        x
     }
 }
 

@@ -278,3 +278,16 @@ fn a_run_that_fails_half_way_leaves_a_finished_mcap_with_the_error() {
     assert_eq!(info["metadata"]["summary"]["reached_end"], "false");
     assert_only(dir.path(), &["p.toml", "run.mcap"]);
 }
+
+#[test]
+fn inspect_refuses_a_file_that_is_not_a_finished_mcap() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "x.mcap", "not an mcap file");
+    cli()
+        .arg("inspect")
+        .arg(&p)
+        .assert()
+        .failure()
+        .code(2)
+        .stderr(predicate::str::contains("x.mcap").and(predicate::str::contains("not a readable, finished MCAP")));
+}

@@ -76,7 +76,8 @@ pub fn joint_bounds(beta1: f64, beta2: f64, tau_min: f64, tau_max: f64, tol: f64
 /// Whether one joint's inputs are usable (see [`BoundsIssue::NonFinite`]).
 #[inline]
 fn joint_inputs_ok(beta1: f64, beta2: f64, tau_min: f64, tau_max: f64) -> bool {
-    beta1.is_finite() && beta2.is_finite() && !tau_min.is_nan() && !tau_max.is_nan() && tau_min < f64::INFINITY && tau_max > f64::NEG_INFINITY
+    // NaN fails every comparison
+    beta1.is_finite() && beta2.is_finite() && tau_min < f64::INFINITY && tau_max > f64::NEG_INFINITY
 }
 
 /// `σ̈min, σ̈max` over all joints (eq. 3.4–3.5) and the joints that set them.
@@ -89,23 +90,25 @@ pub fn acceleration_bounds(beta1: &[f64], beta2: &[f64], tau_min: &[f64], tau_ma
     if beta2.len() != n || tau_min.len() != n || tau_max.len() != n {
         return AccelBounds { issue: Some(BoundsIssue::LengthMismatch), ..AccelBounds::UNBOUNDED };
     }
-    let mut out = AccelBounds::UNBOUNDED;
-    for i in 0..n {
-        let (b1, b2, lo_tau, hi_tau) = (beta1[i], beta2[i], tau_min[i], tau_max[i]);
+    let (mut lower, mut upper) = (f64::NEG_INFINITY, f64::INFINITY);
+    let (mut lower_joint, mut upper_joint) = (usize::MAX, usize::MAX);
+    let joints = beta1.iter().zip(beta2).zip(tau_min).zip(tau_max);
+    for (i, (((&b1, &b2), &lo_tau), &hi_tau)) in joints.enumerate() {
         if !joint_inputs_ok(b1, b2, lo_tau, hi_tau) {
             return AccelBounds { issue: Some(BoundsIssue::NonFinite { joint: i }), ..AccelBounds::UNBOUNDED };
         }
         let (lo, hi) = joint_bounds(b1, b2, lo_tau, hi_tau, tol);
-        if lo > out.lower {
-            out.lower = lo;
-            out.lower_joint = Some(i);
+        if lo > lower {
+            lower = lo;
+            lower_joint = i;
         }
-        if hi < out.upper {
-            out.upper = hi;
-            out.upper_joint = Some(i);
+        if hi < upper {
+            upper = hi;
+            upper_joint = i;
         }
     }
-    out
+    let some = |j: usize| if j == usize::MAX { None } else { Some(j) };
+    AccelBounds { lower, upper, lower_joint: some(lower_joint), upper_joint: some(upper_joint), issue: None }
 }
 
 #[cfg(test)]

@@ -56,13 +56,16 @@ pub struct Irb140Options {
     pub noise_std: (f64, f64),
     /// Seed of the measurement noise.
     pub seed: u64,
+    /// Compute the TCP error with the IRB140 kinematics each period (two forward kinematics,
+    /// about a third of a period's cost). Default true.
+    pub tcp_error: bool,
     /// Time limit, settling time and `T*` of the run.
     pub loop_settings: LoopSettings,
 }
 
 impl Default for Irb140Options {
     fn default() -> Self {
-        Self { gain: GAIN, time_constant: TIME_CONSTANT, gain_factors: [1.0; 6], noise_std: (0.0, 0.0), seed: 0, loop_settings: LoopSettings::default() }
+        Self { gain: GAIN, time_constant: TIME_CONSTANT, gain_factors: [1.0; 6], noise_std: (0.0, 0.0), seed: 0, tcp_error: true, loop_settings: LoopSettings::default() }
     }
 }
 
@@ -121,6 +124,7 @@ pub fn standard_loop<'a, P: HintedPath>(
         .and_then(|p| if sq > 0.0 || sqd > 0.0 { p.with_noise(&[sq; 6], &[sqd; 6], options.seed) } else { Ok(p) })
         .map_err(SetupError::Plant)?;
     let pvc = Pvc::new(pvc, profile.s_range()).map_err(SetupError::Pvc)?;
-    ClosedLoop::new(pvc, profile, path, controller, plant, Some(Irb140::default()), &lo, &hi, options.loop_settings)
+    let kinematics = if options.tcp_error { Some(Irb140::default()) } else { None };
+    ClosedLoop::new(pvc, profile, path, controller, plant, kinematics, &lo, &hi, options.loop_settings)
         .map_err(SetupError::Loop)
 }

@@ -96,8 +96,13 @@ pub struct DhRow {
 impl DhRow {
     /// `Rz(θ) Tz(d) Tx(a) Rx(α)` with `θ = q + theta_offset`.
     pub fn transform(&self, q: f64) -> Pose {
-        let (st, ct) = (libm::sin(q + self.theta_offset), libm::cos(q + self.theta_offset));
-        let (sa, ca) = (libm::sin(self.alpha), libm::cos(self.alpha));
+        self.transform_with(q, libm::sin(self.alpha), libm::cos(self.alpha))
+    }
+
+    /// [`transform`](Self::transform) with `sin α`, `cos α` given (precomputed or exact).
+    pub fn transform_with(&self, q: f64, sin_alpha: f64, cos_alpha: f64) -> Pose {
+        let (st, ct) = libm::sincos(q + self.theta_offset);
+        let (sa, ca) = (sin_alpha, cos_alpha);
         Pose {
             r: [[ct, -st * ca, st * sa], [st, ct * ca, -ct * sa], [0.0, sa, ca]],
             p: [self.a * ct, self.a * st, self.d],
@@ -117,6 +122,9 @@ pub const IRB140_DH: [DhRow; 6] = [
     DhRow { theta_offset: 0.0, d: 0.065, a: 0.0, alpha: 0.0 },
 ];
 
+/// `(sin αᵢ, cos αᵢ)` of [`IRB140_DH`], exact (the twists are 0 and ±π/2).
+const IRB140_TWIST: [(f64, f64); 6] = [(-1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (1.0, 0.0), (-1.0, 0.0), (0.0, 1.0)];
+
 /// The ABB IRB140 (six joints), TCP = flange centre + `tool` (m, in the flange frame).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Irb140 {
@@ -135,7 +143,8 @@ impl Irb140 {
     pub fn flange_pose(&self, q: &[f64]) -> Pose {
         let mut t = Pose::IDENTITY;
         for (i, row) in IRB140_DH.iter().enumerate() {
-            t = t.compose(&row.transform(q.get(i).copied().unwrap_or(0.0)));
+            let (sa, ca) = IRB140_TWIST[i];
+            t = t.compose(&row.transform_with(q.get(i).copied().unwrap_or(0.0), sa, ca));
         }
         t
     }

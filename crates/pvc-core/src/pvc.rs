@@ -701,8 +701,13 @@ impl Pvc {
             }
             None => (raw, beta1),
         };
-        let hardness = |j: Option<usize>| j.map_or(0.0, |i| libm::fabs(b1[i]) / (tau_max[i] - tau_min[i]));
-        let upper_is_harder = hardness(bounds.upper_joint) >= hardness(bounds.lower_joint);
+        // only HardestJoint reads it, only for inverted bounds: skip the two divisions otherwise
+        let upper_is_harder = if self.settings.bounds_policy == BoundsPolicy::HardestJoint && bounds.inverted() {
+            let hardness = |j: Option<usize>| j.map_or(0.0, |i| libm::fabs(b1[i]) / (tau_max[i] - tau_min[i]));
+            hardness(bounds.upper_joint) >= hardness(bounds.lower_joint)
+        } else {
+            true
+        };
         self.held = (bounds.lower, bounds.upper);
         StepBounds { bounds, upper_is_harder, invalid: false }
     }

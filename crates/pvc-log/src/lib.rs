@@ -6,6 +6,8 @@
 //! - [`RunLog`]: pvc's topic layout (`/pvc/state`, `/joints`, `/tcp_error`,
 //!   `/profile/nominal`, `/log`) with typed messages whose JSON schemas carry units; see
 //!   `docs/mcap-layout.md`.
+//! - [`state_message`], [`joints_message`], [`tcp_message`]: a closed-loop `StepRecord` as
+//!   messages, the one mapping both faces use.
 //! - [`inspect`]: reads a finished log back (topics, counts, time span, metadata, events).
 //!
 //! Times are seconds in the simulated time base, stored as MCAP nanoseconds.
@@ -23,10 +25,12 @@
 //! ```
 
 mod read;
+mod record;
 mod topics;
 mod writer;
 
 pub use read::{inspect, EventInfo, LogInfo, TopicInfo};
+pub use record::{joints_message, normalize, reason_name, state_message, tcp_message};
 pub use topics::{
     foxglove_log_schema, layout, units, Joints, Level, LogMessage, NominalPoint, PvcState, RunInfo, RunLog, TcpError,
     Timestamp, TOPIC_JOINTS, TOPIC_LOG, TOPIC_NOMINAL, TOPIC_STATE, TOPIC_TCP_ERROR,

@@ -85,7 +85,7 @@ pub struct Channel {
 
 /// Converts seconds to MCAP nanoseconds; `None` for negative or non-finite times.
 pub fn seconds_to_ns(t: f64) -> Option<u64> {
-    if t.is_finite() && t >= 0.0 && t < 1.8e10 {
+    if (0.0..1.8e10).contains(&t) {
         Some((t * 1e9).round() as u64)
     } else {
         None

@@ -7,10 +7,12 @@
 //! cargo run --release -p pvc-opt --example reach_problem -- [--intervals N] [--repeat K] [--export FILE]
 //! ```
 //!
-//! Two times, each the minimum over `K` runs, in seconds: `rows_time_s` builds the
+//! Two times, each the minimum wall time over `K` runs, in seconds: `rows_time_s` builds the
 //! [`GridRows`] from the spline (path evaluation at the nodes and at the `b_cap` samples,
 //! rows of every constraint), `sweep_time_s` is [`reach::solve`] on them (backward pass,
-//! forward pass, envelope, check). `--export FILE` writes the problem in the layout of
+//! forward pass, envelope, check); `rows_cpu_s`, `sweep_cpu_s` are the mean CPU time of this
+//! thread per run over the same `K` runs (Linux `/proc/thread-self/schedstat`; absent
+//! elsewhere), steadier than wall time on a busy machine. `--export FILE` writes the problem in the layout of
 //! `solve_problem --export` (spline coefficients, limits, grid) with this result's `b = ṡ²`.
 //! Units: s, rad, rad/s, rad/s²; `s ∈ [0, 1]`.
 
@@ -62,8 +64,17 @@ fn grid(n: usize) -> Vec<f64> {
     (0..=n).map(|k| if k == n { 1.0 } else { k as f64 / n as f64 }).collect()
 }
 
-/// Runs `f` `repeat` times; the shortest wall time and the last result.
-fn best<T>(repeat: usize, mut f: impl FnMut() -> T) -> (Duration, T) {
+/// CPU time of this thread (s), if Linux tells it.
+fn thread_cpu() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: u64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns as f64 * 1e-9)
+}
+
+/// Runs `f` `repeat` times; the shortest wall time, the mean CPU time per run (if known) and
+/// the last result. The CPU time is taken over a second batch of runs lasting at least
+/// 0.5 s, since the kernel's per-thread counter may advance only at scheduler ticks.
+fn best<T>(repeat: usize, mut f: impl FnMut() -> T) -> (Duration, Option<f64>, T) {
     let mut out = None;
     let mut min = Duration::MAX;
     for _ in 0..repeat {
@@ -72,20 +83,28 @@ fn best<T>(repeat: usize, mut f: impl FnMut() -> T) -> (Duration, T) {
         min = min.min(t0.elapsed());
         out = Some(r);
     }
-    (min, out.expect("repeat >= 1"))
+    let batch = repeat.max((0.5 / min.as_secs_f64().max(1e-9)) as usize);
+    let c0 = thread_cpu();
+    for _ in 0..batch {
+        std::hint::black_box(f());
+    }
+    let cpu = c0.zip(thread_cpu()).map(|(a, b)| (b - a) / batch as f64);
+    (min, cpu, out.expect("repeat >= 1"))
 }
 
 fn run(args: &Args) -> Result<(), String> {
     let problem = fixtures::limits_problem();
     let s = grid(args.intervals);
-    let (rows_time, rows): (Duration, GridRows) = best(args.repeat, || problem.grid_rows(&s));
-    let (sweep_time, sol) = best(args.repeat, || reach::solve(&rows, 0.0, 0.0));
+    let (rows_time, rows_cpu, rows): (Duration, _, GridRows) = best(args.repeat, || problem.grid_rows(&s));
+    let (sweep_time, sweep_cpu, sol) = best(args.repeat, || reach::solve(&rows, 0.0, 0.0));
     let sol: ReachSolution = sol.map_err(|e| format!("reachability failed: {e}"))?;
     let result = json!({
         "fixture": "limits",
         "intervals": args.intervals,
         "rows_time_s": rows_time.as_secs_f64(),
         "sweep_time_s": sweep_time.as_secs_f64(),
+        "rows_cpu_s": rows_cpu,
+        "sweep_cpu_s": sweep_cpu,
         "traversal_time_s": sol.time,
         "time_lower_bound_s": sol.time_lower_bound,
         "optimality_gap_bound_s": sol.optimality_gap_bound,

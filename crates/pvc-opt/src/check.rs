@@ -78,7 +78,7 @@ pub(crate) fn binding(rows: &GridRows, b: &[f64], a: &[f64], tol: f64) -> Vec<Op
                     for bound in [r.lo, r.hi] {
                         if bound.is_finite() {
                             let rel = (v - bound).abs() / bound.abs().max(1e-300);
-                            if rel <= tol && best.map_or(true, |x| rel < x.0) {
+                            if rel <= tol && !matches!(best, Some((r0, _)) if r0 <= rel) {
                                 best = Some((rel, r.label));
                             }
                         }

@@ -53,7 +53,9 @@ pub struct JointModels {
     pub u_max: Vec<f64>,
 }
 
-/// ABB's maximum joint speeds of the IRB140 (rad/s), thesis §4.3.
+/// ABB's maximum joint speeds of the IRB140 (rad/s), thesis §4.3 (6.28 is ABB's figure,
+/// not 2π).
+#[allow(clippy::approx_constant)]
 pub const IRB140_MAX_JOINT_SPEED: [f64; 6] = [3.49, 3.49, 4.53, 6.28, 6.28, 7.85];
 
 impl JointModels {

@@ -74,6 +74,8 @@ pub(crate) enum PrepareError {
 pub(crate) struct Prepared {
     /// Upper bounds `U_k` (N+1; `U_0 = b_0`, `U_N = b_N`).
     pub upper: Vec<f64>,
+    /// Per node: whether `b_k ≤ U_k` supports a polygon (else it is implied and not imposed).
+    pub box_needed: Vec<bool>,
     /// Kept inequalities per interval.
     pub kept: Intervals,
 }
@@ -150,23 +152,30 @@ impl Clipper {
         self.poly.iter().map(|v| v.0[axis]).fold(f64::NEG_INFINITY, f64::max)
     }
 
-    /// Marks the inequalities that must stay (see the module docs).
-    fn keep(&self, ineqs: &[Ineq], out: &mut Vec<Ineq>) {
+    /// Writes the inequalities that must stay (see the module docs); returns whether the
+    /// box's upper edges `x ≤ x1`, `y ≤ y1` support the polygon (then they must be imposed).
+    fn keep(&self, ineqs: &[Ineq], out: &mut Vec<Ineq>) -> (bool, bool) {
         let (sx, sy) = (self.max(0).abs(), self.max(1).abs());
         let scale = (sx + sy).max(f64::MIN_POSITIVE);
         let degenerate = self.poly.len() < 3 || area(&self.poly) <= 1e-14 * sx.max(1e-300) * sy.max(1e-300);
         if degenerate {
             out.extend_from_slice(ineqs);
-            return;
+            return (true, true);
         }
         let n = self.poly.len();
         let mut needed = vec![false; ineqs.len()];
+        let mut edges = (false, false);
         for i in 0..n {
             let (p, l) = self.poly[i];
             let q = self.poly[(i + 1) % n].0;
             let len = (q[0] - p[0]).abs() + (q[1] - p[1]).abs();
-            if (l as usize) < ineqs.len() && len > 1e-10 * scale {
-                needed[l as usize] = true;
+            if len > 1e-10 * scale {
+                match l {
+                    l if (l as usize) < ineqs.len() => needed[l as usize] = true,
+                    l if l == BOX + 1 => edges.0 = true,
+                    l if l == BOX + 2 => edges.1 = true,
+                    _ => {}
+                }
             }
         }
         for (i, q) in ineqs.iter().enumerate() {
@@ -182,6 +191,7 @@ impl Clipper {
                 out.push(*q);
             }
         }
+        edges
     }
 }
 
@@ -207,6 +217,7 @@ pub(crate) fn prepare(iv: &Intervals, cap: &[f64], b0: f64, bn: f64) -> Result<P
     upper[n] = bn;
     let mut kept = Intervals { ineqs: Vec::with_capacity(iv.ineqs.len() / 3), offsets: vec![0; n + 1] };
     let mut pieces: Vec<Vec<Ineq>> = vec![Vec::new(); n];
+    let mut box_needed = vec![false; n + 1];
     for k in (0..n).rev() {
         let c = cap[k].min(big);
         let x = if k == 0 { [b0, b0] } else { [0.0, fwd[k].min(c)] };
@@ -216,13 +227,15 @@ pub(crate) fn prepare(iv: &Intervals, cap: &[f64], b0: f64, bn: f64) -> Result<P
         if k > 0 && upper[k] >= 0.5 * big {
             return Err(PrepareError::Unbounded { node: k });
         }
-        cl.keep(iv.interval(k), &mut pieces[k]);
+        let (x_edge, y_edge) = cl.keep(iv.interval(k), &mut pieces[k]);
+        box_needed[k] |= x_edge;
+        box_needed[k + 1] |= y_edge;
     }
     for (k, p) in pieces.into_iter().enumerate() {
         kept.ineqs.extend_from_slice(&p);
         kept.offsets[k + 1] = kept.ineqs.len();
     }
-    Ok(Prepared { upper, kept })
+    Ok(Prepared { upper, box_needed, kept })
 }
 
 /// Quadratic objective of the smoothing stage in unscaled `b`: `Σ_r w_r (l_r·b + l0_r)²`,
@@ -337,7 +350,7 @@ pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOpt
             e.push_row(&cols, h / scale);
         }
     }
-    for k in 1..n {
+    for k in (1..n).filter(|&k| prep.box_needed[k]) {
         e.push_row(&[(beta(k), 1.0)], u[k] / sigma[k]);
     }
     if let Some(t_max) = stage.t_max {
@@ -350,14 +363,14 @@ pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOpt
         e.push_row(&[(gam(k), -2.0)], 0.0);
         e.push_row(&[(beta(k), -1.0)], -1.0);
     }
-    for k in 0..n {
+    for (k, &rho_k) in rho.iter().enumerate() {
         let mut w: Vec<(usize, f64)> = Vec::with_capacity(3);
         let mut w0 = 0.0;
         for node in [k, k + 1] {
             if free(node) {
-                w.push((gam(node), root[node] / rho[k]));
+                w.push((gam(node), root[node] / rho_k));
             } else {
-                w0 += root[node] / rho[k];
+                w0 += root[node] / rho_k;
             }
         }
         let mut r1 = vec![(eta(k), -1.0)];
@@ -370,7 +383,9 @@ pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOpt
     }
     let a = e.csc(nv);
     let mut cones = vec![SupportedConeT::NonnegativeConeT(nonneg)];
-    cones.extend(std::iter::repeat(SupportedConeT::SecondOrderConeT(3)).take(2 * n - 1));
+    for _ in 0..2 * n - 1 {
+        cones.push(SupportedConeT::SecondOrderConeT(3));
+    }
     let mut qv = vec![0.0; nv];
     let p = match &stage.quadratic {
         None => {

@@ -64,7 +64,9 @@ pub struct SolveSettings {
     /// Backend of the time-optimal stage. Default [`Backend::Auto`].
     pub backend: Backend,
     /// SCP stops when the traversal time changes by at most this fraction between two
-    /// iterates (dimensionless). Default 1e-6.
+    /// iterates (dimensionless). Default 1e-5. Every iterate is feasible and `T` decreases
+    /// monotonically; convergence is fast near the optimum (on the IRB140 example the
+    /// changes run 2e-4, 1.5e-6, 1e-10), so the remaining gap is far below the tolerance.
     pub scp_tolerance: f64,
     /// SCP iterations at most; if reached, the (feasible) last iterate is returned with
     /// `iterations.scp_converged = false`. Default 30.
@@ -90,7 +92,7 @@ impl Default for SolveSettings {
         Self {
             intervals: 1000,
             backend: Backend::Auto,
-            scp_tolerance: 1e-6,
+            scp_tolerance: 1e-5,
             scp_max_iterations: 30,
             dense_factor: 10,
             smoothing: None,
@@ -340,8 +342,17 @@ fn located(rows: &GridRows, e: PrepareError, iteration: usize, has_d: bool) -> S
     }
 }
 
+/// What every convex solve of a run shares.
+struct Run<'a> {
+    rows: &'a GridRows,
+    b0: f64,
+    bn: f64,
+    st: &'a SolveSettings,
+}
+
 /// One convex solve of a stage at the linearisation point `lin`.
-fn convex(rows: &GridRows, lin: &[f64], b0: f64, bn: f64, stage: &Stage, st: &SolveSettings, iteration: usize, iv: &mut Intervals, name: &'static str) -> Result<(Vec<f64>, SolveStatus, u32), SolveError> {
+fn convex(run: &Run<'_>, lin: &[f64], stage: &Stage, iteration: usize, iv: &mut Intervals, name: &'static str) -> Result<(Vec<f64>, SolveStatus, u32), SolveError> {
+    let Run { rows, b0, bn, st } = *run;
     let ds: Vec<f64> = rows.s.windows(2).map(|w| w[1] - w[0]).collect();
     scp::lower(rows, lin, b0, bn, iv);
     let prep = socp::prepare(iv, &rows.b_cap, b0, bn).map_err(|e| located(rows, e, iteration, rows.has_sqrt_terms()))?;
@@ -375,13 +386,14 @@ fn time_optimal(rows: &GridRows, b0: f64, bn: f64, st: &SolveSettings, it: &mut 
             Err(_) => {}
         }
     }
+    let run = Run { rows, b0, bn, st };
     let mut lin = scp::first_point(rows, &node_caps(rows));
     let mut iv = Intervals::default();
     let mut t_prev = f64::INFINITY;
     let mut last = None;
     it.scp_converged = false;
     for i in 1..=st.scp_max_iterations {
-        let (b, status, k) = convex(rows, &lin, b0, bn, &Stage::default(), st, i, &mut iv, "time-optimal")?;
+        let (b, status, k) = convex(&run, &lin, &Stage::default(), i, &mut iv, "time-optimal")?;
         it.scp = i;
         it.clarabel_total += k;
         let t = traversal_time(&rows.s, &b);
@@ -403,6 +415,7 @@ fn smoothing(rows: &GridRows, b_opt: &[f64], t_opt: f64, sm: &SmoothingSettings,
     let n = rows.intervals();
     let (b0, bn) = (b_opt[0], b_opt[n]);
     let has_d = rows.has_sqrt_terms();
+    let run = Run { rows, b0, bn, st };
     let mut lin = scp::next_point(b_opt, &vec![1.0; n + 1]);
     let mut iv = Intervals::default();
     let mut best = b_opt.to_vec();
@@ -410,7 +423,7 @@ fn smoothing(rows: &GridRows, b_opt: &[f64], t_opt: f64, sm: &SmoothingSettings,
     for i in 1..=sm.max_iterations {
         let quad = smooth::objective(rows, &lin, b_opt, sm.weight_acceleration, sm.weight_input);
         let stage = Stage { t_max: Some((1.0 + sm.epsilon) * t_opt), quadratic: Some(quad.clone()) };
-        let (b, _status, k) = convex(rows, &lin, b0, bn, &stage, st, i, &mut iv, "smoothing-stage")?;
+        let (b, _status, k) = convex(&run, &lin, &stage, i, &mut iv, "smoothing-stage")?;
         it.smoothing = i;
         it.clarabel_total += k;
         let obj = quad_value(&quad, &b);

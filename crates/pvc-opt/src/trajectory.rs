@@ -16,6 +16,22 @@
 //! `q̈ = f'(s) s̈ + f''(s) ṡ²`; the inputs `τ` are the values of the constraints' rows of kind
 //! [`RowKind::Input`] at `(s, a = s̈, b = ṡ²)`.
 //!
+//! ```
+//! use std::sync::Arc;
+//! use pvc_opt::{models::LinearDynamics, path::Line, problem::Problem, solve::{solve, SolveSettings}};
+//! // the thesis's example (eq. 2.8–2.11): two joints along a line, |τ| ≤ 1, rest to rest
+//! let line = Line::new(&[0.0, 0.0], &[4.0, 1.0])?;
+//! let model = LinearDynamics::diagonal(&[1.0, 1.5], &[0.5, 0.3], vec![-1.0; 2], vec![1.0; 2])?;
+//! let problem = Problem::new(Arc::new(line)).with(model);
+//! let sol = solve(&problem, &SolveSettings { intervals: 50, ..SolveSettings::default() })?;
+//! let traj = sol.trajectory(&problem, 0.004)?; // a sample every 4 ms
+//! let last = traj.len() - 1;
+//! assert!((traj.t[last] - sol.traversal_time).abs() < 1e-9);
+//! assert_eq!(traj.q_at(last), Some(&[4.0, 1.0][..]));
+//! assert_eq!(traj.inputs, 2); // τ1, τ2 of the model at every sample
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! This file only converts; it does not check limits (that is the job of `crate::check`) and
 //! does no I/O.
 //!
@@ -306,7 +322,7 @@ pub fn sample_times(traversal_time: f64, dt: f64) -> Result<Vec<f64>, Trajectory
     }
     let steps = (traversal_time / dt).floor();
     let samples = steps + 2.0;
-    if !(samples <= MAX_SAMPLES as f64) {
+    if samples.is_nan() || samples > MAX_SAMPLES as f64 {
         return Err(TrajectoryError::TooManySamples { dt, traversal_time, samples, max: MAX_SAMPLES });
     }
     let steps = steps as usize;

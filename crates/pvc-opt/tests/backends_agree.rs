@@ -128,3 +128,15 @@ fn random_problems_agree_or_are_both_infeasible() {
     }
     assert!(feasible >= 10 && infeasible >= 1, "{feasible} feasible, {infeasible} infeasible cases");
 }
+
+#[test]
+fn thesis_joint_models_are_left_to_the_socp() {
+    // the identified models have d ≠ 0 (the q̇ term): the sweep refuses, naming the row, and
+    // Auto takes the SOCP (SCP) path
+    let rows = fixtures::thesis_problem().grid_rows(&grid(10));
+    assert!(rows.has_sqrt_terms());
+    match reach::solve(&rows, 0.0, 0.0) {
+        Err(reach::ReachError::SqrtTerm { index: 0, label, .. }) => assert_eq!(label.kind, pvc_opt::rows::RowKind::Input),
+        other => panic!("{other:?}"),
+    }
+}

@@ -5,7 +5,7 @@
 use std::sync::Arc;
 
 use pvc_core::path::PathEval;
-use pvc_opt::models::{AccelerationLimits, JointModels, VelocityLimits};
+use pvc_opt::models::{AccelerationLimits, JointModels, VelocityLimits, IRB140_MAX_JOINT_SPEED};
 use pvc_opt::path::{CubicSpline, SplineOptions};
 use pvc_opt::{solve, Backend, BackendUsed, Problem, SolveSettings, SolveStatus};
 
@@ -96,7 +96,7 @@ fn scp_is_monotone_and_each_iterate_feasible() {
 fn velocity_and_acceleration_limits_solve_at_every_n() {
     let path = spline();
     let p = Problem::new(path)
-        .with(VelocityLimits::new(vec![3.49, 3.49, 4.53, 6.28, 6.28, 7.85]).unwrap())
+        .with(VelocityLimits::new(IRB140_MAX_JOINT_SPEED.to_vec()).unwrap())
         .with(AccelerationLimits::symmetric(vec![20.0, 20.0, 25.0, 30.0, 30.0, 40.0]).unwrap());
     let mut times = Vec::new();
     for n in [100, 1000] {
@@ -112,4 +112,59 @@ fn velocity_and_acceleration_limits_solve_at_every_n() {
     }
     // the discretisation error is first order in Δs: the two grids agree closely
     assert!((times[1] - times[0]).abs() < 0.02 * times[1], "{times:?}");
+}
+
+/// Not a timed test (nothing is asserted on time): prints solve times and statuses for a
+/// quick look in release, `cargo test --release -p pvc-opt --test irb140_socp -- --ignored
+/// --nocapture`. The benchmarks in `benches/` are the reference figures.
+#[test]
+#[ignore]
+fn print_solve_times_in_release() {
+    let limits = Problem::new(spline())
+        .with(VelocityLimits::new(IRB140_MAX_JOINT_SPEED.to_vec()).unwrap())
+        .with(AccelerationLimits::symmetric(vec![20.0, 20.0, 25.0, 30.0, 30.0, 40.0]).unwrap());
+    for n in [100, 1000, 10000] {
+        let sol = solve(&limits, &socp(n)).unwrap();
+        println!(
+            "vel+acc N = {n}: {:?} T = {:.6} s, Clarabel {} it., {:.1} ms, dense {:.2e}",
+            sol.status,
+            sol.traversal_time,
+            sol.iterations.clarabel_total,
+            sol.solve_time.as_secs_f64() * 1e3,
+            sol.check.dense_max
+        );
+    }
+    let models = Problem::new(spline()).with(JointModels::irb140());
+    {
+        let n = 1000;
+        let sol = solve(&models, &socp(n)).unwrap();
+        println!(
+            "thesis models N = {n}: {:?} T = {:.6} s, SCP {} it., Clarabel {} it., {:.1} ms, dense {:.2e}",
+            sol.status,
+            sol.traversal_time,
+            sol.iterations.scp,
+            sol.iterations.clarabel_total,
+            sol.solve_time.as_secs_f64() * 1e3,
+            sol.check.dense_max
+        );
+    }
+}
+
+#[test]
+fn socp_and_reachability_agree_on_the_same_discrete_problem() {
+    // two independent backends of the same discretisation (rows at both interval ends, b_cap)
+    let p = Problem::new(spline())
+        .with(VelocityLimits::new(IRB140_MAX_JOINT_SPEED.to_vec()).unwrap())
+        .with(AccelerationLimits::symmetric(vec![20.0, 20.0, 25.0, 30.0, 30.0, 40.0]).unwrap());
+    let socp_sol = solve(&p, &socp(300)).unwrap();
+    let auto = solve(&p, &SolveSettings { intervals: 300, ..Default::default() }).unwrap();
+    assert_eq!(auto.backend, BackendUsed::Reachability);
+    let (ts, tr) = (socp_sol.traversal_time, auto.traversal_time);
+    // the SOCP is the global optimum; reachability is greedy (optimal where stages are
+    // monotone): T_socp ≤ T_reach up to the solver tolerance, and the two agree closely
+    assert!(ts <= tr * (1.0 + 1e-7), "SOCP {ts} vs reach {tr}");
+    assert!((tr - ts).abs() <= 1e-5 * ts, "SOCP {ts} vs reach {tr}");
+    let db = socp_sol.b.iter().zip(&auto.b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+    let bmax = socp_sol.b.iter().copied().fold(0.0, f64::max);
+    assert!(db <= 1e-3 * bmax, "profiles differ by {db} (max b {bmax})");
 }

@@ -104,10 +104,15 @@ fn c2_jumps(sp: &CubicSpline) -> [f64; 3] {
 }
 
 fn all_boundaries(dof: usize) -> Vec<Boundary> {
-    vec![Boundary::NotAKnot, Boundary::Natural, Boundary::zero_slopes(dof), Boundary::Clamped {
-        start: (0..dof).map(|j| 0.3 * j as f64 - 0.5).collect(),
-        end: (0..dof).map(|j| 1.0 - 0.2 * j as f64).collect(),
-    }]
+    vec![
+        Boundary::NotAKnot,
+        Boundary::Natural,
+        Boundary::zero_slopes(dof),
+        Boundary::Clamped {
+            start: (0..dof).map(|j| 0.3 * j as f64 - 0.5).collect(),
+            end: (0..dof).map(|j| 1.0 - 0.2 * j as f64).collect(),
+        },
+    ]
 }
 
 fn options(parametrisation: Parametrisation, boundary: Boundary) -> SplineOptions {
@@ -123,7 +128,8 @@ fn interpolant_passes_through_every_waypoint_at_its_chord_length_parameter() {
         let w = random_waypoints(&mut rng, m, 6);
         let s = chord_parameters(&w, 6);
         for boundary in all_boundaries(6) {
-            let sp = CubicSpline::through_waypoints(&w, 6, &options(Parametrisation::ChordLength, boundary.clone())).unwrap();
+            let sp = CubicSpline::through_waypoints(&w, 6, &options(Parametrisation::ChordLength, boundary.clone()))
+                .unwrap();
             for (i, (&si, &bi)) in s.iter().zip(sp.breaks()).enumerate() {
                 assert!((si - bi).abs() < 1e-15, "m={m} {boundary:?}: break {i} = {bi}, chord length {si}");
                 let (q, _, _) = eval(&sp, si);
@@ -181,7 +187,11 @@ fn derivatives_match_central_finite_differences() {
                 let fd1 = (qp[j] - qm[j]) / (2.0 * e);
                 let fd2 = (dqp[j] - dqm[j]) / (2.0 * e);
                 assert!((fd1 - dq[j]).abs() < 1e-6 * (1.0 + dq[j].abs()), "f' at s={s}, joint {j}: {} vs {fd1}", dq[j]);
-                assert!((fd2 - ddq[j]).abs() < 1e-5 * (1.0 + ddq[j].abs()), "f'' at s={s}, joint {j}: {} vs {fd2}", ddq[j]);
+                assert!(
+                    (fd2 - ddq[j]).abs() < 1e-5 * (1.0 + ddq[j].abs()),
+                    "f'' at s={s}, joint {j}: {} vs {fd2}",
+                    ddq[j]
+                );
             }
         }
     }
@@ -192,7 +202,8 @@ fn natural_boundary_has_zero_curvature_at_both_ends() {
     let mut rng = Rng(5);
     for m in [2, 3, 4, 10] {
         let w = random_waypoints(&mut rng, m, 6);
-        let sp = CubicSpline::through_waypoints(&w, 6, &options(Parametrisation::ChordLength, Boundary::Natural)).unwrap();
+        let sp =
+            CubicSpline::through_waypoints(&w, 6, &options(Parametrisation::ChordLength, Boundary::Natural)).unwrap();
         for s in [0.0, 1.0] {
             let (_, _, ddq) = eval(&sp, s);
             assert!(ddq.iter().all(|x| x.abs() < 1e-10), "m={m}: f''({s}) = {ddq:?}");
@@ -207,7 +218,8 @@ fn clamped_boundary_has_the_given_end_slopes() {
         let w = random_waypoints(&mut rng, m, 6);
         for boundary in all_boundaries(6).into_iter().skip(2) {
             let Boundary::Clamped { start, end } = &boundary else { unreachable!() };
-            let sp = CubicSpline::through_waypoints(&w, 6, &options(Parametrisation::ChordLength, boundary.clone())).unwrap();
+            let sp = CubicSpline::through_waypoints(&w, 6, &options(Parametrisation::ChordLength, boundary.clone()))
+                .unwrap();
             let (_, d0, _) = eval(&sp, 0.0);
             let (_, d1, _) = eval(&sp, 1.0);
             for j in 0..6 {
@@ -222,11 +234,14 @@ fn not_a_knot_reproduces_a_cubic_polynomial_exactly_on_uniform_parametrisation()
     // p(s) = 0.2 − 1.5 s + 3 s² − 2.2 s³ and a second joint with other coefficients
     let polys = [[0.2, -1.5, 3.0, -2.2], [-0.4, 0.7, -0.9, 1.6]];
     let p = |c: &[f64; 4], s: f64| {
-        [c[0] + s * (c[1] + s * (c[2] + s * c[3])), c[1] + s * (2.0 * c[2] + 3.0 * s * c[3]), 2.0 * c[2] + 6.0 * c[3] * s]
+        [
+            c[0] + s * (c[1] + s * (c[2] + s * c[3])),
+            c[1] + s * (2.0 * c[2] + 3.0 * s * c[3]),
+            2.0 * c[2] + 6.0 * c[3] * s,
+        ]
     };
     for m in [4, 5, 9, 30] {
-        let w: Vec<f64> =
-            (0..m).flat_map(|i| polys.iter().map(move |c| p(c, i as f64 / (m - 1) as f64)[0])).collect();
+        let w: Vec<f64> = (0..m).flat_map(|i| polys.iter().map(move |c| p(c, i as f64 / (m - 1) as f64)[0])).collect();
         let sp = CubicSpline::through_waypoints(&w, 2, &options(Parametrisation::Uniform, Boundary::NotAKnot)).unwrap();
         for k in 0..=200 {
             let s = k as f64 / 200.0;
@@ -335,12 +350,20 @@ fn bad_waypoints_return_the_right_error() {
         assert!(e.to_string().contains("waypoint 3 (row 4 of the input) repeats waypoint 2"), "{e}");
     }
     let short = Boundary::Clamped { start: vec![0.0; 2], end: vec![0.0; 3] };
-    let e = CubicSpline::through_waypoints(&random_waypoints(&mut Rng(1), 3, 3), 3, &options(Parametrisation::Uniform, short))
-        .unwrap_err();
+    let e = CubicSpline::through_waypoints(
+        &random_waypoints(&mut Rng(1), 3, 3),
+        3,
+        &options(Parametrisation::Uniform, short),
+    )
+    .unwrap_err();
     assert!(matches!(e, PathError::DimensionMismatch { expected: 3, got: 2, .. }), "{e}");
     let nan_slope = Boundary::Clamped { start: vec![0.0; 3], end: vec![0.0, f64::NAN, 0.0] };
-    let e = CubicSpline::through_waypoints(&random_waypoints(&mut Rng(1), 3, 3), 3, &options(Parametrisation::Uniform, nan_slope))
-        .unwrap_err();
+    let e = CubicSpline::through_waypoints(
+        &random_waypoints(&mut Rng(1), 3, 3),
+        3,
+        &options(Parametrisation::Uniform, nan_slope),
+    )
+    .unwrap_err();
     assert_eq!(e, PathError::NonFinite { row: 1, joint: 1 });
 }
 
@@ -383,7 +406,10 @@ fn bad_lines_return_the_right_error() {
     assert_eq!(Line::new(&[0.3, 0.1], &[0.3, 0.1]).unwrap_err(), PathError::RepeatedWaypoint { index: 1 });
     assert_eq!(Line::new(&[0.3, f64::INFINITY], &[0.3, 0.1]).unwrap_err(), PathError::NonFinite { row: 0, joint: 1 });
     assert_eq!(Line::new(&[0.3, 0.1], &[f64::NAN, 0.1]).unwrap_err(), PathError::NonFinite { row: 1, joint: 0 });
-    assert!(matches!(Line::new(&[0.3], &[0.3, 0.1]).unwrap_err(), PathError::DimensionMismatch { expected: 1, got: 2, .. }));
+    assert!(matches!(
+        Line::new(&[0.3], &[0.3, 0.1]).unwrap_err(),
+        PathError::DimensionMismatch { expected: 1, got: 2, .. }
+    ));
     assert_eq!(Line::new(&[], &[]).unwrap_err(), PathError::ZeroDof);
 }
 
@@ -431,9 +457,16 @@ fn recording(sigma: f64, seed: u64) -> (Vec<f64>, Vec<f64>) {
     for k in 0..n {
         let t = k as f64 * dt;
         // time warp: progress u stops for 1.5 s at t ∈ [5, 6.5] (operator pause)
-        let u = if t < 5.0 { t } else if t < 6.5 { 5.0 } else { t - 1.5 };
+        let u = if t < 5.0 {
+            t
+        } else if t < 6.5 {
+            5.0
+        } else {
+            t - 1.5
+        };
         let u = u.min(9.5); // and holds at the end
-        let q = [0.4 * (0.5 * u).sin(), 0.3 * (1.0 - (0.35 * u).cos()), -0.2 + 0.25 * (0.8 * u).sin() * (0.2 * u).cos()];
+        let q =
+            [0.4 * (0.5 * u).sin(), 0.3 * (1.0 - (0.35 * u).cos()), -0.2 + 0.25 * (0.8 * u).sin() * (0.2 * u).cos()];
         let held = u >= 9.5;
         for j in 0..3 {
             clean.push(q[j]);
@@ -470,7 +503,10 @@ fn fit_reports_its_true_largest_deviation_within_the_tolerance() {
     assert_eq!(rep.max_deviation, max);
     assert_eq!((rep.worst_sample, rep.worst_joint), at);
     assert!((rep.rms_deviation - (sum_sq / 9000.0).sqrt()).abs() < 1e-15);
-    println!("3-joint test recording, tol {tol}: {} knots, max dev {:.3e}, rms {:.3e}", rep.knots, max, rep.rms_deviation);
+    println!(
+        "3-joint test recording, tol {tol}: {} knots, max dev {:.3e}, rms {:.3e}",
+        rep.knots, max, rep.rms_deviation
+    );
 }
 
 /// Euclidean distance from point `p` to the polyline through the rows of `poly`.
@@ -480,7 +516,11 @@ fn distance_to_polyline(p: &[f64], poly: &[f64], dof: usize) -> f64 {
     for w in rows.windows(2) {
         let (a, b) = (w[0], w[1]);
         let ab: f64 = (0..dof).map(|j| (b[j] - a[j]).powi(2)).sum();
-        let t = if ab > 0.0 { ((0..dof).map(|j| (p[j] - a[j]) * (b[j] - a[j])).sum::<f64>() / ab).clamp(0.0, 1.0) } else { 0.0 };
+        let t = if ab > 0.0 {
+            ((0..dof).map(|j| (p[j] - a[j]) * (b[j] - a[j])).sum::<f64>() / ab).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         let d2: f64 = (0..dof).map(|j| (a[j] + t * (b[j] - a[j]) - p[j]).powi(2)).sum();
         best = best.min(d2);
     }
@@ -589,7 +629,9 @@ fn absurdly_large_values_give_an_answer_or_an_error_never_a_panic() {
         assert!(sp.coeffs().iter().all(|c| c.is_finite()));
     }
     let big: Vec<f64> = (0..400).map(|k| 1e300 * ((k * 7919) % 13) as f64).collect();
-    if let Ok((sp, rep)) = CubicSpline::fit_recording(&big, 2, &FitOptions { best_effort: true, ..FitOptions::default() }) {
+    if let Ok((sp, rep)) =
+        CubicSpline::fit_recording(&big, 2, &FitOptions { best_effort: true, ..FitOptions::default() })
+    {
         assert!(rep.max_deviation.is_finite() && sp.coeffs().iter().all(|c| c.is_finite()), "{rep:?}");
     }
     let _ = Line::new(&[f64::MAX, 0.0], &[-f64::MAX, 0.0]);
@@ -606,8 +648,12 @@ fn knot_cap_is_respected() {
 #[test]
 fn clean_samples_of_a_cubic_are_fitted_exactly_with_one_segment() {
     // a straight-line recording with a varying speed: any cubic spline contains it
-    let samples: Vec<f64> =
-        (0..100).flat_map(|k| { let u = (k as f64 / 99.0).powi(2); [0.1 + 0.5 * u, -0.3 * u] }).collect();
+    let samples: Vec<f64> = (0..100)
+        .flat_map(|k| {
+            let u = (k as f64 / 99.0).powi(2);
+            [0.1 + 0.5 * u, -0.3 * u]
+        })
+        .collect();
     let opts = FitOptions { tolerance: 1e-12, initial_segments: 1, noise_deadband: 0.0, ..FitOptions::default() };
     let (sp, rep) = CubicSpline::fit_recording(&samples, 2, &opts).unwrap();
     assert_eq!((rep.knots, rep.iterations), (2, 1));
@@ -623,9 +669,18 @@ fn bad_recordings_return_the_right_error() {
         assert!(matches!(fit(&noisy, 3, FitOptions::with_tolerance(tol)), PathError::BadTolerance { .. }), "{tol}");
     }
     let d = FitOptions::default;
-    assert!(matches!(fit(&noisy, 3, FitOptions { min_samples_per_segment: 3, ..d() }), PathError::BadOption { name: "min_samples_per_segment", .. }));
-    assert!(matches!(fit(&noisy, 3, FitOptions { max_knots: 1, ..d() }), PathError::BadOption { name: "max_knots", .. }));
-    assert!(matches!(fit(&noisy, 3, FitOptions { initial_segments: 0, ..d() }), PathError::BadOption { name: "initial_segments", .. }));
+    assert!(matches!(
+        fit(&noisy, 3, FitOptions { min_samples_per_segment: 3, ..d() }),
+        PathError::BadOption { name: "min_samples_per_segment", .. }
+    ));
+    assert!(matches!(
+        fit(&noisy, 3, FitOptions { max_knots: 1, ..d() }),
+        PathError::BadOption { name: "max_knots", .. }
+    ));
+    assert!(matches!(
+        fit(&noisy, 3, FitOptions { initial_segments: 0, ..d() }),
+        PathError::BadOption { name: "initial_segments", .. }
+    ));
     for deadband in [-1.0, f64::NAN] {
         let e = fit(&noisy, 3, FitOptions { noise_deadband: deadband, ..d() });
         assert!(matches!(e, PathError::BadOption { name: "noise_deadband", .. }), "{e}");
@@ -643,7 +698,10 @@ fn bad_recordings_return_the_right_error() {
     assert_eq!(fit(&bad, 3, d()), PathError::NonFinite { row: 1234, joint: 1 });
     // moves only between two values: too few distinct parameters for a cubic
     let two: Vec<f64> = (0..50).map(|k| if k < 25 { 0.0 } else { 1.0 }).collect();
-    assert!(matches!(fit(&two, 1, FitOptions { noise_deadband: 0.0, ..d() }), PathError::TooFewWaypoints { got: 2, .. }));
+    assert!(matches!(
+        fit(&two, 1, FitOptions { noise_deadband: 0.0, ..d() }),
+        PathError::TooFewWaypoints { got: 2, .. }
+    ));
 }
 
 // ---------------------------------------------------------------- the bundled IRB140 recording
@@ -652,7 +710,9 @@ fn read_csv(path: &std::path::Path) -> (Vec<String>, Vec<f64>) {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let mut lines = text.lines();
     let header = lines.next().expect("header").split(',').map(str::to_owned).collect();
-    let values = lines.flat_map(|l| l.split(',').map(|v| v.trim().parse::<f64>().expect("number")).collect::<Vec<_>>()).collect();
+    let values = lines
+        .flat_map(|l| l.split(',').map(|v| v.trim().parse::<f64>().expect("number")).collect::<Vec<_>>())
+        .collect();
     (header, values)
 }
 
@@ -688,7 +748,10 @@ fn bundled_irb140_recording_trades_knots_for_deviation() {
     let mut last = 0;
     for tol in [1e-2, 3e-3, 1e-3, 6e-4] {
         let (_, rep) = CubicSpline::fit_recording(&samples, 6, &FitOptions::with_tolerance(tol)).unwrap();
-        println!("irb140 tol {tol:.0e} rad: {} knots, max dev {:.2e} rad, rms {:.2e} rad", rep.knots, rep.max_deviation, rep.rms_deviation);
+        println!(
+            "irb140 tol {tol:.0e} rad: {} knots, max dev {:.2e} rad, rms {:.2e} rad",
+            rep.knots, rep.max_deviation, rep.rms_deviation
+        );
         assert!(rep.knots > last, "tol {tol}: {} knots, not more than {last}", rep.knots);
         last = rep.knots;
     }

@@ -47,6 +47,15 @@ fn as_f64_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py,
     Ok(contiguous.cast_into::<PyArrayDyn<f64>>()?)
 }
 
+/// `numpy.ndim(obj)`, with a ragged or unconvertible input reported as `InputError`.
+pub fn ndim(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<usize> {
+    let py = obj.py();
+    py.import(intern!(py, "numpy"))?
+        .call_method1(intern!(py, "ndim"), (obj,))
+        .and_then(|d| d.extract())
+        .map_err(|e| input_err(format!("{name}: not convertible to a numeric array ({e})")))
+}
+
 fn shape_str(shape: &[usize]) -> String {
     let parts: Vec<String> = shape.iter().map(|d| d.to_string()).collect();
     if parts.len() == 1 {

@@ -16,7 +16,7 @@ use pvc_opt::models::{AccelerationLimits as RAcc, JointModels as RJoint, LinearD
 use pvc_opt::rows::{Constraint as RConstraint, PathPoint, Row, RowKind, RowLabel};
 use pyo3::prelude::*;
 
-use crate::arrays::{matrix, require_finite, scalar_or_vector_n, to_py1, vector, Matrix};
+use crate::arrays::{matrix, ndim, require_finite, scalar_or_vector_n, to_py1, vector, Matrix};
 use crate::errors::{guarded, input_err, ModelError};
 
 fn model_err(e: RustModelError) -> PyErr {
@@ -111,14 +111,10 @@ impl JointModels {
     }
 }
 
-/// `numpy.ndim(obj)`.
-pub fn ndim(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
-    obj.py().import("numpy")?.call_method1("ndim", (obj,))?.extract()
-}
 
 /// Reads `M` or `D`: an `(n, n)` matrix, or a 1-D array of its diagonal.
 fn square(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Matrix> {
-    if ndim(obj)? == 1 {
+    if ndim(obj, name)? == 1 {
         let v = vector(obj, name)?;
         let n = v.len();
         let mut data = vec![0.0; n * n];
@@ -220,9 +216,10 @@ impl RConstraint for GridRowsTable {
         for j in 0..self.n {
             let (p, q) = (&self.coeffs[i * self.n + j], &self.coeffs[(i + 1) * self.n + j]);
             let l = |k: usize| p[k] + t * (q[k] - p[k]);
-            // infinite bounds stay infinite (no inf - inf)
-            let bound = |k: usize| if p[k] == q[k] { p[k] } else { l(k) };
-            out.push(Row { m: l(0), c: l(1), d: l(2), g: l(3), lo: bound(4), hi: bound(5), label: RowLabel { kind: self.kind, joint: j } });
+            // an infinite bound at one end: take the tighter (finite) one, never inf - inf
+            let lo = if p[4].is_finite() && q[4].is_finite() { l(4) } else { p[4].max(q[4]) };
+            let hi = if p[5].is_finite() && q[5].is_finite() { l(5) } else { p[5].min(q[5]) };
+            out.push(Row { m: l(0), c: l(1), d: l(2), g: l(3), lo, hi, label: RowLabel { kind: self.kind, joint: j } });
         }
     }
 
@@ -256,7 +253,7 @@ fn kind_from(name: &str) -> PyResult<RowKind> {
 
 /// A bound given as a scalar, `(n,)` or `(N+1, n)`, expanded to `(N+1) × n`.
 fn bound_table(obj: &Bound<'_, PyAny>, name: &str, points: usize, n: usize) -> PyResult<Vec<f64>> {
-    if ndim(obj)? == 2 {
+    if ndim(obj, name)? == 2 {
         let m = crate::arrays::matrix_shape(obj, name, points, n, "(one row per grid point)")?;
         return Ok(m.data);
     }

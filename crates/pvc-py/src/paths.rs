@@ -248,7 +248,9 @@ impl Spline {
 fn coefficient_array(obj: &Bound<'_, PyAny>, nbreaks: usize) -> PyResult<(Vec<f64>, usize)> {
     let py = obj.py();
     let np = py.import("numpy")?;
-    let arr = np.call_method1("asarray", (obj,))?;
+    let arr = np
+        .call_method1("asarray", (obj,))
+        .map_err(|e| input_err(format!("coefficients: not convertible to a numeric array ({e})")))?;
     let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
     let segments = nbreaks.saturating_sub(1);
     if shape.len() != 3 || shape[0] != segments || shape[2] != 4 {
@@ -305,6 +307,11 @@ impl FitReport {
     #[getter]
     fn tolerance_met(&self) -> bool {
         self.0.tolerance_met
+    }
+    /// Estimated standard deviation of the recording's noise per joint (rad), shape `(n,)`.
+    #[getter]
+    fn noise_std<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        to_py1(py, self.0.noise_std.clone())
     }
     /// The parameter `s_k` in `[0, 1]` given to each sample, shape `(k,)`.
     #[getter]

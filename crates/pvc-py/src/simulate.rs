@@ -33,6 +33,9 @@ impl HintedPath for PathKind {
     }
 }
 
+/// Most control periods `simulate` may run (t_max / h), against runs that would not end.
+pub const MAX_PERIODS: f64 = 5e7;
+
 /// Everything `simulate` needs besides the PVC settings.
 struct Setup {
     models: RJoint,
@@ -140,6 +143,14 @@ pub fn simulate(
         None | Some("none") => false,
         Some(o) => return Err(input_err(format!("kinematics: expected 'auto', 'irb140' or None, got {o:?}"))),
     };
+    let t_limit = t_max.unwrap_or(10.0 * result.solution.traversal_time + 1.0);
+    if t_limit.is_finite() && t_limit / pvc.h > MAX_PERIODS {
+        return Err(input_err(format!(
+            "t_max = {t_limit} s at h = {} s would allow {:.3e} periods, more than {MAX_PERIODS:e}: lower t_max or raise h",
+            pvc.h,
+            t_limit / pvc.h
+        )));
+    }
     let (sq, sqd) = noise_std;
     let t_star = result.solution.time_optimal;
     let setup = Setup {
@@ -149,7 +160,7 @@ pub fn simulate(
         pid: pid_gains(n, kp, ki, kv)?,
         irb140,
         loop_settings: LoopSettings {
-            t_max: t_max.unwrap_or(10.0 * result.solution.traversal_time + 1.0),
+            t_max: t_limit,
             settle_time,
             t_star: Some(t_star),
             ..LoopSettings::default()

@@ -318,7 +318,8 @@ fn deviations(spline: &CubicSpline, samples: &[f64], s: &[f64]) -> Deviations {
     let dof = spline.dof();
     let view = spline.as_ref();
     let breaks = spline.breaks();
-    let mut dev = Deviations { max: 0.0, rms: 0.0, worst_sample: 0, worst_joint: 0, per_span: vec![0.0; breaks.len() - 1] };
+    let mut dev =
+        Deviations { max: 0.0, rms: 0.0, worst_sample: 0, worst_joint: 0, per_span: vec![0.0; breaks.len() - 1] };
     let (mut q, mut dq, mut ddq) = (vec![0.0; dof], vec![0.0; dof], vec![0.0; dof]);
     let (mut hint, mut span, mut sum_sq) = (0, 0, 0.0);
     for (k, &sk) in s.iter().enumerate() {

@@ -119,7 +119,8 @@ mod tests {
             }
             noise.push(acc);
         }
-        let samples: Vec<f64> = noise.iter().enumerate().map(|(k, e)| 0.3 * (k as f64 * 1e-3).sin() + 1e-4 * e).collect();
+        let samples: Vec<f64> =
+            noise.iter().enumerate().map(|(k, e)| 0.3 * (k as f64 * 1e-3).sin() + 1e-4 * e).collect();
         let sigma = noise_std(&samples, 1)[0];
         assert!((sigma / 1e-4 - 1.0).abs() < 0.03, "sigma = {sigma}");
     }

@@ -72,7 +72,8 @@ pub fn maximize(c: [f64; 2], hps: &[HalfPlane], order: &[u16], bx: &Box2) -> Lp 
     let mut active = [sx, sy];
     for i in 0..order.len() {
         let h = &hps[order[i] as usize];
-        if h.excess(p[0], p[1]) <= 0.0 {
+        // fast path: strictly inside without the slack (most constraints, most stages)
+        if h.ax * p[0] + h.ay * p[1] <= h.r || h.excess(p[0], p[1]) <= 0.0 {
             continue;
         }
         match on_line(c, h, hps, &order[..i], bx) {

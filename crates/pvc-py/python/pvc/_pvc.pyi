@@ -17,6 +17,7 @@ ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
 
 __version__: str
+__all__: list[str]
 
 # ---------------------------------------------------------------- errors
 
@@ -93,13 +94,15 @@ class Spline(Path):
         initial_segments: int = 4,
         max_knots: int = 1000,
         min_samples_per_segment: int = 8,
-        smoothing_window: int = 25,
+        noise_deadband: float = 4.0,
         best_effort: bool = False,
     ) -> tuple[Spline, FitReport]:
         """Least-squares C2 cubic spline through a dense recording (``samples`` of shape
         ``(k, n)``, rad), knots added until every sample is within ``tolerance`` (rad,
-        default 1e-3). ``max_knots`` caps the breakpoints (both ends included);
-        ``smoothing_window`` samples smooth the chord-length parameter only; with
+        default 1e-3). ``initial_segments``: equal knot spans of the first fit; ``max_knots``
+        caps the breakpoints (both ends included); ``min_samples_per_segment``: fewest
+        distinct samples per knot span (>= 4); ``noise_deadband``: radius of the chord-length
+        deadband in units of the estimated noise deviation (0: plain chord length); with
         ``best_effort`` the best fit is returned even when the tolerance is not met
         (``report.tolerance_met`` is then False), otherwise PathError. Releases the GIL."""
     @staticmethod
@@ -146,6 +149,9 @@ class FitReport:
     @property
     def tolerance_met(self) -> bool:
         """Whether ``max_deviation <= tolerance``."""
+    @property
+    def noise_std(self) -> FloatArray:
+        """Estimated standard deviation of the recording's noise per joint (rad), shape ``(n,)``."""
     @property
     def sample_s(self) -> FloatArray:
         """The parameter ``s_k`` in ``[0, 1]`` given to each sample, shape ``(k,)``."""
@@ -234,6 +240,9 @@ class GridConstraint(Constraint):
     @property
     def s(self) -> FloatArray:
         """The grid the coefficients are given on."""
+    @property
+    def intervals(self) -> int:
+        """``len(s) - 1``: the default ``intervals`` of a solve with this constraint."""
 
 # ---------------------------------------------------------------- solve
 
