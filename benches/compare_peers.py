@@ -99,6 +99,11 @@ def traversal_time(s: np.ndarray, b: np.ndarray) -> float:
 def dense_violation(prob: Problem, b: np.ndarray) -> float:
     """Largest relative violation of the velocity and acceleration rows on a grid
     DENSE_FACTOR× denser than the solve grid (both ends of each interval included)."""
+    return dense_worst(prob, b)[0]
+
+
+def dense_worst(prob: Problem, b: np.ndarray) -> tuple[float, str]:
+    """`dense_violation` and where it is: "velocity"/"acceleration", joint (1-based), `s`."""
     s = prob.grid
     b = np.maximum(np.asarray(b, dtype=float), 0.0)
     a = np.diff(b) / (2.0 * np.diff(s))
@@ -111,8 +116,13 @@ def dense_violation(prob: Problem, b: np.ndarray) -> float:
     acc = dq * aa[:, None] + ddq * bb[:, None]
     acc_hi = (acc - prob.qdd_max[None, :]) / np.abs(prob.qdd_max[None, :])
     acc_lo = (prob.qdd_min[None, :] - acc) / np.abs(prob.qdd_min[None, :])
-    worst = max(vel.max(), acc_hi.max(), acc_lo.max())
-    return float(max(worst, 0.0))
+    acc_worst = np.maximum(acc_hi, acc_lo)
+    worst, where = 0.0, "-"
+    for kind, v in (("velocity", vel), ("acceleration", acc_worst)):
+        i, j = np.unravel_index(np.argmax(v), v.shape)
+        if v[i, j] > worst:
+            worst, where = float(v[i, j]), f"{kind} q{j + 1} at s={ss[i]:.4f}"
+    return worst, where
 
 
 @dataclass
@@ -125,6 +135,8 @@ class Result:
     dense: float
     note: str = ""
     cpu_s: float = math.nan
+    worst: str = ""
+    b: np.ndarray | None = None  # the tool's b_k = ṡ², when it produced one
 
 
 def best_of(repeat: int, fn):
@@ -204,7 +216,7 @@ def run_toppra(prob: Problem, repeat: int) -> Result:
     if sd is None or np.any(np.isnan(sd)):
         return Result("toppra (seidel)", len(prob.grid) - 1, t, math.nan, "failed", math.nan)
     b = np.asarray(sd) ** 2
-    return Result("toppra (seidel)", len(prob.grid) - 1, t, traversal_time(prob.grid, b), "ok", dense_violation(prob, b))
+    return Result("toppra (seidel)", len(prob.grid) - 1, t, traversal_time(prob.grid, b), "ok", dense_violation(prob, b), b=b)
 
 
 # ---------------------------------------------------------------------------------------
@@ -242,7 +254,7 @@ def run_copp_socp(prob: Problem, repeat: int) -> Result:
     b = np.asarray(res.a)
     return Result(
         "copp-py copp2_socp (Clarabel)", n, t, traversal_time(prob.grid, b), status,
-        dense_violation(prob, b), f"{res.iterations} it",
+        dense_violation(prob, b), f"{res.iterations} it", b=b,
     )
 
 
@@ -261,7 +273,7 @@ def run_copp_ra(prob: Problem, repeat: int) -> Result:
     except Exception as exc:  # report, do not abort the comparison
         return Result("copp-py topp2_ra", n, math.nan, math.nan, f"error: {exc}", math.nan)
     b = np.asarray(a)
-    return Result("copp-py topp2_ra", n, t, traversal_time(prob.grid, b), "ok", dense_violation(prob, b))
+    return Result("copp-py topp2_ra", n, t, traversal_time(prob.grid, b), "ok", dense_violation(prob, b), b=b)
 
 
 # ---------------------------------------------------------------------------------------
@@ -320,7 +332,7 @@ def run_cvxpy(prob: Problem, repeat: int, collocation: str = "ends") -> Result:
     it = problem.solver_stats.num_iters
     return Result(
         tool, n, t, traversal_time(s, bv), status, dense_violation(prob, bv),
-        f"{it} it, solver {problem.solver_stats.solve_time:.3f} s",
+        f"{it} it, solver {problem.solver_stats.solve_time:.3f} s", b=bv,
     )
 
 
@@ -337,7 +349,7 @@ def fmt_row(r: Result, ref: Result) -> str:
     cpu_ratio = r.cpu_s / ref.cpu_s if ref.cpu_s > 0 and math.isfinite(r.cpu_s) else math.nan
     return (
         f"| {r.tool} | {r.intervals} | {r.time_s * 1e3:.1f} | {ratio:.2f} | {r.cpu_s * 1e3:.1f} | {cpu_ratio:.2f} "
-        f"| {r.T:.6f} | {r.status} | {r.dense:.2e} | {r.note} |"
+        f"| {r.T:.6f} | {r.status} | {r.dense:.2e} | {r.worst} | {r.note} |"
     )
 
 
@@ -362,8 +374,8 @@ def main() -> int:
     ]
     too_slow: set[str] = set()
     results: list[Result] = []
-    print("| tool | N | wall (ms) | × pvc | CPU (ms) | × pvc | T (s) | status | dense violation | note |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("| tool | N | wall (ms) | × pvc | CPU (ms) | × pvc | T (s) | status | dense violation | worst at | note |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for n in args.intervals:
         with tempfile.TemporaryDirectory() as tmp:
             export = os.path.join(tmp, "problem.json")
@@ -379,6 +391,7 @@ def main() -> int:
                 f"{ours['clarabel_iterations']} it, own check {ours['dense_violation']:.2e}",
                 cpu_s=ours.get("cpu_time_s") or math.nan,
             )
+            mine.worst = dense_worst(prob, np.asarray(prob.ours["b"]))[1]
         results.append(mine)
         print(fmt_row(mine, mine), flush=True)
         for name, run in runners:
@@ -387,13 +400,15 @@ def main() -> int:
             LAST_CPU[0] = math.nan
             r = run(prob, args.repeat if n <= 1000 else 1)
             r.cpu_s = LAST_CPU[0]
+            if r.b is not None:
+                r.dense, r.worst = dense_worst(prob, r.b)
             if math.isfinite(r.time_s) and r.time_s > args.slow_limit:
                 too_slow.add(name)
             results.append(r)
             print(fmt_row(r, mine), flush=True)
     if args.json:
         with open(args.json, "w", encoding="utf-8") as fh:
-            json.dump([r.__dict__ for r in results], fh, indent=1)
+            json.dump([{k: v for k, v in r.__dict__.items() if k != "b"} for r in results], fh, indent=1)
     return 0
 
 

@@ -9,6 +9,10 @@
 //! PVC: α = 500, k = 50, the defaults otherwise. Each benchmark runs without and with the
 //! IRB140 forward kinematics for the TCP error (`_with_tcp_error`; `numpy_loop.py` computes it).
 //!
+//! Each is measured in wall time and (`cpu/…`) in CPU time of the benchmark thread, which
+//! stays meaningful when other jobs share the cores; `cpu/part_…` measure the parts of one
+//! period alone.
+//!
 //! Run: `cargo bench -p pvc-benches --bench closed_loop`.
 
 use criterion::{criterion_group, Criterion};
@@ -20,14 +24,29 @@ use pvc_core::pvc::PvcSettings;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-/// CPU time of the calling thread in ns, from `/proc/thread-self/schedstat` (its first
-/// field); falls back to a monotonic clock where that file does not exist.
+/// CPU time of the calling thread in ns: `clock_gettime(CLOCK_THREAD_CPUTIME_ID)` on Linux
+/// (exact to the nanosecond, unlike `/proc/thread-self/schedstat`, which advances only at
+/// scheduler events and reads 0 over short samples); a monotonic clock elsewhere.
 fn thread_cpu_ns() -> u64 {
+    #[cfg(target_os = "linux")]
+    {
+        #[repr(C)]
+        struct Timespec {
+            tv_sec: i64,
+            tv_nsec: i64,
+        }
+        extern "C" {
+            fn clock_gettime(clock: i32, tp: *mut Timespec) -> i32;
+        }
+        const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+        let mut ts = Timespec { tv_sec: 0, tv_nsec: 0 };
+        // SAFETY: `ts` is a valid, writable timespec; the call only writes it.
+        if unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) } == 0 {
+            return ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64;
+        }
+    }
     static START: std::sync::OnceLock<Instant> = std::sync::OnceLock::new();
-    let from_proc = std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|t| t.split_whitespace().next().and_then(|f| f.parse::<u64>().ok()));
-    from_proc.unwrap_or_else(|| START.get_or_init(Instant::now).elapsed().as_nanos() as u64)
+    START.get_or_init(Instant::now).elapsed().as_nanos() as u64
 }
 
 /// Runs `f` `iters` times and returns the CPU time of this thread it took.

@@ -10,11 +10,11 @@
 //!
 //! Each case is measured in wall time (`pvc_step/…`) and in CPU time of the benchmark thread
 //! (`pvc_step_cpu/…`, from Linux's `/proc/thread-self/schedstat`, read once per criterion
-//! sample of many periods), which stays meaningful when other jobs share the cores.
+//! sample of ~0.5 s, flat sampling), which stays meaningful when other jobs share the cores.
 //!
 //! Run: `cargo bench -p pvc-benches --bench pvc_step`.
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, Criterion, SamplingMode};
 use pvc_core::profile::Profile;
 use pvc_core::pvc::{Pvc, PvcSettings};
 use std::hint::black_box;
@@ -31,7 +31,7 @@ fn thread_cpu_ns() -> u64 {
 }
 
 const BETA1: [f64; 6] = [0.30, -0.25, 0.20, 0.15, -0.10, 0.05];
-const BETA2: [f64; 6] = [0.0, 0.02, 0.04, 0.06, 0.08, 0.10];
+const BETA2: [f64; 6] = [0.0, 2e-5, 4e-5, 6e-5, 8e-5, 1e-4];
 const TAU_MAX: [f64; 6] = [0.0035; 6];
 const TAU_MIN: [f64; 6] = [-0.0035; 6];
 
@@ -49,15 +49,19 @@ fn bench_case(c: &mut Criterion, name: &str, settings: PvcSettings) {
     let (s, v1, v2) = profile_tables();
     let p = Profile::new(&s, &v1, &v2).expect("fixture profile is valid");
     let mut pvc = Pvc::for_profile(settings, &p).expect("fixture settings are valid");
-    let beta2: [f64; 6] = std::array::from_fn(|j| BETA2[j] * 1e-3);
-    let mut period = |pvc: &mut Pvc| {
+    let period = |pvc: &mut Pvc| {
         if pvc.finished() {
             pvc.reset();
         }
-        black_box(pvc.step(&p, black_box(&BETA1), black_box(&beta2), &TAU_MIN, &TAU_MAX))
+        black_box(pvc.step(&p, black_box(&BETA1), black_box(&BETA2), &TAU_MIN, &TAU_MAX))
     };
-    c.bench_function(&format!("pvc_step/{name}"), |b| b.iter(|| period(&mut pvc)));
-    c.bench_function(&format!("pvc_step_cpu/{name}"), |b| {
+    let mut group = c.benchmark_group("pvc_step");
+    group.bench_function(name, |b| b.iter(|| period(&mut pvc)));
+    group.finish();
+    // flat sampling, 20 samples of ~0.5 s each: far above schedstat's tick resolution
+    let mut group = c.benchmark_group("pvc_step_cpu");
+    group.sampling_mode(SamplingMode::Flat).sample_size(20).measurement_time(Duration::from_secs(10));
+    group.bench_function(name, |b| {
         b.iter_custom(|iters| {
             let start = thread_cpu_ns();
             for _ in 0..iters {
@@ -66,6 +70,7 @@ fn bench_case(c: &mut Criterion, name: &str, settings: PvcSettings) {
             Duration::from_nanos(thread_cpu_ns().saturating_sub(start))
         })
     });
+    group.finish();
 }
 
 fn pvc_step(c: &mut Criterion) {

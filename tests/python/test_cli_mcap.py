@@ -81,9 +81,11 @@ def test_thesis_2axis_log_matches_its_summary(tmp_path):
         schema, channel = items[0][0], items[0][1]
         assert schema.encoding == "jsonschema" and channel.message_encoding == "json"
         assert schema.name == EXPECTED_SCHEMAS[topic]
-        props = json.loads(schema.data)["properties"]
+        doc = json.loads(schema.data)
+        props, required = doc["properties"], set(doc.get("required", []))
         for *_, data in items:
             assert set(data) <= set(props), (topic, set(data) - set(props))
+            assert required <= set(data), (topic, required - set(data))
 
     # counts: the file's statistics, the messages read, and the run's own figures agree
     counts = {t: len(v) for t, v in topics.items()}

@@ -23,6 +23,7 @@ mod plot;
 mod problem;
 mod progress;
 mod result;
+mod sim_report;
 mod simulate;
 mod solve;
 
@@ -121,17 +122,64 @@ enum Command {
 fn run(cli: Cli) -> Result<String, error::CliError> {
     let (quiet, json) = (cli.quiet, cli.json);
     match cli.command {
-        Command::Solve { problem, output, csv, plot, mcap, intervals } => {
-            let out = solve::Outputs { json: output, csv, plot, mcap, intervals };
+        Command::Solve {
+            problem,
+            output,
+            csv,
+            plot,
+            mcap,
+            intervals,
+        } => {
+            let out = solve::Outputs {
+                json: output,
+                csv,
+                plot,
+                mcap,
+                intervals,
+            };
             solve::run(&problem, &out, quiet, json)
         }
-        Command::Simulate { problem, result, alpha, k, h, sfeps, model_error, seed, t_max, mcap, plot, output, intervals } => {
-            let o = simulate::Overrides { alpha, k, h, sfeps, model_error, seed, t_max, result, intervals };
-            let out = simulate::SimOutputs { mcap, plot, json: output };
+        Command::Simulate {
+            problem,
+            result,
+            alpha,
+            k,
+            h,
+            sfeps,
+            model_error,
+            seed,
+            t_max,
+            mcap,
+            plot,
+            output,
+            intervals,
+        } => {
+            let o = simulate::Overrides {
+                alpha,
+                k,
+                h,
+                sfeps,
+                model_error,
+                seed,
+                t_max,
+                result,
+                intervals,
+            };
+            let out = simulate::SimOutputs {
+                mcap,
+                plot,
+                json: output,
+            };
             simulate::run(&problem, &o, &out, quiet, json)
         }
         Command::Inspect { log } => inspect::run(&log, json),
     }
+}
+
+/// Prints to stdout; a closed pipe (`pvc-cli … | head`) is not an error.
+pub fn print_stdout(text: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stdout(), "{}", text.trim_end());
 }
 
 fn main() -> ExitCode {
@@ -140,7 +188,7 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(text) => {
             if !quiet {
-                println!("{}", text.trim_end());
+                print_stdout(&text);
             }
             ExitCode::SUCCESS
         }

@@ -8,7 +8,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use pvc_core::closed_loop::{ClosedLoop, LoopSettings, Outcome, RunMetrics, Sink, StepRecord, REASONS};
+use pvc_core::closed_loop::{ClosedLoop, LoopSettings, Outcome, RunMetrics, Sink, StepRecord};
 use pvc_core::controller::{PidGains, ThesisController};
 use pvc_core::kinematics::Irb140;
 use pvc_core::path::PathEval;
@@ -19,9 +19,9 @@ use pvc_log::{reason_name, Level, LogError, NominalPoint, RunInfo, RunLog};
 
 use crate::build::{self, CliPath};
 use crate::error::CliError;
-use crate::plot::{Figure, Panel, Series, Stroke};
 use crate::problem::{self, PvcSpec};
 use crate::result::ResultFile;
+use crate::sim_report::{run_figure, summary_entries, summary_json, summary_text};
 use crate::solve::{prepare, Prepared};
 
 /// Command-line overrides of the problem's `[simulate]` section.
@@ -60,9 +60,17 @@ pub struct SimOutputs {
 
 /// Parses `JOINT=FACTOR` (joint 1-based).
 pub fn parse_model_error(s: &str) -> Result<(usize, f64), String> {
-    let (j, f) = s.split_once('=').ok_or_else(|| format!("`{s}`: expected JOINT=FACTOR, e.g. 1=0.8"))?;
-    let j: usize = j.trim().parse().map_err(|_| format!("`{j}` is not a joint number (1, 2, …)"))?;
-    let f: f64 = f.trim().parse().map_err(|_| format!("`{f}` is not a number"))?;
+    let (j, f) = s
+        .split_once('=')
+        .ok_or_else(|| format!("`{s}`: expected JOINT=FACTOR, e.g. 1=0.8"))?;
+    let j: usize = j
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{j}` is not a joint number (1, 2, …)"))?;
+    let f: f64 = f
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{f}` is not a number"))?;
     if j == 0 {
         return Err("joints are numbered from 1".into());
     }
@@ -87,8 +95,7 @@ pub fn run_info(prep: &Prepared, command: &str) -> RunInfo {
     }
 }
 
-fn nominal_points(r: &ResultFile, lo: &[f64], hi: &[f64]) -> Vec<NominalPoint> {
-    let _ = (lo, hi);
+fn nominal_points(r: &ResultFile) -> Vec<NominalPoint> {
     let t = r.node_times();
     (0..r.s.len())
         .map(|k| NominalPoint {
@@ -103,8 +110,8 @@ fn nominal_points(r: &ResultFile, lo: &[f64], hi: &[f64]) -> Vec<NominalPoint> {
 }
 
 /// Writes the nominal profile (`/profile/nominal`, one message per grid point).
-pub fn log_nominal(log: &mut RunLog, r: &ResultFile, lo: &[f64], hi: &[f64]) -> Result<(), LogError> {
-    for p in nominal_points(r, lo, hi) {
+pub fn log_nominal(log: &mut RunLog, r: &ResultFile) -> Result<(), LogError> {
+    for p in nominal_points(r) {
         log.nominal(&p)?;
     }
     Ok(())
@@ -141,7 +148,12 @@ fn pvc_settings(spec: &PvcSpec, o: &Overrides) -> Result<PvcSettings, CliError> 
     s.integrator = match spec.integrator.as_deref() {
         None | Some("exact") => Integrator::ExactConstantAcceleration,
         Some("forward_euler") => Integrator::ForwardEuler,
-        Some(x) => return Err(CliError::invalid("simulate.pvc.integrator", format!("`{x}`: expected exact or forward_euler"))),
+        Some(x) => {
+            return Err(CliError::invalid(
+                "simulate.pvc.integrator",
+                format!("`{x}`: expected exact or forward_euler"),
+            ))
+        }
     };
     s.interpolation = match spec.interpolation.as_deref() {
         None | Some("squared_speed") => Interpolation::SquaredSpeed,
@@ -152,10 +164,16 @@ fn pvc_settings(spec: &PvcSpec, o: &Overrides) -> Result<PvcSettings, CliError> 
         }
     };
     if let Some(t) = spec.beta_filter_time_constant {
-        problem::check_scalar("simulate.pvc.beta_filter_time_constant", t, |x| x > 0.0, "> 0 s")?;
+        problem::check_scalar(
+            "simulate.pvc.beta_filter_time_constant",
+            t,
+            |x| x > 0.0,
+            "> 0 s",
+        )?;
         s.beta_filter_time_constant = Some(t);
     }
-    s.validate().map_err(|e| CliError::invalid("simulate.pvc", e.to_string()))?;
+    s.validate()
+        .map_err(|e| CliError::invalid("simulate.pvc", e.to_string()))?;
     Ok(s)
 }
 
@@ -174,45 +192,106 @@ struct LoopParts {
 fn loop_parts(prep: &Prepared, o: &Overrides) -> Result<LoopParts, CliError> {
     let n = prep.dof;
     if n > pvc_core::pvc::MAX_DOF {
-        let m = format!("has {n} joints; the PVC simulates at most {}", pvc_core::pvc::MAX_DOF);
+        let m = format!(
+            "has {n} joints; the PVC simulates at most {}",
+            pvc_core::pvc::MAX_DOF
+        );
         return Err(CliError::invalid("path", m));
     }
     let sim = &prep.loaded.problem.simulate;
-    let Some((gain, time_constant)) = build::joint_parameters(&prep.loaded.problem.model, n)? else {
+    let Some((gain, time_constant)) = build::joint_parameters(&prep.loaded.problem.model, n)?
+    else {
         let m = "simulate needs joint models or a diagonal linear model with positive M, D (coupled M, D cannot be simulated yet)";
         return Err(CliError::invalid("model", m));
     };
     if let Some(j) = time_constant.iter().position(|&t| t <= 0.0) {
-        return Err(CliError::invalid("model.time_constant", format!("joint {}: the plant needs T > 0 s", j + 1)));
+        return Err(CliError::invalid(
+            "model.time_constant",
+            format!("joint {}: the plant needs T > 0 s", j + 1),
+        ));
     }
     let c = &sim.controller;
     let kp = problem::per_joint("simulate.controller.kp", &c.kp, n, |_| 20.0)?;
     let ki = problem::per_joint("simulate.controller.ki", &c.ki, n, |_| 1.0)?;
-    let kv = problem::per_joint("simulate.controller.kv", &c.kv, n, |j| if j < 3 { 0.5 } else { 0.3 })?;
-    let pid = (0..n).map(|j| PidGains { kp: kp[j], ki: ki[j], kv: kv[j] }).collect();
-    let mut gain_factor = problem::per_joint("simulate.plant.gain_factor", &sim.plant.gain_factor, n, |_| 1.0)?;
+    let kv = problem::per_joint("simulate.controller.kv", &c.kv, n, |j| {
+        if j < 3 {
+            0.5
+        } else {
+            0.3
+        }
+    })?;
+    let pid = (0..n)
+        .map(|j| PidGains {
+            kp: kp[j],
+            ki: ki[j],
+            kv: kv[j],
+        })
+        .collect();
+    let mut gain_factor = problem::per_joint(
+        "simulate.plant.gain_factor",
+        &sim.plant.gain_factor,
+        n,
+        |_| 1.0,
+    )?;
     for &(j, f) in &o.model_error {
         if j > n {
-            return Err(CliError::invalid("--model-error", format!("joint {j} does not exist (the path has {n} joints)")));
+            return Err(CliError::invalid(
+                "--model-error",
+                format!("joint {j} does not exist (the path has {n} joints)"),
+            ));
         }
         gain_factor[j - 1] = f;
     }
     if let Some(j) = gain_factor.iter().position(|&f| f <= 0.0) {
-        return Err(CliError::invalid("simulate.plant.gain_factor", format!("joint {}: factor must be > 0", j + 1)));
+        return Err(CliError::invalid(
+            "simulate.plant.gain_factor",
+            format!("joint {}: factor must be > 0", j + 1),
+        ));
     }
-    let nq = problem::per_joint("simulate.plant.noise_position", &sim.plant.noise_position, n, |_| 0.0)?;
-    let nqd = problem::per_joint("simulate.plant.noise_velocity", &sim.plant.noise_velocity, n, |_| 0.0)?;
+    let nq = problem::per_joint(
+        "simulate.plant.noise_position",
+        &sim.plant.noise_position,
+        n,
+        |_| 0.0,
+    )?;
+    let nqd = problem::per_joint(
+        "simulate.plant.noise_velocity",
+        &sim.plant.noise_velocity,
+        n,
+        |_| 0.0,
+    )?;
     if nq.iter().chain(&nqd).any(|&x| x < 0.0) {
-        return Err(CliError::invalid("simulate.plant.noise_*", "standard deviations must be ≥ 0"));
+        return Err(CliError::invalid(
+            "simulate.plant.noise_*",
+            "standard deviations must be ≥ 0",
+        ));
     }
     let seed = o.seed.or(sim.plant.seed).unwrap_or(1);
-    let noise = nq.iter().chain(&nqd).any(|&x| x > 0.0).then_some((nq, nqd, seed));
+    let noise = nq
+        .iter()
+        .chain(&nqd)
+        .any(|&x| x > 0.0)
+        .then_some((nq, nqd, seed));
     let kinematics = match sim.kinematics.as_deref() {
-        None if n == 6 => Some(Irb140 { tool: sim.tool.unwrap_or([0.0; 3]) }),
+        None if n == 6 => Some(Irb140 {
+            tool: sim.tool.unwrap_or([0.0; 3]),
+        }),
         None | Some("none") => None,
-        Some("irb140") if n == 6 => Some(Irb140 { tool: sim.tool.unwrap_or([0.0; 3]) }),
-        Some("irb140") => return Err(CliError::invalid("simulate.kinematics", format!("irb140 needs 6 joints, the path has {n}"))),
-        Some(x) => return Err(CliError::invalid("simulate.kinematics", format!("`{x}`: expected irb140 or none"))),
+        Some("irb140") if n == 6 => Some(Irb140 {
+            tool: sim.tool.unwrap_or([0.0; 3]),
+        }),
+        Some("irb140") => {
+            return Err(CliError::invalid(
+                "simulate.kinematics",
+                format!("irb140 needs 6 joints, the path has {n}"),
+            ))
+        }
+        Some(x) => {
+            return Err(CliError::invalid(
+                "simulate.kinematics",
+                format!("`{x}`: expected irb140 or none"),
+            ))
+        }
     };
     if let Some(tool) = sim.tool {
         problem::check_finite("simulate.tool", &tool)?;
@@ -222,38 +301,67 @@ fn loop_parts(prep: &Prepared, o: &Overrides) -> Result<LoopParts, CliError> {
         problem::check_scalar("simulate.t_max", t, |x| x > 0.0, "> 0 s")?;
     }
     let pvc = pvc_settings(&sim.pvc, o)?;
-    Ok(LoopParts { pvc, gain, time_constant, pid, gain_factor, noise, kinematics, t_max })
+    Ok(LoopParts {
+        pvc,
+        gain,
+        time_constant,
+        pid,
+        gain_factor,
+        noise,
+        kinematics,
+        t_max,
+    })
 }
 
 fn profile_result(prep: &Prepared, o: &Overrides, quiet: bool) -> Result<ResultFile, CliError> {
     let Some(file) = &o.result else {
         let sol = crate::solve::run_solver(prep, quiet)?;
-        return Ok(ResultFile::from_solution(&sol, &prep.loaded.file.display().to_string(), &prep.input_unit));
+        return Ok(ResultFile::from_solution(
+            &sol,
+            &prep.loaded.file.display().to_string(),
+            &prep.input_unit,
+        ));
     };
     let r = ResultFile::read(file)?;
     let (s0, sf) = prep.path.path.s_range();
     let (r0, rf) = (r.s[0], r.s[r.s.len() - 1]);
-    let bad = |message: String| CliError::Result { file: file.clone(), message };
+    let bad = |message: String| CliError::Result {
+        file: file.clone(),
+        message,
+    };
     if r.dof != prep.dof {
-        return Err(bad(format!("is for {} joints, the problem's path has {}", r.dof, prep.dof)));
+        return Err(bad(format!(
+            "is for {} joints, the problem's path has {}",
+            r.dof, prep.dof
+        )));
     }
     if (r0 - s0).abs() > 1e-9 || (rf - sf).abs() > 1e-9 {
-        return Err(bad(format!("profile covers s ∈ [{r0}, {rf}], the path s ∈ [{s0}, {sf}]")));
+        return Err(bad(format!(
+            "profile covers s ∈ [{r0}, {rf}], the path s ∈ [{s0}, {sf}]"
+        )));
     }
     Ok(r)
 }
 
 /// Per-period series kept for plots and the summary.
 #[derive(Default)]
-struct Series6 {
-    sigma: Vec<f64>,
-    sigma_dot: Vec<f64>,
-    sigma_ddot: Vec<f64>,
-    v1: Vec<f64>,
-    v2: Vec<f64>,
-    gamma: Vec<f64>,
-    tcp_mm: Vec<[f64; 3]>,
-    tau_normalized: Vec<Vec<f64>>,
+pub struct Series6 {
+    /// σ.
+    pub sigma: Vec<f64>,
+    /// σ̇ (1/s).
+    pub sigma_dot: Vec<f64>,
+    /// σ̈ (1/s²).
+    pub sigma_ddot: Vec<f64>,
+    /// v1(σ) (1/s).
+    pub v1: Vec<f64>,
+    /// v2(σ) (1/s²).
+    pub v2: Vec<f64>,
+    /// γ.
+    pub gamma: Vec<f64>,
+    /// TCP error (mm).
+    pub tcp_mm: Vec<[f64; 3]>,
+    /// Inputs relative to their limits.
+    pub tau_normalized: Vec<Vec<f64>>,
 }
 
 /// The sink: every period to MCAP and to the plot series; events on reason changes.
@@ -299,24 +407,39 @@ impl Recorder<'_> {
     fn events(&mut self, rec: &StepRecord) {
         let (t, o) = (rec.t, &rec.pvc);
         if o.reason != self.last_reason {
-            let joint = o.limiting_joint.map(|j| format!(", joint {}", j + 1)).unwrap_or_default();
+            let joint = o
+                .limiting_joint
+                .map(|j| format!(", joint {}", j + 1))
+                .unwrap_or_default();
             let text = format!("{} at σ = {:.4}{joint}", reason_name(o.reason), rec.sigma);
             let level = match o.reason {
                 Reason::Stalled | Reason::InvalidInput | Reason::BoundsInverted => Level::Warning,
                 _ => Level::Info,
             };
-            let important = matches!(o.reason, Reason::Stalled | Reason::InvalidInput | Reason::Stopped | Reason::Stopping);
+            let important = matches!(
+                o.reason,
+                Reason::Stalled | Reason::InvalidInput | Reason::Stopped | Reason::Stopping
+            );
             if important || self.transitions < MAX_TRANSITION_EVENTS {
                 self.put(|log| log.event(t, level, &text));
             } else if self.transitions == MAX_TRANSITION_EVENTS {
-                self.put(|log| log.event(t, Level::Info, "further reason changes are not logged (see /pvc/state.reason)"));
+                self.put(|log| {
+                    log.event(
+                        t,
+                        Level::Info,
+                        "further reason changes are not logged (see /pvc/state.reason)",
+                    )
+                });
             }
             self.transitions += 1;
             self.last_reason = o.reason;
         }
         if !self.scaling_logged && o.gamma < 1.0 - 1e-9 {
             self.scaling_logged = true;
-            let text = format!("scaling engaged: γ = {:.4} at σ = {:.4}", o.gamma, rec.sigma);
+            let text = format!(
+                "scaling engaged: γ = {:.4} at σ = {:.4}",
+                o.gamma, rec.sigma
+            );
             self.put(|log| log.event(t, Level::Info, &text));
         }
     }
@@ -353,17 +476,29 @@ impl Sink for Recorder<'_> {
 }
 
 /// What a run produced, for the summary.
-struct Run {
-    metrics: RunMetrics,
-    series: Series6,
-    limiting: Vec<u64>,
-    t_star: f64,
-    failure: Option<String>,
-    nominal_time: f64,
+pub struct Run {
+    /// The loop's metrics.
+    pub metrics: RunMetrics,
+    /// Per-period series for the figure.
+    pub series: Series6,
+    /// Saturated periods per limiting joint.
+    pub limiting: Vec<u64>,
+    /// Time-optimal traversal time (s).
+    pub t_star: f64,
+    /// Why the run did not finish, if it did not.
+    pub failure: Option<String>,
+    /// Traversal time of the nominal (possibly smoothed) profile (s).
+    pub nominal_time: f64,
 }
 
 /// `simulate`: the whole command. Returns the stdout text.
-pub fn run(file: &Path, o: &Overrides, out: &SimOutputs, quiet: bool, json: bool) -> Result<String, CliError> {
+pub fn run(
+    file: &Path,
+    o: &Overrides,
+    out: &SimOutputs,
+    quiet: bool,
+    json: bool,
+) -> Result<String, CliError> {
     let prep = prepare(file, o.intervals)?;
     let parts = loop_parts(&prep, o)?;
     for p in [&out.mcap, &out.json].into_iter().flatten() {
@@ -394,45 +529,86 @@ pub fn run(file: &Path, o: &Overrides, out: &SimOutputs, quiet: bool, json: bool
         finish?;
     }
     if let Some(dir) = &out.plot {
-        std::fs::create_dir_all(dir).map_err(|e| CliError::Write { file: dir.clone(), message: e.to_string() })?;
+        std::fs::create_dir_all(dir).map_err(|e| CliError::Write {
+            file: dir.clone(),
+            message: e.to_string(),
+        })?;
         crate::plot::save(&run_figure(&result, &run), dir, "simulate")?;
     }
     if let Some(p) = &out.json {
         crate::output::write_atomic(p, summary.to_string().as_bytes())?;
     }
     if let Some(f) = &run.failure {
+        // the summary of a failed run still goes to stdout, the error to stderr
+        if json {
+            crate::print_stdout(&serde_json::to_string_pretty(&summary).unwrap_or_default());
+        } else if !quiet {
+            crate::print_stdout(&summary_text(&prep, &run));
+        }
         return Err(CliError::Simulation(f.clone()));
     }
     if json {
-        return serde_json::to_string_pretty(&summary).map_err(|e| CliError::Write { file: "stdout".into(), message: e.to_string() });
+        return serde_json::to_string_pretty(&summary).map_err(|e| CliError::Write {
+            file: "stdout".into(),
+            message: e.to_string(),
+        });
     }
     Ok(summary_text(&prep, &run))
 }
 
-fn simulate(prep: &Prepared, parts: &LoopParts, r: &ResultFile, log: Option<&mut RunLog>, quiet: bool) -> Result<Run, CliError> {
+fn simulate(
+    prep: &Prepared,
+    parts: &LoopParts,
+    r: &ResultFile,
+    log: Option<&mut RunLog>,
+    quiet: bool,
+) -> Result<Run, CliError> {
     let n = prep.dof;
     let path: &CliPath = &prep.path.path;
-    let profile = Profile::new(&r.s, &r.v1, &r.v2).map_err(|e| CliError::Solve(format!("profile unusable: {e:?}")))?;
+    let profile = Profile::new(&r.s, &r.v1, &r.v2)
+        .map_err(|e| CliError::Solve(format!("profile unusable: {e:?}")))?;
     let setup = |e: String| CliError::Simulation(format!("setup: {e}"));
     let (s0, _) = profile.s_range();
     let (mut q0, mut dq, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     path.eval(s0, &mut q0, &mut dq, &mut ddq);
-    let controller = ThesisController::new(&parts.gain, &parts.time_constant, &parts.pid).map_err(|e| setup(e.to_string()))?;
+    let controller = ThesisController::new(&parts.gain, &parts.time_constant, &parts.pid)
+        .map_err(|e| setup(e.to_string()))?;
     let mut plant = JointPlant::new(&parts.gain, &parts.time_constant, &q0)
         .and_then(|p| p.with_gain_factors(&parts.gain_factor))
         .and_then(|p| p.with_input_limits(&prep.input_min, &prep.input_max))
         .map_err(|e| setup(e.to_string()))?;
     if let Some((nq, nqd, seed)) = &parts.noise {
-        plant = plant.with_noise(nq, nqd, *seed).map_err(|e| setup(e.to_string()))?;
+        plant = plant
+            .with_noise(nq, nqd, *seed)
+            .map_err(|e| setup(e.to_string()))?;
     }
     let pvc = Pvc::new(parts.pvc, profile.s_range()).map_err(|e| setup(e.to_string()))?;
     // T*: the time-optimal traversal time (before smoothing), the thesis's reference.
-    let t_star = if r.time_optimal > 0.0 { r.time_optimal } else { r.traversal_time };
+    let t_star = if r.time_optimal > 0.0 {
+        r.time_optimal
+    } else {
+        r.traversal_time
+    };
     let t_max = parts.t_max.unwrap_or(10.0 * r.traversal_time + 1.0);
-    let settings = LoopSettings { t_max, settle_time: 0.0, t_star: Some(t_star), ..LoopSettings::default() };
-    let mut cl = ClosedLoop::new(pvc, profile, path, controller, plant, parts.kinematics, &prep.input_min, &prep.input_max, settings)
-        .map_err(|e| setup(e.to_string()))?;
-    let mut nominal = nominal_points(r, &prep.input_min, &prep.input_max).into_iter();
+    let settings = LoopSettings {
+        t_max,
+        settle_time: 0.0,
+        t_star: Some(t_star),
+        ..LoopSettings::default()
+    };
+    let mut cl = ClosedLoop::new(
+        pvc,
+        profile,
+        path,
+        controller,
+        plant,
+        parts.kinematics,
+        &prep.input_min,
+        &prep.input_max,
+        settings,
+    )
+    .map_err(|e| setup(e.to_string()))?;
+    let mut nominal = nominal_points(r).into_iter();
     let next_nominal = nominal.next();
     let mut rec = Recorder {
         log,
@@ -467,7 +643,11 @@ fn simulate(prep: &Prepared, parts: &LoopParts, r: &ResultFile, log: Option<&mut
     rec.flush_nominal(t_end);
     let failure = match metrics.outcome {
         Some(Outcome::ReachedEnd) => {
-            let text = format!("reached the end: T = {:.4} s, T/T* = {:.4}", metrics.traversal_time, metrics.traversal_time / t_star);
+            let text = format!(
+                "reached the end: T = {:.4} s, T/T* = {:.4}",
+                metrics.traversal_time,
+                metrics.traversal_time / t_star
+            );
             rec.put(|l| l.event(t_end, Level::Info, &text));
             None
         }
@@ -495,155 +675,12 @@ fn simulate(prep: &Prepared, parts: &LoopParts, r: &ResultFile, log: Option<&mut
     if let Some(e) = rec.error.take() {
         return Err(CliError::Log(e));
     }
-    Ok(Run { metrics, series: rec.series, limiting: rec.limiting, t_star, failure, nominal_time: r.traversal_time })
-}
-
-fn reason_shares(m: &RunMetrics) -> Vec<(&'static str, f64)> {
-    let moving: u64 = REASONS.iter().filter(|r| !matches!(r, Reason::Stopped | Reason::Off)).map(|r| m.count(*r)).sum();
-    let mut v: Vec<(&'static str, f64)> = REASONS
-        .iter()
-        .filter(|r| !matches!(r, Reason::Stopped | Reason::Off))
-        .map(|r| (reason_name(*r), m.count(*r) as f64 / moving.max(1) as f64))
-        .filter(|(_, x)| *x > 0.0)
-        .collect();
-    v.sort_by(|a, b| b.1.total_cmp(&a.1));
-    v
-}
-
-fn summary_json(prep: &Prepared, run: &Run) -> serde_json::Value {
-    let m = &run.metrics;
-    let reasons: serde_json::Map<String, serde_json::Value> =
-        reason_shares(m).into_iter().map(|(k, v)| (k.to_string(), serde_json::json!(v))).collect();
-    serde_json::json!({
-        "problem_file": prep.loaded.file.display().to_string(),
-        "reached_end": m.reached_end(),
-        "traversal_time": m.traversal_time,
-        "optimal_traversal_time": run.t_star,
-        "nominal_traversal_time": run.nominal_time,
-        "time_ratio": m.traversal_time / run.t_star,
-        "steps": m.steps,
-        "max_joint_error": m.max_joint_error,
-        "max_joint_error_joint": m.max_joint_error_joint + 1,
-        "max_tcp_error": m.max_tcp_error_mm.map(|x| x * 1e-3),
-        "limits_active_share": m.limits_active_share,
-        "time_at_limits": m.limits_active_share * m.traversal_time,
-        "final_gamma": m.final_gamma,
-        "final_sigma": m.final_sigma,
-        "reasons": reasons,
-        "limiting_joint_periods": run.limiting,
-        "failure": run.failure,
-        "units": {"traversal_time": "s", "optimal_traversal_time": "s", "nominal_traversal_time": "s", "max_joint_error": "rad",
-                  "max_tcp_error": "m", "time_at_limits": "s", "limits_active_share": "1", "reasons": "share of moving periods"},
+    Ok(Run {
+        metrics,
+        series: rec.series,
+        limiting: rec.limiting,
+        t_star,
+        failure,
+        nominal_time: r.traversal_time,
     })
-}
-
-fn summary_entries(v: &serde_json::Value) -> BTreeMap<String, String> {
-    let mut out = BTreeMap::new();
-    if let Some(map) = v.as_object() {
-        for (k, x) in map {
-            let text = match x {
-                serde_json::Value::String(s) => s.clone(),
-                other => other.to_string(),
-            };
-            out.insert(k.clone(), text);
-        }
-    }
-    out
-}
-
-fn summary_text(prep: &Prepared, run: &Run) -> String {
-    let m = &run.metrics;
-    let name = prep.loaded.problem.name.clone().unwrap_or_else(|| prep.loaded.file.display().to_string());
-    let mut out = format!("{name}: {} joints, {}\n", prep.dof, prep.path.note);
-    out += &format!(
-        "T = {:.4} s   T/T* = {:.4} (T* = {:.4} s time-optimal, nominal profile {:.4} s)   {} periods\n",
-        m.traversal_time,
-        m.traversal_time / run.t_star,
-        run.t_star,
-        run.nominal_time,
-        m.steps
-    );
-    out += &format!("max joint error {:.3e} rad (joint {})", m.max_joint_error, m.max_joint_error_joint + 1);
-    if let Some(e) = m.max_tcp_error_mm {
-        out += &format!("   max TCP error {e:.3} mm");
-    }
-    out += "\n";
-    out += &format!(
-        "time at limits: {:.3} s ({:.1} % of the periods), final γ = {:.4}\n",
-        m.limits_active_share * m.traversal_time,
-        100.0 * m.limits_active_share,
-        m.final_gamma
-    );
-    let reasons: Vec<String> = reason_shares(m).iter().map(|(k, v)| format!("{k} {:.1} %", 100.0 * v)).collect();
-    out += &format!("why: {}\n", reasons.join(", "));
-    let total: u64 = run.limiting.iter().sum();
-    if total > 0 {
-        let joints: Vec<String> = run
-            .limiting
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| **c > 0)
-            .map(|(j, c)| format!("q{} {:.0} %", j + 1, 100.0 * *c as f64 / total as f64))
-            .collect();
-        out += &format!("limiting joints (share of saturated periods): {}\n", joints.join(", "));
-    }
-    out
-}
-
-/// Figures 4.13–4.16, 4.25: nominal vs obtained `v1`, `v2`, TCP error, `γ`, inputs.
-fn run_figure(r: &ResultFile, run: &Run) -> Figure {
-    let s = &run.series;
-    let sig = s.sigma.clone();
-    let mut panels = vec![
-        Panel {
-            title: "Path velocity: nominal v1(σ) and obtained dσ/dt".into(),
-            x_label: "σ [-]".into(),
-            y_label: "dσ/dt [1/s]".into(),
-            series: vec![
-                Series::new("obtained dσ/dt", sig.clone(), s.sigma_dot.clone(), 0, Stroke::Solid),
-                Series::new("nominal v1", r.s.clone(), r.v1.clone(), 7, Stroke::Dashed),
-            ],
-        },
-        Panel {
-            title: "Path acceleration: nominal v2(σ) and obtained d²σ/dt²".into(),
-            x_label: "σ [-]".into(),
-            y_label: "d²σ/dt² [1/s²]".into(),
-            series: vec![
-                Series::new("obtained d²σ/dt²", sig.clone(), s.sigma_ddot.clone(), 1, Stroke::Solid),
-                Series::new("nominal v2", r.s.clone(), r.v2.clone(), 7, Stroke::Dashed),
-            ],
-        },
-    ];
-    if !s.tcp_mm.is_empty() {
-        let axis = |i: usize| s.tcp_mm.iter().map(|e| e[i]).collect::<Vec<f64>>();
-        panels.push(Panel {
-            title: "Tool centre point error (measured − reference)".into(),
-            x_label: "σ [-]".into(),
-            y_label: "error [mm]".into(),
-            series: vec![
-                Series::new("x", sig.clone(), axis(0), 0, Stroke::Solid),
-                Series::new("y", sig.clone(), axis(1), 1, Stroke::Solid),
-                Series::new("z", sig.clone(), axis(2), 2, Stroke::Solid),
-            ],
-        });
-    }
-    panels.push(Panel {
-        title: "Velocity profile scaling γ".into(),
-        x_label: "σ [-]".into(),
-        y_label: "γ [-]".into(),
-        series: vec![Series::new("γ", sig.clone(), s.gamma.clone(), 4, Stroke::Solid)],
-    });
-    let n = s.tau_normalized.first().map_or(0, |v| v.len());
-    let mut inputs: Vec<Series> = (0..n)
-        .map(|j| Series::new(format!("q{}", j + 1), sig.clone(), s.tau_normalized.iter().map(|v| v[j]).collect(), j, Stroke::Solid))
-        .collect();
-    inputs.push(Series::new("limits", sig.clone(), vec![1.0; sig.len()], 7, Stroke::Dashed));
-    inputs.push(Series::new("", sig.clone(), vec![-1.0; sig.len()], 7, Stroke::Dashed));
-    panels.push(Panel {
-        title: "Inputs relative to their limits τ_i / τmax_i".into(),
-        x_label: "σ [-]".into(),
-        y_label: "τ / τmax [-]".into(),
-        series: inputs,
-    });
-    Figure { panels }
 }

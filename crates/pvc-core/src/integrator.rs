@@ -11,7 +11,8 @@
 pub enum Integrator {
     /// Exactly the thesis's Simulink model (forward Euler, §4.4): `σ_{k+1} = σ_k + h σ̇_k`,
     /// `σ̇_{k+1} = σ̇_k + h σ̈_k`, `γ_{k+1} = γ_k + h γ̇_k`. `σ` advances with the *old* `σ̇`.
-    /// Use it to reproduce the thesis's runs.
+    /// Use it to reproduce the thesis's runs. (Unlike Simulink, `γ` is not let past its
+    /// target `σ̇/v1` when `h σ̇ k > 1`.)
     ForwardEuler,
     /// Exact integration of a `σ̈` held constant over the period (what a zero-order hold
     /// applies): `σ += h σ̇ + h²/2 σ̈`, `σ̇ += h σ̈`; a stop inside the period advances `σ` by the
@@ -55,8 +56,10 @@ pub(crate) fn advance(scheme: Integrator, h: f64, sigma: f64, sd: f64, sdd: f64)
 }
 
 /// Advances `γ` by `h` under eq. 3.13 with `γ̇ = σ̇ k (γ̂ − γ)`, `γ̂ = σ̇/v1` (the caller has
-/// checked D.7's condition, so `γ̂ ≤ γ`). Result clamped to `[0, 1]`; a non-finite result
-/// keeps `γ`.
+/// checked D.7's condition, so `γ̂ ≤ γ`). The result is clamped to `[γ̂, γ] ⊂ [0, 1]`: eq.
+/// 3.13 moves `γ` towards `γ̂` and never past it, but a forward-Euler step with
+/// `h σ̇ k > 1` would (down to 0, which stops the path for good, or below); a non-finite
+/// result keeps `γ`.
 #[inline]
 pub(crate) fn advance_gamma(scheme: Integrator, h: f64, k: f64, gamma: f64, sd: f64, v1: f64) -> f64 {
     let target = sd / v1;
@@ -65,7 +68,7 @@ pub(crate) fn advance_gamma(scheme: Integrator, h: f64, k: f64, gamma: f64, sd: 
         Integrator::ExactConstantAcceleration => target + (gamma - target) * libm::exp(-k * sd * h),
     };
     if next.is_finite() {
-        next.clamp(0.0, 1.0)
+        next.clamp(target.clamp(0.0, 1.0), gamma.clamp(0.0, 1.0))
     } else {
         gamma
     }
@@ -102,8 +105,8 @@ mod tests {
         // γ̂ = 0.5/1 = 0.5; k σ̇ h = 10·0.5·2 = 10 → γ = 0.5 + 0.5 e^{−10}
         let g = advance_gamma(Integrator::ExactConstantAcceleration, 2.0, 10.0, 1.0, 0.5, 1.0);
         assert!((g - (0.5 + 0.5 * libm::exp(-10.0))).abs() < 1e-15);
-        // Euler overshoots with h σ̇ k > 1: 1 + 2·0.5·10·(0.5 − 1) = −4 → clamped to 0
-        assert_eq!(advance_gamma(Integrator::ForwardEuler, 2.0, 10.0, 1.0, 0.5, 1.0), 0.0);
+        // Euler overshoots with h σ̇ k > 1: 1 + 2·0.5·10·(0.5 − 1) = −4 → held at γ̂ = 0.5
+        assert_eq!(advance_gamma(Integrator::ForwardEuler, 2.0, 10.0, 1.0, 0.5, 1.0), 0.5);
         // small steps: Euler γ = 1 + 0.004·(0.5·50·(0.5 − 1)) = 0.95
         let g = advance_gamma(Integrator::ForwardEuler, 0.004, 50.0, 1.0, 0.5, 1.0);
         assert!((g - 0.95).abs() < 1e-15);

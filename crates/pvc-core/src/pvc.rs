@@ -91,7 +91,11 @@ pub enum BoundsPolicy {
     /// almost always come from a path speed the robot cannot hold (`β2` beyond a limit, e.g.
     /// through `ṡ²` terms); slowing down shrinks `β2` and the bounds un-invert. The unit test
     /// `decelerate_recovers_feasibility_where_pass_through_does_not` shows it on a joint with
-    /// `β2 ∝ σ̇²`. The default.
+    /// `β2 ∝ σ̇²`. The price: when the inversion comes from a joint whose `β1` is tiny but
+    /// above [`PvcSettings::beta1_tolerance`] (thesis §4.7: noise, a joint reversing), its
+    /// upper bound is huge and negative and the path brakes to rest within a period or a few
+    /// (`hardest_joint_ignores_a_joint_that_sigma_ddot_barely_moves`); raise the tolerance or
+    /// filter `β` against that. The default.
     #[default]
     Decelerate,
     /// Of the two joints that set the conflicting bounds, honour the one whose input reacts
@@ -295,6 +299,30 @@ pub enum Reason {
     /// `β1`, `β2` or the limits unusable this period (length mismatch, more than [`MAX_DOF`]
     /// joints, NaN, `±∞`): the last usable bounds are held (before any, `σ̈ ≤ 0`).
     InvalidInput,
+}
+
+impl Reason {
+    /// A stable snake_case name for logs (`"nominal"`, `"saturated_low"`, …).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Nominal => "nominal",
+            Self::SaturatedLow => "saturated_low",
+            Self::SaturatedHigh => "saturated_high",
+            Self::BoundsInverted => "bounds_inverted",
+            Self::Scaling => "scaling",
+            Self::Stopping => "stopping",
+            Self::Stopped => "stopped",
+            Self::Off => "off",
+            Self::Stalled => "stalled",
+            Self::InvalidInput => "invalid_input",
+        }
+    }
+}
+
+impl fmt::Display for Reason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
 }
 
 /// What one [`Pvc::step`] returns: the state the step was computed at, the acceleration for
@@ -567,7 +595,8 @@ impl Pvc {
             self.finished = true;
         }
         let sd = if adv.sigma_dot >= 0.0 { adv.sigma_dot.min(SIGMA_DOT_LIMIT) } else { 0.0 };
-        let sdd_applied = if adv.sigma_ddot.is_finite() { adv.sigma_ddot.clamp(-s.accel_limit, s.accel_limit) } else { 0.0 };
+        // (−0 from a stop at rest reads as 0)
+        let sdd_applied = if adv.sigma_ddot.is_finite() && adv.sigma_ddot != 0.0 { adv.sigma_ddot.clamp(-s.accel_limit, s.accel_limit) } else { 0.0 };
         let still = sdd_applied <= 0.0 && (sigma == sigma0 || sd <= s.stall_speed);
         self.still_steps = if still && !stopping { self.still_steps.saturating_add(1) } else { 0 };
         self.sigma = sigma;

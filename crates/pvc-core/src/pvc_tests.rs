@@ -481,3 +481,25 @@ fn scheme_comparison_table() {
         }
     }
 }
+
+#[test]
+fn hardest_joint_ignores_a_joint_that_sigma_ddot_barely_moves() {
+    // joint 0 reverses: β1 = 1e-4 (above the tolerance), β2 = 0.2 > τmax = 0.1, so its window
+    // is [(−0.1 − 0.2)/1e-4, (0.1 − 0.2)/1e-4] = [−3000, −1000]; joint 1 (τ = σ̈, |τ| ≤ 2)
+    // needs σ̈ ≥ −2. Inverted. σ̈ hardly changes joint 0's input (1e-4 per unit).
+    let (s, v1, v2) = flat();
+    let p = Profile::new(&s, &v1, &v2).unwrap();
+    let step = |policy: BoundsPolicy| {
+        let mut pvc = Pvc::new(linear(PvcSettings { bounds_policy: policy, ..PvcSettings::default() }), (0.0, 10.0)).unwrap();
+        pvc.set_state(1.0, 1.0, 1.0);
+        pvc.step(&p, &[1e-4, 1.0], &[0.2, 0.0], &[-0.1, -2.0], &[0.1, 2.0])
+    };
+    let hard = step(BoundsPolicy::HardestJoint);
+    assert_eq!((hard.sigma_ddot, hard.limiting_joint, hard.reason), (-2.0, Some(1), Reason::BoundsInverted));
+    // Decelerate commands σ̈max = −1000: the path comes to rest inside the period, so the
+    // acceleration applied over it is −σ̇/h = −250
+    let brake = step(BoundsPolicy::Decelerate);
+    assert!((brake.upper + 1000.0).abs() < 1e-9 && brake.limiting_joint == Some(0), "{brake:?}");
+    assert_eq!(brake.sigma_ddot, -1.0 / 0.004);
+    assert_eq!(Reason::BoundsInverted.to_string(), "bounds_inverted");
+}

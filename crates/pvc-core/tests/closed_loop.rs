@@ -3,6 +3,9 @@
 //! within its limits) on an infeasible one, is bit-for-bit deterministic, and survives
 //! hostile measurements.
 
+// Joint-indexed loops over parallel arrays read like the equations.
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use common::Fixture;

@@ -1,6 +1,9 @@
 //! The thesis controller's β-form (eq. 4.9–4.10, derived cleanly in `controller.rs`) is the
 //! same controller as eq. 4.6 + 4.7 computed directly: `β1 σ̈ + β2 = τ` for any `σ̈`.
 
+// Joint-indexed loops over parallel arrays read like the equations.
+#![allow(clippy::needless_range_loop)]
+
 use pvc_core::controller::{Controller, PathPoint, PidGains, ThesisController};
 use pvc_core::rng::Rng;
 

@@ -1,6 +1,9 @@
 //! IRB140 forward kinematics: the calibration pose from ABB's dimensions, the DH chain
 //! against an independent chain of elementary rotations, and distances rotations preserve.
 
+// Joint-indexed loops over parallel arrays read like the equations.
+#![allow(clippy::needless_range_loop)]
+
 use pvc_core::kinematics::{ForwardKinematics, Irb140, Pose};
 use pvc_core::rng::Rng;
 

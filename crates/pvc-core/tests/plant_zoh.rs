@@ -2,6 +2,9 @@
 //! independent fine RK4 integration of `T q̈ + q̇ = K u`, plus saturation, model-error factors
 //! and seeded noise.
 
+// Joint-indexed loops over parallel arrays read like the equations.
+#![allow(clippy::needless_range_loop)]
+
 use pvc_core::plant::{JointPlant, Plant, PlantError};
 
 const K: [f64; 6] = [1.031, 1.077, 1.061, 1.051, 1.062, 1.062];

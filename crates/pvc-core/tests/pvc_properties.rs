@@ -21,6 +21,18 @@ impl Rng {
     fn unit(&mut self) -> f64 {
         (self.next() >> 11) as f64 / (1u64 << 53) as f64
     }
+    /// Finite but extreme: huge, tiny, zero, ordinary (so that most periods pass the input
+    /// check and reach the bounds, saturation, scaling and integration with such values).
+    fn extreme(&mut self) -> f64 {
+        match self.next() % 8 {
+            0 => 1e300 * (self.unit() - 0.5),
+            1 => 1e-300 * (self.unit() - 0.5),
+            2 => 0.0,
+            3 => 1e6 * (self.unit() - 0.5),
+            _ => 20.0 * (self.unit() - 0.5),
+        }
+    }
+
     /// Mostly ordinary numbers, sometimes the values that broke the thesis's PVC.
     fn hostile(&mut self) -> f64 {
         match self.next() % 16 {
@@ -111,12 +123,13 @@ fn hostile_run(case: &Case, seed: u64, steps: usize) -> Result<Vec<[u64; 10]>, T
     let (s0, sf) = p.s_range();
     let mut pvc = Pvc::for_profile(case.settings, &p).unwrap();
     let mut rng = Rng(seed);
+    let finite_only = seed % 2 == 1;
     let mut log = Vec::with_capacity(steps);
     let mut last_sigma = s0;
     for k in 0..steps {
         let n = (rng.next() % 8) as usize;
         let lens = if rng.next() % 20 < 1 { [n, n + 1, n, n] } else { [n; 4] };
-        let fill = |len: usize, rng: &mut Rng| -> Vec<f64> { (0..len).map(|_| rng.hostile()).collect() };
+        let fill = |len: usize, rng: &mut Rng| -> Vec<f64> { (0..len).map(|_| if finite_only { rng.extreme() } else { rng.hostile() }).collect() };
         let (b1, b2, lo, hi) = (fill(lens[0], &mut rng), fill(lens[1], &mut rng), fill(lens[2], &mut rng), fill(lens[3], &mut rng));
         if rng.next() % 50 < 1 {
             pvc.set_enabled(!pvc.enabled());

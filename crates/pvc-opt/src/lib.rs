@@ -4,15 +4,27 @@
 //! → backend (Clarabel SOCP, reachability sweep) → `(s, b, a)` → checks → profile /
 //! trajectory. Units are SI and radians throughout.
 //!
+//! The thesis's 2-axis example (eq. 2.8–2.11) in a few lines:
+//!
 //! ```no_run
 //! use std::sync::Arc;
-//! use pvc_opt::{models::LinearDynamics, problem::Problem, solve::{solve, SolveSettings}};
-//! # fn line() -> Arc<dyn pvc_core::path::PathEval + Send + Sync> { unimplemented!() }
+//! use pvc_opt::models::LinearDynamics;
+//! use pvc_opt::path::Line;
+//! use pvc_opt::{solve, Problem, SolveSettings};
+//!
+//! let line = Line::new(&[0.0, 0.0], &[4.0, 1.0]).unwrap();
 //! let model = LinearDynamics::diagonal(&[1.0, 1.5], &[0.5, 0.3], vec![-1.0; 2], vec![1.0; 2]).unwrap();
-//! let problem = Problem::new(line()).with(model);
+//! let problem = Problem::new(Arc::new(line)).with(model); // rest to rest by default
 //! let sol = solve(&problem, &SolveSettings::default()).unwrap();
 //! println!("T = {} s, dense violation {:e}", sol.traversal_time, sol.check.dense_max);
+//! let profile = sol.profile().unwrap(); // v1(s), v2(s) tables for the PVC
+//! # let _ = profile;
 //! ```
+//!
+//! Modules: [`models`] (dynamics and limits → rows), [`problem`] (path + constraints +
+//! boundary speeds), [`solve`](mod@solve) (settings, backends, SCP, smoothing), [`solution`] (result and
+//! its check), [`error`]; the SOCP itself is built in the private `socp` module, the convex
+//! restrictions of SCP in `scp`, the smoothing objective in `smooth`, the checks in `check`.
 
 mod check;
 pub mod error;

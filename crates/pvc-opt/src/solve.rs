@@ -1,11 +1,37 @@
 //! `solve`: from a [`Problem`] to a checked [`Solution`].
 //!
-//! Steps: validate the settings, the models and the path; rows on a uniform grid; located
-//! pre-checks (constant rows out of bounds, boundary speeds above the velocity limits, no
-//! admissible `a` at a fixed end); the backend — the lean SOCP ([`crate::socp`]), repeated as
-//! sequential convex restrictions while velocity-linear terms exist ([`crate::scp`]), or the
-//! reachability sweep; the optional smoothing stage ([`crate::smooth`]); then the check of the
-//! exact rows at the collocation points and on a denser grid ([`crate::check`]).
+//! Steps: validate the settings, the models and the path; rows on a uniform grid
+//! ([`crate::rows`] says which discretisation); located pre-checks (constant rows out of
+//! bounds, boundary speeds above the velocity limits, no admissible `a` at a fixed end); the
+//! backend; the optional smoothing stage; the check of the exact rows at the collocation
+//! points and on a `dense_factor`× denser grid. Files: `socp.rs` (the conic program),
+//! `scp.rs` (convex restrictions), `smooth.rs` (second-stage objective), `check.rs`.
+//!
+//! ## The SOCP (Verscheure et al. 2009), lean
+//!
+//! Unknowns `b_1 … b_{N−1}` (`a_k = (b_{k+1} − b_k)/(2Δs_k)` eliminated, `b_0`, `b_N` fixed
+//! by the boundary speeds), `c_k ≤ √b_k` (SOC `(b+1, 2c, b−1)`), `e_k ≥ 1/(c_k + c_{k+1})`
+//! (SOC `(e+w, e−w, 2)`, `w = c_k + c_{k+1}`); minimise `Σ 2Δs_k e_k`, which equals
+//! `T = Σ 2Δs_k/(√b_k + √b_{k+1})` at the optimum. Every row becomes, per interval, a
+//! half-plane in `(b_k, b_{k+1})`. A forward and a backward sweep over these polygons give
+//! an upper bound `U_k` of every `b_k` (imposed where it supports a polygon), exactly the
+//! redundant half-planes are dropped (kept iff they support an edge of the polygon), and
+//! `b_k` is scaled by `U_k` to O(1). The constraint matrix is assembled directly in CSC form
+//! (banded: each row touches one interval).
+//!
+//! ## Velocity-linear terms (`d ≠ 0`): sequential convex programming
+//!
+//! The side of a row where `d·√b` enters concavely is restricted by the tangent of `√b` at
+//! the last iterate (an upper bound of `√b`, so every iterate satisfies the exact rows); the
+//! convex side is kept exact through `c ≤ √b`. The first point is, per node, the speed at
+//! which the `d` term alone reaches its bound (the cruise speed of the thesis's models);
+//! iterations stop when `T` changes by at most `scp_tolerance` (relative). `T` decreases
+//! monotonically.
+//!
+//! ## Smoothing (thesis §4.3)
+//!
+//! `T ≤ (1+ε)·T*` and a quadratic objective of squared differences of `a` and of the
+//! normalised inputs (see [`Solution::roughness`]), still with the SCP restrictions.
 
 use std::time::Instant;
 
@@ -120,8 +146,13 @@ pub fn solve(problem: &Problem, settings: &SolveSettings) -> Result<Solution, So
     let mut it = SolverIterations { scp_converged: true, ..Default::default() };
     let (mut b, status, backend) = time_optimal(&rows, b0, bn, settings, &mut it)?;
     let time_optimal = traversal_time(&s, &b);
+    let mut status = status;
     if let Some(sm) = settings.smoothing {
-        b = smoothing(&rows, &b, time_optimal, &sm, settings, &mut it)?;
+        let (bs, st) = smoothing(&rows, &b, time_optimal, &sm, settings, &mut it)?;
+        b = bs;
+        if st != SolveStatus::Solved {
+            status = st;
+        }
     }
     finish(problem, &rows, b, status, backend, it, time_optimal, settings, start)
 }
@@ -393,7 +424,7 @@ fn time_optimal(rows: &GridRows, b0: f64, bn: f64, st: &SolveSettings, it: &mut 
     let mut last = None;
     it.scp_converged = false;
     for i in 1..=st.scp_max_iterations {
-        let (b, status, k) = convex(&run, &lin, &Stage::default(), i, &mut iv, "time-optimal")?;
+        let (b, status, k) = if i == 1 && has_d { first_restriction(&run, &mut lin, &mut iv)? } else { convex(&run, &lin, &Stage::default(), i, &mut iv, "time-optimal")? };
         it.scp = i;
         it.clarabel_total += k;
         let t = traversal_time(&rows.s, &b);
@@ -410,8 +441,32 @@ fn time_optimal(rows: &GridRows, b0: f64, bn: f64, st: &SolveSettings, it: &mut 
     Ok((b, status, if has_d { BackendUsed::Scp } else { BackendUsed::Socp }))
 }
 
+/// The first convex restriction of SCP. The tangent at the first point adds `d·√b̄/2` to a
+/// row at rest; where that leaves no room (the restriction is infeasible though the exact
+/// problem may not be), the point is lowered 100× and the solve retried, up to 3 times.
+fn first_restriction(run: &Run<'_>, lin: &mut [f64], iv: &mut Intervals) -> Result<(Vec<f64>, SolveStatus, u32), SolveError> {
+    let mut attempt = 0;
+    loop {
+        match convex(run, lin, &Stage::default(), 1, iv, "time-optimal") {
+            Err(e) if attempt < 3 && is_infeasibility(&e) => {
+                lin.iter_mut().for_each(|x| *x *= 1e-2);
+                attempt += 1;
+            }
+            other => return other,
+        }
+    }
+}
+
+fn is_infeasibility(e: &SolveError) -> bool {
+    match e {
+        SolveError::Infeasible { .. } => true,
+        SolveError::Solver { status, .. } => matches!(status, SolveStatus::PrimalInfeasible | SolveStatus::AlmostPrimalInfeasible),
+        _ => false,
+    }
+}
+
 /// The smoothing stage from the time-optimal `b_opt` with `T ≤ (1+ε)·T*`.
-fn smoothing(rows: &GridRows, b_opt: &[f64], t_opt: f64, sm: &SmoothingSettings, st: &SolveSettings, it: &mut SolverIterations) -> Result<Vec<f64>, SolveError> {
+fn smoothing(rows: &GridRows, b_opt: &[f64], t_opt: f64, sm: &SmoothingSettings, st: &SolveSettings, it: &mut SolverIterations) -> Result<(Vec<f64>, SolveStatus), SolveError> {
     let n = rows.intervals();
     let (b0, bn) = (b_opt[0], b_opt[n]);
     let has_d = rows.has_sqrt_terms();
@@ -420,10 +475,12 @@ fn smoothing(rows: &GridRows, b_opt: &[f64], t_opt: f64, sm: &SmoothingSettings,
     let mut iv = Intervals::default();
     let mut best = b_opt.to_vec();
     let mut obj_prev = f64::INFINITY;
+    let mut worst = SolveStatus::Solved;
     for i in 1..=sm.max_iterations {
         let quad = smooth::objective(rows, &lin, b_opt, sm.weight_acceleration, sm.weight_input);
         let stage = Stage { t_max: Some((1.0 + sm.epsilon) * t_opt), quadratic: Some(quad.clone()) };
-        let (b, _status, k) = convex(&run, &lin, &stage, i, &mut iv, "smoothing-stage")?;
+        let (b, status, k) = convex(&run, &lin, &stage, i, &mut iv, "smoothing-stage")?;
+        worst = if status == SolveStatus::Solved { worst } else { status };
         it.smoothing = i;
         it.clarabel_total += k;
         let obj = quad_value(&quad, &b);
@@ -434,7 +491,7 @@ fn smoothing(rows: &GridRows, b_opt: &[f64], t_opt: f64, sm: &SmoothingSettings,
         obj_prev = obj;
         lin = scp::next_point(&best, &lin);
     }
-    Ok(best)
+    Ok((best, worst))
 }
 
 fn quad_value(q: &socp::Quadratic, b: &[f64]) -> f64 {

@@ -99,34 +99,45 @@ impl Rand {
 
 #[test]
 fn random_problems_agree_or_are_both_infeasible() {
-    // 3 joints, 5 random waypoints, random limits; a random start speed that is sometimes
-    // too fast to brake for a later velocity limit (an infeasibility no pre-check sees)
+    // 3 joints, 5 random waypoints, random velocity and acceleration limits, N = 200; boundary
+    // speeds that sometimes cannot be braked from or accelerated to. Where both solve, T agrees
+    // to 1e-6 or within the sweep's gap bound (coarse grid: the bound is used)
     let mut rng = Rand(0x5eed_0006);
     let (mut feasible, mut infeasible) = (0, 0);
-    for case in 0..24 {
+    for case in 0..32 {
         let dof = 3;
         let wp: Vec<f64> = (0..5 * dof).map(|_| rng.uniform(-1.5, 1.5)).collect();
         let Ok(spline) = CubicSpline::through_waypoints(&wp, dof, &SplineOptions::default()) else { continue };
         let vel = VelocityLimits::new((0..dof).map(|_| rng.uniform(0.5, 3.0)).collect()).unwrap();
         let acc = AccelerationLimits::symmetric((0..dof).map(|_| rng.uniform(1.0, 8.0)).collect()).unwrap();
-        let sd0 = if case % 3 == 0 { rng.uniform(0.0, 3.0) } else { 0.0 };
-        let problem = Problem::new(Arc::new(spline)).with(vel).with(acc).boundary_speeds(sd0, 0.0);
         let n = 200;
+        let path = Arc::new(spline);
+        // half the cases start moving and a quarter end moving, at 80–100 % of the speed allowed
+        // on the first / last interval: braking or accelerating for it may be impossible
+        let caps = Problem::new(path.clone()).with(vel.clone()).grid_rows(&grid(n)).b_cap;
+        let sd0 = if case % 2 == 0 { caps[0].sqrt() * rng.uniform(0.8, 1.0) } else { 0.0 };
+        let sdn = if case % 4 == 1 { caps[n - 1].sqrt() * rng.uniform(0.8, 1.0) } else { 0.0 };
+        let problem = Problem::new(path).with(vel).with(acc).boundary_speeds(sd0, sdn);
         let socp = solve(&problem, &settings(n, Backend::Socp));
-        let direct = reach::solve(&problem.grid_rows(&grid(n)), sd0 * sd0, 0.0);
+        let direct = reach::solve(&problem.grid_rows(&grid(n)), sd0 * sd0, sdn * sdn);
         match (&socp, &direct) {
             (Ok(s), Ok(r)) => {
                 feasible += 1;
                 let gap = r.optimality_gap_bound.unwrap_or(0.0);
                 assert!((s.traversal_time - r.time).abs() <= 1e-6 * r.time + gap, "case {case}: SOCP {} vs {} (gap {gap})", s.traversal_time, r.time);
             }
-            (Err(SolveError::Infeasible { .. }), Err(reach::ReachError::Infeasible { .. } | reach::ReachError::StartNotControllable { .. })) => {
+            (Err(SolveError::Infeasible { index: i_socp, .. }), Err(reach::ReachError::Infeasible { index, .. })) => {
                 infeasible += 1;
+                // a braking (or accelerating) infeasibility has no single place: the sweep names
+                // the node where the set reachable from the start (or the one that can reach
+                // the end) empties, the SOCP an end of the conflict; both must lie within the
+                // conflict's length (here a few nodes, allowed: 5 % of the path)
+                assert!(i_socp.abs_diff(*index) <= n / 20, "case {case}: {socp:?} / {direct:?}");
             }
             other => panic!("case {case}: backends disagree: {other:?}"),
         }
     }
-    assert!(feasible >= 10 && infeasible >= 1, "{feasible} feasible, {infeasible} infeasible cases");
+    assert!(feasible >= 20 && infeasible >= 2, "{feasible} feasible, {infeasible} infeasible cases");
 }
 
 #[test]

@@ -123,7 +123,9 @@ fn print_solve_times_in_release() {
     let limits = Problem::new(spline())
         .with(VelocityLimits::new(IRB140_MAX_JOINT_SPEED.to_vec()).unwrap())
         .with(AccelerationLimits::symmetric(vec![20.0, 20.0, 25.0, 30.0, 30.0, 40.0]).unwrap());
-    for n in [100, 1000, 10000] {
+    // PVC_CASES=vel100,vel1000,vel10000,scp1000 (default: all) selects cases, e.g. for perf stat
+    let cases = std::env::var("PVC_CASES").unwrap_or_else(|_| "vel100,vel1000,vel10000,scp1000".into());
+    for n in [100, 1000, 10000].into_iter().filter(|n| cases.split(',').any(|c| c == format!("vel{n}"))) {
         let sol = solve(&limits, &socp(n)).unwrap();
         println!(
             "vel+acc N = {n}: {:?} T = {:.6} s, Clarabel {} it., {:.1} ms, dense {:.2e}",
@@ -135,7 +137,7 @@ fn print_solve_times_in_release() {
         );
     }
     let models = Problem::new(spline()).with(JointModels::irb140());
-    {
+    if cases.split(',').any(|c| c == "scp1000") {
         let n = 1000;
         let sol = solve(&models, &socp(n)).unwrap();
         println!(
@@ -167,4 +169,74 @@ fn socp_and_reachability_agree_on_the_same_discrete_problem() {
     let db = socp_sol.b.iter().zip(&auto.b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
     let bmax = socp_sol.b.iter().copied().fold(0.0, f64::max);
     assert!(db <= 1e-3 * bmax, "profiles differ by {db} (max b {bmax})");
+}
+
+/// A planar two-link arm (unit lengths, point masses 1 kg at the link ends, g = 9.81 m/s²)
+/// with viscous friction: `M(q)`, `C(q, q̇) q̇`, `g(q)` in closed form.
+struct TwoLink;
+
+impl TwoLink {
+    fn torque(q: &[f64], qd: &[f64], qdd: &[f64]) -> [f64; 2] {
+        let (c2, s2) = (q[1].cos(), q[1].sin());
+        let m = [[3.0 + 2.0 * c2, 1.0 + c2], [1.0 + c2, 1.0]];
+        let cor = [-s2 * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]), s2 * qd[0] * qd[0]];
+        let g = [9.81 * (2.0 * q[0].cos() + (q[0] + q[1]).cos()), 9.81 * (q[0] + q[1]).cos()];
+        let fr = [0.5, 0.3];
+        [0, 1].map(|i| m[i][0] * qdd[0] + m[i][1] * qdd[1] + cor[i] + fr[i] * qd[i] + g[i])
+    }
+}
+
+impl pvc_opt::models::RigidBodyDynamics for TwoLink {
+    fn dof(&self) -> usize {
+        2
+    }
+    fn mass_matrix(&self, q: &[f64], out: &mut [f64]) {
+        let c2 = q[1].cos();
+        out.copy_from_slice(&[3.0 + 2.0 * c2, 1.0 + c2, 1.0 + c2, 1.0]);
+    }
+    fn coriolis_times_velocity(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
+        let s2 = q[1].sin();
+        out[0] = -s2 * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]);
+        out[1] = s2 * qd[0] * qd[0];
+    }
+    fn gravity(&self, q: &[f64], out: &mut [f64]) {
+        out[0] = 9.81 * (2.0 * q[0].cos() + (q[0] + q[1]).cos());
+        out[1] = 9.81 * (q[0] + q[1]).cos();
+    }
+    fn viscous_friction(&self, out: &mut [f64]) {
+        out.copy_from_slice(&[0.5, 0.3]);
+    }
+}
+
+#[test]
+fn rigid_body_with_gravity_coriolis_and_friction_solves_and_holds_exactly() {
+    let flat = [0.0, 0.0, 0.6, -0.4, 1.2, 0.3, 1.5, 0.9];
+    let path = Arc::new(CubicSpline::through_waypoints(&flat, 2, &SplineOptions::default()).unwrap());
+    let tau_max = [60.0, 25.0];
+    let body = pvc_opt::models::RigidBody::new(TwoLink, tau_max.map(|t| -t).to_vec(), tau_max.to_vec()).unwrap();
+    let sol = solve(&Problem::new(path.clone()).with(body), &socp(400)).unwrap();
+    assert_eq!(sol.backend, BackendUsed::Scp);
+    assert!(sol.iterations.scp_converged);
+    // τ recomputed here from q, q̇ = f'√b, q̈ = f' a + f'' b at every collocation point
+    let (mut q, mut dq, mut ddq) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+    let mut worst: f64 = 0.0;
+    let mut on_bound = 0;
+    for k in 0..sol.intervals() {
+        let mut near = false;
+        for node in [k, k + 1] {
+            path.eval(sol.s[node], &mut q, &mut dq, &mut ddq);
+            let (a, b) = (sol.a[k], sol.b[node]);
+            let qd = dq.map(|x| x * b.sqrt());
+            let qdd = [0, 1].map(|j| dq[j] * a + ddq[j] * b);
+            let tau = TwoLink::torque(&q, &qd, &qdd);
+            for j in 0..2 {
+                let rel = tau[j].abs() / tau_max[j];
+                worst = worst.max(rel - 1.0);
+                near |= rel > 1.0 - 1e-6;
+            }
+        }
+        on_bound += usize::from(near);
+    }
+    assert!(worst <= 1e-6, "torque bound broken by {worst:e}");
+    assert!(on_bound as f64 >= 0.95 * sol.intervals() as f64, "time-optimal: some torque on its bound ({on_bound})");
 }

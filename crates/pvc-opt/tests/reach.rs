@@ -495,3 +495,17 @@ fn unlimited_speed_is_reported_as_unbounded() {
     let g = rows(&line(&[0.0, 1.0]), &[&Acc(vec![1.0])], 4);
     assert!(matches!(reach::solve(&g, 0.0, 0.0), Err(ReachError::Unbounded { .. })), "{:?}", reach::solve(&g, 0.0, 0.0));
 }
+
+#[test]
+fn rest_to_rest_over_one_interval_is_no_motion() {
+    // b_0 = b_1 = 0 is the only profile: it never moves, T = ∞
+    let g = rows(&line(&[1.0]), &[&Acc(vec![1.0])], 1);
+    assert_eq!(reach::solve(&g, 0.0, 0.0).unwrap_err(), ReachError::NoMotion { index: 0, s: 0.0 });
+    assert!((solve_ok(&g, 0.0, 2.0).time - 2f64.sqrt()).abs() < 1e-12); // full acceleration
+}
+
+#[test]
+fn no_constraint_at_all_is_unbounded() {
+    let g = rows(&line(&[1.0]), &[], 3);
+    assert!(matches!(reach::solve(&g, 0.0, 0.0), Err(ReachError::Unbounded { .. })));
+}

@@ -118,9 +118,11 @@ fn tau1_is_on_its_bound_along_the_whole_path_and_tau2_inside() {
         assert!(tau1.iter().all(|t| t.abs() <= 1.0 + 1e-7), "interval {k}: τ1 = {tau1:?}");
         assert!(tau2.iter().all(|t| t.abs() < 0.9), "interval {k}: τ2 = {tau2:?}");
     }
-    // the node table reported in the solution agrees: τ1 within O(Δs) of ±1, τ2 inside
+    // the node table reported in the solution (τ with v2 = mean of the adjacent a) agrees:
+    // τ1 within O(Δ√b) of ±1 — away from the rest ends, where √b changes by O(√Δs) over one
+    // interval — and τ2 inside
     assert_eq!(sol.tau_joints, vec![0, 1]);
-    for k in (1..n).filter(|&k| k != switch && k != switch + 1) {
+    for k in (2..n - 1).filter(|&k| k != switch && k != switch + 1) {
         assert!(sol.tau_normalized[2 * k].abs() > 0.98, "node {k}");
         assert!(sol.tau_normalized[2 * k + 1].abs() < 0.9, "node {k}");
     }
@@ -146,4 +148,25 @@ fn dense_violation_is_reported_and_small() {
     assert!(sol.check.dense_max <= 1e-3, "{:?}", sol.check);
     let profile = sol.profile().unwrap();
     assert_eq!(profile.s_range(), (0.0, 1.0));
+}
+
+#[test]
+fn single_interval_between_equal_speeds_cruises() {
+    // N = 1, ṡ = 0.1 at both ends: a = 0, T = Δs / ṡ = 10 s (τ = D f' ṡ is inside the bounds)
+    let p = problem([0.5, 0.3]).boundary_speeds(0.1, 0.1);
+    let sol = solve(&p, &settings(1)).unwrap();
+    assert!((sol.traversal_time - 10.0).abs() < 1e-12, "{}", sol.traversal_time);
+    assert_eq!(sol.a, vec![0.0]);
+    assert!((sol.tau[0] - 0.2).abs() < 1e-12, "τ1 = 4·0.5·0.1 = 0.2, got {}", sol.tau[0]);
+}
+
+#[test]
+fn given_boundary_speeds_are_kept() {
+    let p = problem([0.5, 0.3]).boundary_speeds(0.2, 0.1);
+    let sol = solve(&p, &settings(200)).unwrap();
+    assert!((sol.v1[0] - 0.2).abs() < 1e-12 && (sol.v1[200] - 0.1).abs() < 1e-12);
+    assert!(sol.check.collocation_max <= 1e-6);
+    // faster than rest to rest on the same grid
+    let rest = solve(&problem([0.5, 0.3]), &settings(200)).unwrap();
+    assert!(sol.traversal_time < rest.traversal_time);
 }

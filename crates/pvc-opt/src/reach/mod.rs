@@ -147,7 +147,12 @@ pub enum ReachError {
     /// `b0` or `bn` negative or not finite.
     #[error("boundary value {which} = {value} must be finite and >= 0")]
     BadBoundary { which: &'static str, value: f64 },
-    /// No profile satisfies the constraints: the set of admissible `b` at node `index` is empty.
+    /// No profile satisfies the constraints. `causes` (at most three constraints, Helly's
+    /// theorem in 2-D) already conflict; `index` is where: the first node from the start
+    /// whose own rows admit no `b`; else the node where the backward pass's controllable set
+    /// (what can still reach `b_N = bn`) empties, at the first node its causes involve; else,
+    /// for a start speed that cannot be kept, the node where the set reachable from `b0`
+    /// empties, at the last node its causes involve.
     #[error("infeasible at node {index} (s = {s}): no admissible b; conflicting: {}", list(.causes))]
     Infeasible { index: usize, s: f64, causes: Vec<Binding> },
     /// `b0` is outside the controllable set of node 0, but no single node is infeasible (the
@@ -157,6 +162,10 @@ pub enum ReachError {
     /// Nothing limits `b` on some interval (no speed cap and no row with an `a` term).
     #[error("unbounded: nothing limits b near node {index} (s = {s})")]
     Unbounded { index: usize, s: f64 },
+    /// The fastest profile still stands still on interval `index` (`b = 0` at both its
+    /// nodes, e.g. rest to rest over a single interval, or a zero speed limit): `T` is infinite.
+    #[error("no motion: b = 0 at both ends of interval {index} (s = {s}), the traversal time is infinite")]
+    NoMotion { index: usize, s: f64 },
     /// Rounding beyond [`FEAS_TOL`]: the answer breaks a row by `violation` (relative).
     #[error("numerical trouble at node {index} (s = {s}): a row is violated by {violation:e} (relative)")]
     Numerical { index: usize, s: f64, violation: f64 },

@@ -30,6 +30,15 @@ pub enum Src {
 }
 
 impl Src {
+    /// The node this source belongs to, if any (a speed cap: the interval's first node).
+    pub fn node(self) -> Option<usize> {
+        match self {
+            Src::Row { node, .. } | Src::NonNegative { node } | Src::Downstream { node } | Src::Upstream { node } => Some(node),
+            Src::SpeedCap { interval } => Some(interval),
+            Src::Big => None,
+        }
+    }
+
     /// The public description of this source.
     pub fn binding(self, rows: &GridRows) -> Binding {
         match self {

@@ -80,6 +80,9 @@ pub fn run(rows: &GridRows, b0: f64, bn: f64) -> Result<ReachSolution, ReachErro
         return Err(ReachError::Numerical { index: worst, s: rows.s[worst], violation: max_violation });
     }
     let a = (0..n).map(|k| (b[k + 1] - b[k]) * 0.5 / (rows.s[k + 1] - rows.s[k])).collect();
+    if let Some(k) = (0..n).find(|&k| b[k] <= 0.0 && b[k + 1] <= 0.0) {
+        return Err(ReachError::NoMotion { index: k, s: rows.s[k] });
+    }
     let time = traversal_time(&rows.s, &b);
     let time_lower_bound = traversal_time(&rows.s, &envelope);
     let below = b.iter().zip(&envelope).filter(|(b, u)| **b < **u * (1.0 - CERT_TOL)).count();
@@ -138,8 +141,13 @@ fn infeasible(rows: &GridRows, index: usize, srcs: impl IntoIterator<Item = Src>
     ReachError::Infeasible { index, s: rows.s[index], causes }
 }
 
-fn lp_error(rows: &GridRows, index: usize, k: usize, sb: &StageBox, stage: &Stage, slots: [u32; 3]) -> ReachError {
-    infeasible(rows, index, slots.iter().filter_map(|&s| sb.src(stage, k, s)))
+/// The controllable set of node `k` is empty: located at the first node the conflicting
+/// constraints involve (node `k`, or `k+1` when node `k+1`'s own rows conflict with what the
+/// rest of the path admits).
+fn lp_error(rows: &GridRows, k: usize, sb: &StageBox, stage: &Stage, slots: [u32; 3]) -> ReachError {
+    let srcs: Vec<Src> = slots.iter().filter_map(|&s| sb.src(stage, k, s)).collect();
+    let at = srcs.iter().filter_map(|s| s.node()).min().unwrap_or(k);
+    infeasible(rows, at, srcs)
 }
 
 /// Controllable sets `K_k`, from `K_N = {bn}` backwards (two LPs per stage); for each
@@ -169,7 +177,7 @@ fn backward(rows: &GridRows, bn: f64, stage: &mut Stage) -> Result<Sets, ReachEr
                     *hint = active;
                     Ok(p)
                 }
-                Lp::Infeasible { slots } => Err(lp_error(rows, k, k, &sb, stage, slots)),
+                Lp::Infeasible { slots } => Err(lp_error(rows, k, &sb, stage, slots)),
             }
         };
         let top = extreme([1.0, 0.0], &mut hint_max, stage)?;
@@ -272,7 +280,13 @@ fn locate_start(rows: &GridRows, boxes: &[NodeBox], b0: f64, stage: &mut Stage) 
         for (i, c) in [[0.0, 1.0], [0.0, -1.0]].into_iter().enumerate() {
             match stage.maximize(c, [NONE; 2], &sb.lp_box()) {
                 Lp::Optimal { p, .. } => reach[1 - i] = p[1],
-                Lp::Infeasible { slots } => return Some(lp_error(rows, k + 1, k, &sb, stage, slots)),
+                Lp::Infeasible { slots } => {
+                    // located at the last node the conflicting constraints involve (often
+                    // node k itself: rows that no acceleration satisfies at the reached speed)
+                    let srcs: Vec<Src> = slots.iter().filter_map(|&s| sb.src(stage, k, s)).collect();
+                    let at = srcs.iter().filter_map(|s| s.node()).max().unwrap_or(k + 1);
+                    return Some(infeasible(rows, at, srcs));
+                }
             }
         }
     }
