@@ -63,6 +63,36 @@ impl PathPoint {
 /// A controller in β-form. The closed loop calls, once per period and in this order:
 /// [`beta`](Self::beta) → (PVC step gives `σ̈`) → [`input`](Self::input) → (input applied) →
 /// [`update`](Self::update).
+///
+/// A computed-torque controller for joints `m q̈ = τ` (a rigid-body model would use `M(q)`
+/// and add `C(q, q̇) q̇ + g(q)` to `β2`): `τ = m (q̈_ref + K_p e + K_d ė)` gives
+/// `β1 = m f'`, `β2 = m (f'' σ̇² + K_p e + K_d ė)`.
+///
+/// ```
+/// use pvc_core::controller::{Controller, PathPoint};
+///
+/// struct ComputedTorque { m: [f64; 2], kp: f64, kd: f64 }
+///
+/// impl Controller for ComputedTorque {
+///     fn dof(&self) -> usize { 2 }
+///     fn beta(&mut self, r: &PathPoint, q: &[f64], qd: &[f64], beta1: &mut [f64], beta2: &mut [f64]) {
+///         for j in 0..2 {
+///             let (e, ed) = (r.q_ref(j) - q[j], r.qd_ref(j) - qd[j]);
+///             beta1[j] = self.m[j] * r.df[j];
+///             beta2[j] = self.m[j] * (r.ddf[j] * r.sigma_dot * r.sigma_dot + self.kp * e + self.kd * ed);
+///         }
+///     }
+/// }
+///
+/// let mut c = ComputedTorque { m: [2.0, 0.5], kp: 100.0, kd: 20.0 };
+/// let mut r = PathPoint::zero(2);
+/// r.df[..2].copy_from_slice(&[1.0, -1.0]);
+/// r.sigma_dot = 0.5;
+/// let (mut b1, mut b2, mut tau) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+/// c.beta(&r, &[0.0; 2], &[0.0; 2], &mut b1, &mut b2);
+/// c.input(3.0, &b1, &b2, &mut tau); // τ = β1 σ̈ + β2
+/// assert_eq!(tau, [2.0 * (3.0 + 20.0 * 0.5), 0.5 * (-3.0 + 20.0 * -0.5)]);
+/// ```
 pub trait Controller {
     /// Number of joints `n` (≤ [`MAX_DOF`]).
     fn dof(&self) -> usize;

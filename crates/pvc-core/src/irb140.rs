@@ -56,8 +56,8 @@ pub struct Irb140Options {
     pub noise_std: (f64, f64),
     /// Seed of the measurement noise.
     pub seed: u64,
-    /// Compute the TCP error with the IRB140 kinematics each period (two forward kinematics,
-    /// about a third of a period's cost). Default true.
+    /// Compute the TCP error with the IRB140 kinematics each period (two forward kinematics:
+    /// more than half of a period's CPU time, see `benches/README.md`). Default true.
     pub tcp_error: bool,
     /// Time limit, settling time and `T*` of the run.
     pub loop_settings: LoopSettings,
@@ -89,7 +89,7 @@ impl core::fmt::Display for SetupError {
         match self {
             Self::Controller(e) => write!(f, "IRB140 setup: {e}"),
             Self::Plant(e) => write!(f, "IRB140 setup: {e}"),
-            Self::Pvc(e) => write!(f, "IRB140 setup: PVC: {e:?}"),
+            Self::Pvc(e) => write!(f, "IRB140 setup: {e}"),
             Self::Loop(e) => write!(f, "IRB140 setup: {e}"),
             Self::Dof(n) => write!(f, "IRB140 setup: the path has {n} joints, the IRB140 six"),
         }

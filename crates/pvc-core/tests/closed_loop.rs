@@ -25,29 +25,30 @@ fn feasible_profile_is_followed_in_the_profiles_own_time() {
     let fx = Fixture::new(40, 201, 5.0);
     let t_star = fx.t_star();
     let (path, profile) = (fx.path(), fx.profile());
-    // α = 500 as the thesis: the internal feedback also removes the drift of integrating v2
-    // open loop (with α = 0 this run ends ~2 % early, with speed left at sf)
-    let settings = PvcSettings { alpha: 500.0, ..PvcSettings::default() };
-    let mut lp = irb140::standard_loop(&path, profile, settings, &options(t_star)).unwrap();
-    let mut max_tau_ratio = 0.0f64;
-    let lim = input_limit();
-    let mut sink = |r: &StepRecord| {
-        for j in 0..6 {
-            max_tau_ratio = max_tau_ratio.max(r.tau[j].abs() / lim[j]);
-        }
-    };
-    let m = lp.run(&mut sink);
-    assert_eq!(m.outcome, Some(Outcome::ReachedEnd));
-    // the profile is well inside the limits: the PVC never needs to saturate
-    assert!(max_tau_ratio < 0.9, "inputs up to {max_tau_ratio} of their limits");
-    assert_eq!(m.limits_active_share, 0.0);
-    // exact integration of the profile's own model: ends within 0.1 % of T*
-    assert!((m.traversal_time / t_star - 1.0).abs() < 1e-3, "T = {} vs T* = {t_star}", m.traversal_time);
-    // feed-forward through the exact model: sub-millimetre tracking
-    let tcp = m.max_tcp_error_mm.unwrap();
-    assert!(tcp < 0.5, "TCP error {tcp} mm");
-    assert!(m.max_joint_error < 1e-3, "joint error {} rad", m.max_joint_error);
-    assert_eq!(m.final_sigma, 1.0);
+    // without internal feedback (α = 0) and with the thesis's α = 500
+    for alpha in [0.0, 500.0] {
+        let settings = PvcSettings { alpha, ..PvcSettings::default() };
+        let mut lp = irb140::standard_loop(&path, profile, settings, &options(t_star)).unwrap();
+        let mut max_tau_ratio = 0.0f64;
+        let lim = input_limit();
+        let mut sink = |r: &StepRecord| {
+            for j in 0..6 {
+                max_tau_ratio = max_tau_ratio.max(r.tau[j].abs() / lim[j]);
+            }
+        };
+        let m = lp.run(&mut sink);
+        assert_eq!(m.outcome, Some(Outcome::ReachedEnd), "α = {alpha}");
+        // the profile is well inside the limits: the PVC never needs to saturate
+        assert!(max_tau_ratio < 0.9, "α = {alpha}: inputs up to {max_tau_ratio} of their limits");
+        assert_eq!(m.limits_active_share, 0.0, "α = {alpha}");
+        // exact integration of the profile's own model: ends within 0.1 % of T*
+        assert!((m.traversal_time / t_star - 1.0).abs() < 1e-3, "α = {alpha}: T = {} vs T* = {t_star}", m.traversal_time);
+        // feed-forward through the exact model: sub-millimetre tracking
+        let tcp = m.max_tcp_error_mm.unwrap();
+        assert!(tcp < 0.5, "α = {alpha}: TCP error {tcp} mm");
+        assert!(m.max_joint_error < 1e-3, "α = {alpha}: joint error {} rad", m.max_joint_error);
+        assert_eq!(m.final_sigma, 1.0);
+    }
 }
 
 #[test]

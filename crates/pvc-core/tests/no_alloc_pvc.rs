@@ -5,22 +5,36 @@
 use pvc_core::profile::Profile;
 use pvc_core::pvc::{BoundsPolicy, Integrator, Interpolation, Pvc, PvcSettings};
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+/// Counts allocations made by threads that switched counting on (the test harness's own
+/// threads print and capture output meanwhile; they must not count).
 struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // const-initialised, no destructor: usable inside the allocator
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
+fn count() {
+    if COUNTING.with(Cell::get) {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -56,8 +70,8 @@ fn pvc_step_does_not_allocate() {
             }
         }
     }
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
     let mut finished = 0;
+    COUNTING.with(|c| c.set(true));
     for pvc in pvcs.iter_mut() {
         for k in 0..5_000 {
             let o = if k % 97 == 0 { pvc.step(&p, &hostile, &beta2, &lo, &hi) } else { pvc.step(&p, &beta1, &beta2, &lo, &hi) };
@@ -72,7 +86,7 @@ fn pvc_step_does_not_allocate() {
         finished += usize::from(pvc.finished());
         pvc.reset();
     }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
-    assert_eq!(after - before, 0, "the PVC step allocated");
+    COUNTING.with(|c| c.set(false));
+    assert_eq!(ALLOCATIONS.load(Ordering::SeqCst), 0, "the PVC step allocated");
     assert!(finished > 0, "some runs reached the stopper");
 }

@@ -42,7 +42,9 @@ pub(crate) fn dense(problem: &Problem, s: &[f64], b: &[f64], a: &[f64], factor: 
                 c.rows(&point, &mut out);
             }
             for r in &out {
+                // a path or model turning non-finite between nodes counts as violated
                 let v = r.relative_violation(a[k], bk);
+                let v = if v.is_nan() { f64::INFINITY } else { v };
                 if v > worst.0 {
                     worst = (v, Some((sk, r.label)));
                 }

@@ -494,6 +494,46 @@ mod tests {
     }
 
     #[test]
+    fn pruning_is_exact_the_optimum_is_that_of_the_full_problem() {
+        use crate::models::{AccelerationLimits, JointModels, VelocityLimits};
+        use crate::rows::Constraint;
+        // a curved 2-joint path, acceleration + velocity limits and the thesis's joint models
+        let path = crate::path::FnPath::new(
+            2,
+            (0.0, 1.0),
+            |s, q| q.copy_from_slice(&[s.sin(), (2.0 * s).cos()]),
+            |s, q| q.copy_from_slice(&[s.cos(), -2.0 * (2.0 * s).sin()]),
+            |s, q| q.copy_from_slice(&[-s.sin(), -4.0 * (2.0 * s).cos()]),
+        )
+        .unwrap();
+        let acc = AccelerationLimits::symmetric(vec![2.0, 3.0]).unwrap();
+        let vel = VelocityLimits::new(vec![0.8, 1.5]).unwrap();
+        let joints = JointModels::new(vec![1.0, 1.1], vec![0.05, 0.04], vec![-2.0; 2], vec![2.0; 2]).unwrap();
+        let n = 60;
+        let s: Vec<f64> = (0..=n).map(|k| k as f64 / n as f64).collect();
+        let cs: [&dyn Constraint; 3] = [&acc, &vel, &joints];
+        let rows = crate::rows::GridRows::build(&path, &cs, &s);
+        let lin = vec![0.3; n + 1];
+        let mut iv = Intervals::default();
+        crate::scp::lower(&rows, &lin, 0.0, 0.0, &mut iv);
+        let prep = prepare(&iv, &rows.b_cap, 0.0, 0.0).unwrap();
+        assert!(prep.kept.ineqs.len() < iv.ineqs.len() / 2, "{} of {}", prep.kept.ineqs.len(), iv.ineqs.len());
+        let full = Prepared { upper: prep.upper.clone(), box_needed: vec![true; n + 1], kept: iv.clone() };
+        let ds = vec![1.0 / n as f64; n];
+        let opt = ClarabelOptions { max_iter: 200, tolerance: 1e-10 };
+        let (a, b) = (solve(&prep, &ds, &Stage::default(), opt).unwrap(), solve(&full, &ds, &Stage::default(), opt).unwrap());
+        let t = |b: &[f64]| crate::solve::traversal_time(&s, b);
+        assert!((t(&a.b) - t(&b.b)).abs() < 1e-8 * t(&b.b), "pruned {} vs full {}", t(&a.b), t(&b.b));
+        // and the pruned solution satisfies every inequality of the full set
+        for k in 0..n {
+            for q in iv.interval(k) {
+                let v = q.cx * a.b[k] + q.cy * a.b[k + 1] + q.gx * a.b[k].sqrt() + q.gy * a.b[k + 1].sqrt() - q.h;
+                assert!(v <= 1e-7 * (q.h.abs() + 1.0), "interval {k}: {q:?} broken by {v}");
+            }
+        }
+    }
+
+    #[test]
     fn convex_inequality_kept_only_when_it_can_bind() {
         // x − √x ≤ h on box [0, 1]²: max of x − √x over the box is 0 (at x = 0 and x = 1)
         let tight = Ineq { cx: 1.0, cy: 0.0, gx: -1.0, gy: 0.0, h: 0.0, src: 0 };

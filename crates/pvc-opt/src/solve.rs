@@ -72,13 +72,14 @@ pub struct SmoothingSettings {
     /// time-optimal value. Default 1.
     pub weight_input: f64,
     /// Convex solves at most in this stage where `d ≠ 0` (each re-linearised at the last
-    /// iterate). Default 4.
+    /// iterate; every one is feasible and within the time budget, later ones only let the
+    /// tangent points follow the smoother profile). Default 2.
     pub max_iterations: usize,
 }
 
 impl Default for SmoothingSettings {
     fn default() -> Self {
-        Self { epsilon: 0.02, weight_acceleration: 1.0, weight_input: 1.0, max_iterations: 4 }
+        Self { epsilon: 0.02, weight_acceleration: 1.0, weight_input: 1.0, max_iterations: 2 }
     }
 }
 

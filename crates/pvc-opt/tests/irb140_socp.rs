@@ -123,7 +123,8 @@ fn print_solve_times_in_release() {
     let limits = Problem::new(spline())
         .with(VelocityLimits::new(IRB140_MAX_JOINT_SPEED.to_vec()).unwrap())
         .with(AccelerationLimits::symmetric(vec![20.0, 20.0, 25.0, 30.0, 30.0, 40.0]).unwrap());
-    // PVC_CASES=vel100,vel1000,vel10000,scp1000 (default: all) selects cases, e.g. for perf stat
+    // PVC_CASES=vel100,vel1000,vel10000,scp1000,scp10000,smooth1000 selects cases (e.g. for
+    // perf stat); default: all but the two slowest
     let cases = std::env::var("PVC_CASES").unwrap_or_else(|_| "vel100,vel1000,vel10000,scp1000".into());
     for n in [100, 1000, 10000].into_iter().filter(|n| cases.split(',').any(|c| c == format!("vel{n}"))) {
         let sol = solve(&limits, &socp(n)).unwrap();
@@ -137,11 +138,16 @@ fn print_solve_times_in_release() {
         );
     }
     let models = Problem::new(spline()).with(JointModels::irb140());
-    if cases.split(',').any(|c| c == "scp1000") {
-        let n = 1000;
-        let sol = solve(&models, &socp(n)).unwrap();
+    for (n, smooth) in [(1000, false), (10000, false), (1000, true)] {
+        let name = format!("{}{n}", if smooth { "smooth" } else { "scp" });
+        if !cases.split(',').any(|c| c == name) {
+            continue;
+        }
+        let smoothing = smooth.then(pvc_opt::SmoothingSettings::default);
+        let sol = solve(&models, &SolveSettings { smoothing, ..socp(n) }).unwrap();
         println!(
-            "thesis models N = {n}: {:?} T = {:.6} s, SCP {} it., Clarabel {} it., {:.1} ms, dense {:.2e}",
+            "thesis models N = {n}{}: {:?} T = {:.6} s, SCP {} it., Clarabel {} it., {:.1} ms, dense {:.2e}",
+            if smooth { " smoothed" } else { "" },
             sol.status,
             sol.traversal_time,
             sol.iterations.scp,

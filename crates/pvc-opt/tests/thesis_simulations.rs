@@ -68,7 +68,7 @@ fn thesis_simulations_show_the_qualitative_results_and_beat_the_thesis_ratios() 
 }
 
 #[test]
-fn exact_integration_ends_closer_to_the_optimal_time_than_forward_euler() {
+fn exact_integration_follows_the_profile_and_arrives_at_rest_where_forward_euler_does_not() {
     let setup = setup();
     let with = |integrator| {
         let pvc = PvcSettings { integrator, ..our_pvc(0.0, 0.0, 0.004) };
@@ -78,9 +78,14 @@ fn exact_integration_ends_closer_to_the_optimal_time_than_forward_euler() {
     let exact = with(pvc_core::pvc::Integrator::ExactConstantAcceleration);
     println!("{}", sims::table(&[euler.clone(), exact.clone()]));
     assert!(euler.metrics.reached_end() && exact.metrics.reached_end());
-    // without internal feedback the integration error is not corrected: it shows in T/T*
-    assert!((ratio(&exact) - 1.0).abs() < (ratio(&euler) - 1.0).abs(), "exact {} vs Euler {}", ratio(&exact), ratio(&euler));
-    assert!((ratio(&exact) - 1.0).abs() < 0.01);
+    // without internal feedback nothing corrects the integration error: forward Euler drifts
+    // off the nominal profile and the PVC has to saturate to hold it, exact integration
+    // follows it (saturating only where the feedback pushes an input over its limit) ...
+    let share = |r: &Row| r.metrics.limits_active_share;
+    assert!(share(&exact) < 0.5 * share(&euler), "limits active: exact {} vs Euler {}", share(&exact), share(&euler));
+    assert!((ratio(&exact) - 1.0).abs() < 0.01, "exact T/T* = {}", ratio(&exact));
+    // ... and arrives at sf closer to rest (the profile ends at rest)
+    assert!(exact.sigma_dot_at_stop < euler.sigma_dot_at_stop, "σ̇ at sf: exact {} vs Euler {}", exact.sigma_dot_at_stop, euler.sigma_dot_at_stop);
 }
 
 #[test]
