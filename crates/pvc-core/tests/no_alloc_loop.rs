@@ -4,34 +4,16 @@
 
 mod common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use common::Fixture;
 use pvc_core::closed_loop::{LoopSettings, NullSink, StepRecord};
 use pvc_core::irb140::{self, Irb140Options};
 use pvc_core::pvc::PvcSettings;
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+#[path = "common/counting_alloc.rs"]
+mod counting_alloc;
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 
 #[test]
 fn closed_loop_runs_without_a_single_heap_allocation() {
@@ -41,10 +23,20 @@ fn closed_loop_runs_without_a_single_heap_allocation() {
         gain_factors: [0.8, 1.0, 1.0, 1.0, 1.0, 1.0],
         noise_std: (1e-5, 1e-4),
         seed: 3,
-        loop_settings: LoopSettings { t_max: 20.0, settle_time: 0.2, t_star: Some(fx.t_star()), stop_on_stall: true },
+        loop_settings: LoopSettings {
+            t_max: 20.0,
+            settle_time: 0.2,
+            t_star: Some(fx.t_star()),
+            stop_on_stall: true,
+        },
         ..Default::default()
     };
-    let settings = PvcSettings { alpha: 500.0, k: 50.0, beta_filter_time_constant: Some(0.01), ..PvcSettings::default() };
+    let settings = PvcSettings {
+        alpha: 500.0,
+        k: 50.0,
+        beta_filter_time_constant: Some(0.01),
+        ..PvcSettings::default()
+    };
     let mut lp = irb140::standard_loop(&path, profile, settings, &opts).unwrap();
     let mut steps = 0u64;
     let mut sigma_sum = 0.0;
@@ -52,9 +44,7 @@ fn closed_loop_runs_without_a_single_heap_allocation() {
         steps += 1;
         sigma_sum += r.sigma;
     };
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    let m = lp.run(&mut sink);
-    let during = ALLOCATIONS.load(Ordering::SeqCst) - before;
+    let (m, during) = counting_alloc::allocations_during(|| lp.run(&mut sink));
     assert_eq!(during, 0, "{during} allocations in {} steps", m.steps);
     // the run did real work: saturation, scaling, the end of the path
     assert!(m.reached_end() && m.steps > 400 && steps == m.steps && sigma_sum > 0.0);
@@ -62,9 +52,10 @@ fn closed_loop_runs_without_a_single_heap_allocation() {
 
     // and a second loop stepped by hand with the null sink
     let mut lp = irb140::standard_loop(&path, profile, settings, &opts).unwrap();
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    for _ in 0..1000 {
-        lp.step(&mut NullSink);
-    }
-    assert_eq!(ALLOCATIONS.load(Ordering::SeqCst) - before, 0);
+    let ((), during) = counting_alloc::allocations_during(|| {
+        for _ in 0..1000 {
+            lp.step(&mut NullSink);
+        }
+    });
+    assert_eq!(during, 0);
 }

@@ -4,57 +4,32 @@
 
 use pvc_core::profile::Profile;
 use pvc_core::pvc::{BoundsPolicy, Integrator, Interpolation, Pvc, PvcSettings};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-/// Counts allocations made by threads that switched counting on (the test harness's own
-/// threads print and capture output meanwhile; they must not count).
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    // const-initialised, no destructor: usable inside the allocator
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-
-fn count() {
-    if COUNTING.with(Cell::get) {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+#[path = "common/counting_alloc.rs"]
+mod counting_alloc;
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 
 #[test]
 fn pvc_step_does_not_allocate() {
     let n = 200;
     let s: Vec<f64> = (0..=n).map(|i| i as f64 / n as f64).collect();
     let v1: Vec<f64> = s.iter().map(|&x| (std::f64::consts::PI * x).sin()).collect();
-    let v2: Vec<f64> = s.iter().map(|&x| 0.5 * std::f64::consts::PI * (2.0 * std::f64::consts::PI * x).sin()).collect();
+    let v2: Vec<f64> = s
+        .iter()
+        .map(|&x| 0.5 * std::f64::consts::PI * (2.0 * std::f64::consts::PI * x).sin())
+        .collect();
     let p = Profile::new(&s, &v1, &v2).unwrap();
     let beta1 = [0.3, -0.2, 0.1, 0.05, -0.02, 0.01];
     let beta2 = [0.1, 0.2, -0.1, 0.0, 0.05, -0.05];
     let (lo, hi) = ([-1.0; 6], [1.0; 6]);
     let hostile = [f64::NAN, f64::INFINITY, 1e300, -1e-300, 0.0, 1.0];
     let mut pvcs = Vec::new();
-    for policy in [BoundsPolicy::PassThrough, BoundsPolicy::Decelerate, BoundsPolicy::HardestJoint] {
+    for policy in [
+        BoundsPolicy::PassThrough,
+        BoundsPolicy::Decelerate,
+        BoundsPolicy::HardestJoint,
+    ] {
         for integrator in [Integrator::ForwardEuler, Integrator::ExactConstantAcceleration] {
             for interpolation in [Interpolation::Linear, Interpolation::SquaredSpeed] {
                 let settings = PvcSettings {
@@ -70,23 +45,28 @@ fn pvc_step_does_not_allocate() {
             }
         }
     }
-    let mut finished = 0;
-    COUNTING.with(|c| c.set(true));
-    for pvc in pvcs.iter_mut() {
-        for k in 0..5_000 {
-            let o = if k % 97 == 0 { pvc.step(&p, &hostile, &beta2, &lo, &hi) } else { pvc.step(&p, &beta1, &beta2, &lo, &hi) };
-            std::hint::black_box(o);
-            if k == 100 {
-                pvc.set_enabled(false);
+    let (finished, allocations) = counting_alloc::allocations_during(|| {
+        let mut finished = 0;
+        for pvc in pvcs.iter_mut() {
+            for k in 0..5_000 {
+                let o = if k % 97 == 0 {
+                    pvc.step(&p, &hostile, &beta2, &lo, &hi)
+                } else {
+                    pvc.step(&p, &beta1, &beta2, &lo, &hi)
+                };
+                std::hint::black_box(o);
+                if k == 100 {
+                    pvc.set_enabled(false);
+                }
+                if k == 110 {
+                    pvc.set_enabled(true);
+                }
             }
-            if k == 110 {
-                pvc.set_enabled(true);
-            }
+            finished += usize::from(pvc.finished());
+            pvc.reset();
         }
-        finished += usize::from(pvc.finished());
-        pvc.reset();
-    }
-    COUNTING.with(|c| c.set(false));
-    assert_eq!(ALLOCATIONS.load(Ordering::SeqCst), 0, "the PVC step allocated");
+        finished
+    });
+    assert_eq!(allocations, 0, "the PVC step allocated");
     assert!(finished > 0, "some runs reached the stopper");
 }
