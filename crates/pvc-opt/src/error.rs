@@ -63,4 +63,7 @@ pub enum SolveError {
     /// The chosen backend cannot solve this problem.
     #[error("backend unavailable: {0}")]
     BackendUnavailable(String),
+    /// The reachability backend, chosen explicitly, failed (its error says where and why).
+    #[error("reachability backend: {0}")]
+    Reach(crate::reach::ReachError),
 }

@@ -414,7 +414,7 @@ fn time_optimal(rows: &GridRows, b0: f64, bn: f64, st: &SolveSettings, it: &mut 
     if try_reach {
         match reach::solve(rows, b0, bn) {
             Ok(r) => return Ok((r.b, SolveStatus::Solved, BackendUsed::Reachability)),
-            Err(e) if st.backend == Backend::Reachability => return Err(SolveError::BackendUnavailable(e.to_string())),
+            Err(e) if st.backend == Backend::Reachability => return Err(SolveError::Reach(e)),
             Err(_) => {}
         }
     }

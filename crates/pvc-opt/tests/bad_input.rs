@@ -160,3 +160,16 @@ fn solver_stopped_on_iterations_returns_its_status_not_a_result() {
         e => panic!("{e:?}"),
     }
 }
+
+#[test]
+fn reachability_backend_chosen_for_velocity_linear_terms_says_why() {
+    let p = Problem::new(line(&[4.0, 1.0])).with(two_axis());
+    let st = SolveSettings { backend: Backend::Reachability, ..settings(20) };
+    match solve(&p, &st).unwrap_err() {
+        SolveError::Reach(e) => assert!(matches!(e, pvc_opt::reach::ReachError::SqrtTerm { .. }), "{e:?}"),
+        e => panic!("{e:?}"),
+    }
+    // Auto picks the SOCP/SCP instead and solves
+    let sol = solve(&p, &SolveSettings { backend: Backend::Auto, ..settings(20) }).unwrap();
+    assert_eq!(sol.backend, pvc_opt::BackendUsed::Scp);
+}
