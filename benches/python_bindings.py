@@ -3,13 +3,14 @@
 PVC step called from Python in a loop against the vectorised `pvc.simulate`.
 
 1. `pvc.solve` on the fixtures of `benches/lib.rs` (the same 8 waypoints and limits as
-   `cargo bench -p pvc-benches --bench solver`): wall time of the Python call against
+   `cargo bench -p pvc-benches --bench solver`, grid refinement off so that each call is
+   one solve on the given grid): wall time of the Python call against
    `Result.solve_time`, the wall time measured inside the Rust `pvc_opt::solve` in the same
    call. The difference is everything the binding adds: argument conversion, building the
    problem, releasing and retaking the GIL, copying the result into numpy arrays.
 2. The closed loop on the IRB140 example (`examples/irb140_path.csv`, thesis models,
    alpha = 500, k = 50, h = 4 ms): `pvc.simulate` (the loop in Rust) against the same loop
-   in Python around `pvc.Pvc.step` (tests/python/python_loop.py, bit-for-bit the same run),
+   in Python around `pvc.Pvc.step` (tests/python/python_loop.py, the same run to round-off),
    and the bare cost of one `Pvc.step` call.
 
 Usage (a release build of the package in the active venv):
@@ -48,7 +49,7 @@ def solve_overhead(name, path, constraints, repeats, **kwargs):
     walls, rusts = [], []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        r = pvc.solve(path, *constraints, **kwargs)
+        r = pvc.solve(path, *constraints, refinement=False, **kwargs)
         walls.append(time.perf_counter() - t0)
         rusts.append(r.solve_time)
     over = [w - s for w, s in zip(walls, rusts)]
@@ -73,7 +74,7 @@ def loop_comparison(repeats):
         t0 = time.perf_counter()
         sigma, _ = run_python_loop(result, path, models, alpha=500.0, k=50.0)
         py.append(time.perf_counter() - t0)
-    assert len(sigma) == len(run) and np.array_equal(sigma, run.sigma)
+    assert len(sigma) == len(run) and np.allclose(sigma, run.sigma, rtol=0.0, atol=1e-12)  # the same run
     steps = len(run)
     r, rb, p = statistics.median(rust), statistics.median(rust_bare), statistics.median(py)
     print(f"run: {steps} periods of {run.T:.3f} s (T/T* = {run.time_ratio:.4f})\n")

@@ -4,7 +4,8 @@ Mirrors `pvc-cli solve examples/irb140.toml --plot out/` (and the Rust example
 `cargo run --release -p pvc-opt --example solve_problem`): the lead-through recording
 `examples/irb140_path.csv` (rad, 250 Hz) fitted by a C2 spline to within 1 mrad, the thesis's
 identified joint models (eq. 4.5, appendix D.1) with inputs limited to 5 % of ABB's maximum
-joint speeds, 200 grid intervals, then the smoothing stage with T <= 1.01 T*.
+joint speeds, 200 grid intervals (refined where the limits would break between nodes), then
+the smoothing stage with T <= 1.01 T*.
 
     python examples/python/01_solve_irb140.py [out/python]
 
@@ -29,7 +30,8 @@ def main(out_dir: pathlib.Path) -> None:
     optimal = pvc.solve(path, models, intervals=200)
     smooth = pvc.solve(path, models, intervals=200, smoothing=pvc.Smoothing(epsilon=0.01))
     for name, r in (("time-optimal", optimal), ("smoothed", smooth)):
-        print(f"{name:>12}: T = {r.T:.3f} s, {r.status}, {r.backend} ({r.scp_iterations} convex solves, "
+        print(f"{name:>12}: T = {r.T:.3f} s on {r.intervals} intervals (refined from 200), {r.status}, "
+              f"{r.backend} ({r.scp_iterations} convex solves, "
               f"{r.iterations} IPM iterations), {1e3 * r.solve_time:.0f} ms, dense violation {r.dense_violation:.1e}")
     plot(out_dir / "irb140_profiles.png", optimal, smooth)
 

@@ -86,10 +86,23 @@ def test_scalar_arguments_never_panic(x, result):
 def test_integer_arguments_never_panic(n, result):
     line = pvc.Line([0.0, 0.0], [4.0, 1.0])
     model = pvc.LinearDynamics([1.0, 1.5], [0.5, 0.3], -1.0, 1.0)
-    if 1 < n < 2**31:  # a valid but huge grid would really be solved; skip those
-        return
-    survives(lambda: pvc.solve(line, model, intervals=n))
-    survives(lambda: pvc.solve(line, model, intervals=20, dense_factor=n, scp_max_iterations=n if n < 10**6 else 3))
+    if n >= 2**31:
+        with pytest.raises(pvc.InputError, match="intervals: at most"):
+            pvc.solve(line, model, intervals=n)
+    survives(lambda: pvc.solve(line, model, intervals=n if n < 2**31 else 20))
+    if n < 2**31:  # a valid but huge dense check would really run
+        survives(lambda: pvc.solve(line, model, intervals=20, dense_factor=n))
+    else:
+        with pytest.raises(pvc.InputError, match="dense_factor: at most"):
+            pvc.solve(line, model, intervals=20, dense_factor=n)
+    survives(lambda: pvc.solve(line, model, intervals=20, scp_max_iterations=n if n < 10**6 else 3))
     survives(lambda: pvc.Spline.fit_recording(np.random.default_rng(0).random((50, 2)), 0.5, max_knots=n, initial_segments=n))
     survives(lambda: pvc.Smoothing(0.02, max_iterations=n))
     survives(lambda: pvc.Pvc(result, stall_steps=n))
+
+
+def test_a_rust_panic_reaches_python_as_internal_error():
+    with pytest.raises(pvc.InternalError) as info:
+        pvc._pvc._panic_for_tests()
+    assert isinstance(info.value, pvc.PvcError) and isinstance(info.value, ValueError)
+    assert "deliberate test panic" in str(info.value) and "please report" in str(info.value)

@@ -31,8 +31,8 @@ def test_generic_coefficient_form_reproduces_linear_dynamics(spline):
     m, c, d, g = rigid_coefficients(spline, s, M, D)
     generic = pvc.GridConstraint(s, m, c, d, g, lo=-2.0, hi=2.0)
     builtin = pvc.LinearDynamics(M, D, -2.0, 2.0)
-    ours = pvc.solve(spline, generic)  # intervals default to the coefficient grid
-    ref = pvc.solve(spline, builtin, intervals=n_int)
+    ours = pvc.solve(spline, generic, refinement=False)  # solved on the coefficient grid
+    ref = pvc.solve(spline, builtin, intervals=n_int, refinement=False)
     assert ours.intervals == n_int == generic.intervals
     np.testing.assert_allclose(ours.s, s, atol=1e-15)
     # rows are identical at every collocation point, so the two problems are the same
@@ -76,8 +76,27 @@ def test_irb140_example_solves_with_the_thesis_models():
     r = pvc.solve(path, models, intervals=200)
     assert r.backend == "scp" and r.scp_converged
     assert r.collocation_violation <= 1e-6
+    # refinement (on by default) splits intervals until the limits hold between nodes too
+    rf = r.refinement
+    assert rf["outcome"] == "target_met" and r.dense_violation <= rf["target"] == 1e-3
+    assert rf["history"][0][0] == 200 and rf["history"][-1] == (r.intervals, r.dense_violation, r.T)
+    assert len(rf["history"]) == rf["rounds"] + 1
+    assert np.all(np.diff(r.s) > 0) and r.s[0] == 0.0 and r.s[-1] == 1.0
+    coarse = pvc.solve(path, models, intervals=200, refinement=False)
+    assert coarse.refinement is None and coarse.intervals == 200
+    assert coarse.dense_violation > 1e-3  # what refinement fixed
     assert np.all(np.abs(r.tau_normalized) <= 1 + 1e-6)
     assert r.T > 0 and r.solve_time > 0 and r.iterations > 0
+
+
+def test_an_explicit_grid_is_used_as_given(spline):
+    grid = np.concatenate([np.linspace(0.0, 0.5, 40, endpoint=False), np.linspace(0.5, 1.0, 161)])
+    limits = (pvc.VelocityLimits(QD_MAX), pvc.AccelerationLimits(QDD_MAX))
+    r = pvc.solve(spline, *limits, grid=grid, refinement=False)
+    np.testing.assert_array_equal(r.s, grid)
+    assert r.intervals == 200
+    uniform = pvc.solve(spline, *limits, intervals=200, refinement=False)
+    assert r.T == pytest.approx(uniform.T, rel=1e-2)
 
 
 def test_solve_releases_the_gil_while_it_runs(spline):
@@ -86,7 +105,7 @@ def test_solve_releases_the_gil_while_it_runs(spline):
 
     def work():
         started.set()
-        pvc.solve(spline, *limits, intervals=20000, backend="socp")
+        pvc.solve(spline, *limits, intervals=20000, backend="socp", refinement=False)
 
     thread = threading.Thread(target=work)
     thread.start()
@@ -112,6 +131,13 @@ BAD_SOLVES = [
     (lambda sp: pvc.solve(sp, pvc.VelocityLimits(QD_MAX), pvc.AccelerationLimits(QDD_MAX), smoothing=-0.1), pvc.SolveError, "epsilon"),
     (lambda sp: pvc.solve(sp, pvc.VelocityLimits(QD_MAX), scp_tolerance=0.0), pvc.SolveError, "scp_tolerance"),
     (lambda sp: pvc.solve(sp, pvc.VelocityLimits(QD_MAX), dense_factor=0), pvc.InputError, "dense_factor"),
+    (lambda sp: pvc.solve(sp, pvc.VelocityLimits(QD_MAX), grid=[0, 1], intervals=5), pvc.InputError, "either intervals or grid"),
+    (lambda sp: pvc.solve(sp, pvc.VelocityLimits(QD_MAX), grid=[0.5]), pvc.InputError, "grid: need at least 2 points"),
+    (lambda sp: pvc.solve(sp, pvc.VelocityLimits(QD_MAX), grid=[0, np.nan, 1]), pvc.InputError, "grid: non-finite"),
+    (lambda sp: pvc.solve(sp, pvc.VelocityLimits(QD_MAX), grid=[0, 0.7, 0.3, 1]), pvc.SolveError, "grid"),
+    (lambda sp: pvc.solve(sp, pvc.VelocityLimits(QD_MAX), refinement="fine"), pvc.InputError, "refinement"),
+    (lambda sp: pvc.solve(sp, pvc.VelocityLimits(QD_MAX), refinement={"rounds": 3}), pvc.InputError, "unknown key"),
+    (lambda sp: pvc.solve(sp, pvc.VelocityLimits(QD_MAX), refinement={"target": -1.0}), pvc.SolveError, "target"),
     (lambda sp: pvc.solve(sp, pvc.GridConstraint([0, 1], *([[[0.0] * 3] * 2] * 4), -1, 1), intervals=10), pvc.SolveError, "nothing limits the speed"),
     (lambda sp: pvc.solve(sp, pvc.GridConstraint([0, 1], [[0.0] * 3] * 2, [[0.0] * 3] * 2, [[0.0] * 3] * 2, [[5.0] * 3] * 2, -1, 1)), pvc.InfeasibleError, "infeasible at s = 0"),
 ]

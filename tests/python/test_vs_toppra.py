@@ -37,7 +37,7 @@ def spline(waypoints):
 
 @pytest.fixture(scope="module")
 def ours(spline):
-    return pvc.solve(spline, pvc.VelocityLimits(QD_MAX), pvc.AccelerationLimits(QDD_MAX), intervals=N)
+    return pvc.solve(spline, pvc.VelocityLimits(QD_MAX), pvc.AccelerationLimits(QDD_MAX), intervals=N, refinement=False)
 
 
 @pytest.fixture(scope="module")

@@ -225,7 +225,24 @@ pub fn run(file: &Path, out: &Outputs, quiet: bool, json: bool) -> Result<String
             }
         });
     }
-    Ok(summary_text(&prep, &result))
+    Ok(summary_text(&prep, &result) + &refinement_text(&sol))
+}
+
+/// One line on the grid refinement of `pvc_opt` (empty when it was off), saying whether the
+/// dense-check target was met.
+fn refinement_text(sol: &Solution) -> String {
+    let Some(rep) = &sol.refinement else { return String::new() };
+    let first = rep.history.first().map_or(sol.intervals(), |r| r.intervals);
+    let outcome = match &rep.outcome {
+        pvc_opt::RefinementOutcome::TargetMet => "target met".to_string(),
+        other => format!("TARGET NOT MET ({other:?})"),
+    };
+    format!(
+        "grid refinement: {first} → {} intervals in {} rounds, dense target {:.0e}: {outcome}\n",
+        sol.intervals(),
+        rep.rounds,
+        rep.target
+    )
 }
 
 /// Checks that a plot directory exists or can be created (its parent exists).

@@ -28,6 +28,7 @@
 
 mod check;
 pub mod error;
+pub mod grid;
 pub mod models;
 pub mod path;
 pub mod problem;
@@ -43,4 +44,5 @@ pub mod trajectory;
 pub use error::{ModelError, SolveError};
 pub use problem::Problem;
 pub use solution::{BackendUsed, ConstraintCheck, Solution, SolveStatus, SolverIterations};
-pub use solve::{solve, Backend, SmoothingSettings, SolveSettings};
+pub use grid::{RefinementOutcome, RefinementReport, RefinementSettings};
+pub use solve::{solve, solve_on_grid, Backend, SmoothingSettings, SolveSettings};

@@ -154,9 +154,14 @@ impl Clipper {
 
     /// Writes the inequalities that must stay (see the module docs); returns whether the
     /// box's upper edges `x ≤ x1`, `y ≤ y1` support the polygon (then they must be imposed).
-    fn keep(&self, ineqs: &[Ineq], out: &mut Vec<Ineq>) -> (bool, bool) {
+    /// `segment`: one coordinate is fixed (an end interval, `b_0` or `b_N` given), so the
+    /// polygon is a segment (or a point) and [`Self::keep_on_segment`] applies.
+    fn keep(&self, ineqs: &[Ineq], out: &mut Vec<Ineq>, segment: bool) -> (bool, bool) {
         let (sx, sy) = (self.max(0).abs(), self.max(1).abs());
         let scale = (sx + sy).max(f64::MIN_POSITIVE);
+        if segment {
+            return self.keep_on_segment(ineqs, out);
+        }
         let degenerate = self.poly.len() < 3 || area(&self.poly) <= 1e-14 * sx.max(1e-300) * sy.max(1e-300);
         if degenerate {
             out.extend_from_slice(ineqs);
@@ -193,6 +198,29 @@ impl Clipper {
         }
         edges
     }
+
+    /// Pruning where one coordinate is fixed: the polygon is a segment on a line `x = b_0`
+    /// (or `y = b_N`), the convex hull of its end vertices, and it is cut out by the rows
+    /// that hold with equality at an end. A row that holds with margin at both ends holds on
+    /// the whole segment and is dropped (the velocity rows at the end intervals, whose
+    /// right-hand sides would otherwise be 1e7 times their coefficients after scaling, and
+    /// spoil the solver's starting point).
+    fn keep_on_segment(&self, ineqs: &[Ineq], out: &mut Vec<Ineq>) -> (bool, bool) {
+        let (sx, sy) = (self.max(0).abs(), self.max(1).abs());
+        let scale = (sx + sy).max(f64::MIN_POSITIVE);
+        for q in ineqs {
+            let binds = self.poly.iter().any(|v| {
+                let [x, y] = v.0;
+                let val = q.cx * x + q.cy * y + q.gx * x.max(0.0).sqrt() + q.gy * y.max(0.0).sqrt() - q.h;
+                let tol = 1e-9 * (q.cx.abs() * sx + q.cy.abs() * sy + (q.gx.abs() + q.gy.abs()) * scale.sqrt() + q.h.abs());
+                val > -tol
+            });
+            if binds {
+                out.push(*q);
+            }
+        }
+        (true, true) // the box of the free coordinate may cut the segment: keep it
+    }
 }
 
 /// Bounds, prunes and checks the intervals (module docs). `cap[k]` bounds both `b_k` and
@@ -227,7 +255,7 @@ pub(crate) fn prepare(iv: &Intervals, cap: &[f64], b0: f64, bn: f64) -> Result<P
         if k > 0 && upper[k] >= 0.5 * big {
             return Err(PrepareError::Unbounded { node: k });
         }
-        let (x_edge, y_edge) = cl.keep(iv.interval(k), &mut pieces[k]);
+        let (x_edge, y_edge) = cl.keep(iv.interval(k), &mut pieces[k], k == 0 || k + 1 == n);
         box_needed[k] |= x_edge;
         box_needed[k + 1] |= y_edge;
     }
@@ -327,6 +355,10 @@ pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOpt
     let free = |k: usize| k > 0 && k < n;
     let rho: Vec<f64> = (0..n).map(|k| root[k] + root[k + 1]).collect();
     let tn: f64 = (0..n).map(|k| 2.0 * ds[k] / rho[k]).sum();
+    // time objective per interval O(1) (sum ≈ N, not 1): the duals of the optimum are then
+    // O(1) like the solver's starting point (with a sum of 1 they are O(1/N) and Clarabel
+    // spends ~log N extra iterations closing the gap: 22 → 18 at N = 1000, 29 → 16 at 10⁴)
+    let q_scale = (n as f64).powf(std::env::var("PVC_TMP_QP").ok().and_then(|v| v.parse().ok()).unwrap_or(1.0)) / tn;
     let mut e = Entries { rows: 0, trip: Vec::with_capacity(8 * prep.kept.ineqs.len() + 12 * n), rhs: Vec::new() };
     let mut cols: Vec<(usize, f64)> = Vec::with_capacity(4);
     // kept inequalities, each scaled to unit largest coefficient
@@ -390,22 +422,24 @@ pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOpt
     let p = match &stage.quadratic {
         None => {
             for k in 0..n {
-                qv[eta(k)] = 2.0 * ds[k] / rho[k] / tn;
+                qv[eta(k)] = 2.0 * ds[k] / rho[k] * q_scale;
             }
             CscMatrix::zeros((nv, nv))
         }
         Some(quad) => quadratic_csc(quad, n, &sigma, &mut qv),
     };
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .max_iter(opt.max_iter)
-        .tol_gap_abs(opt.tolerance)
-        .tol_gap_rel(opt.tolerance)
-        .tol_feas(opt.tolerance)
-        .build()
-        .map_err(|e| e.to_string())?;
-    let mut solver = DefaultSolver::new(&p, &qv, &a, &e.rhs, &cones, settings).map_err(|e| e.to_string())?;
-    solver.solve();
+    if let Ok(file) = std::env::var("PVC_SOCP_DUMP_TMP") {
+        dump_tmp(&file, prep, ds, &a, &e.rhs, &qv, nonneg, n);
+    }
+    // first without iterative refinement of the KKT solves (~35 % of the time per iteration
+    // on this well-scaled problem, and the same iterates); where that does not end `Solved`,
+    // again with Clarabel's default refinement
+    let mut solver = clarabel_solve(&p, &qv, &a, &e.rhs, &cones, opt, std::env::var("PVC_TMP_REFINE").is_ok())?;
+    if SolveStatus::from(solver.solution.status) != SolveStatus::Solved {
+        let first = solver.solution.iterations;
+        solver = clarabel_solve(&p, &qv, &a, &e.rhs, &cones, opt, true)?;
+        solver.solution.iterations += first;
+    }
     let sol = &solver.solution;
     let mut b = vec![0.0; n + 1];
     b[0] = b0;
@@ -413,7 +447,90 @@ pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOpt
     for k in 1..n {
         b[k] = (sol.x[beta(k)] * sigma[k]).max(0.0);
     }
+    if std::env::var("PVC_TMP_NOPOLISH").is_err() { polish(prep, &mut b); }
+    if std::env::var("PVC_TMP_PRINT").is_ok() { eprintln!("n {n} status {:?} it {}", sol.status, sol.iterations); }
     Ok(ConvexResult { b, status: sol.status.into(), iterations: sol.iterations })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn dump_tmp(file: &str, prep: &Prepared, ds: &[f64], a: &CscMatrix<f64>, rhs: &[f64], q: &[f64], nonneg: usize, n: usize) {
+    let f = |v: &[f64]| format!("[{}]", v.iter().map(|x| format!("{x:e}")).collect::<Vec<_>>().join(","));
+    let u = |v: &[usize]| format!("[{}]", v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(","));
+    let kept: Vec<f64> = prep.kept.ineqs.iter().flat_map(|q| [q.cx, q.cy, q.gx, q.gy, q.h, q.src as f64]).collect();
+    let bx: Vec<usize> = prep.box_needed.iter().map(|&b| b as usize).collect();
+    let doc = format!(
+        "{{\"upper\":{},\"box_needed\":{},\"kept\":{},\"offsets\":{},\"ds\":{},\"m\":{},\"n\":{},\"colptr\":{},\"rowval\":{},\"nzval\":{},\"rhs\":{},\"q\":{},\"nonneg\":{},\"N\":{}}}",
+        f(&prep.upper), u(&bx), f(&kept), u(&prep.kept.offsets), f(ds), a.m, a.n, u(&a.colptr), u(&a.rowval), f(&a.nzval), f(rhs), f(q), nonneg, n
+    );
+    let _ = std::fs::write(file, doc);
+}
+
+/// Makes the interior-point answer satisfy every kept inequality and box exactly (up to
+/// rounding) where that is possible by scaling the free `b_k` down by one factor `λ ≤ 1`.
+///
+/// Why: Clarabel's residuals are small in the scaled rows (unit largest coefficient), but an
+/// acceleration row's coefficients are `~1/(2Δs)` and its right-hand side `O(1)`, so after
+/// scaling the bound is `~2Δs` and an absolute residual `ε` breaks the row by `ε·N/2` of
+/// its bound: 2e-7 at N = 10⁴ — a cap that grows with `N`, not a solver error.
+///
+/// Why scaling works: with `a` linear and homogeneous in `b`, each inequality's left side
+/// `r(b) = cx·b_k + cy·b_{k+1} + gx·√b_k + gy·√b_{k+1}` (`gx, gy ≤ 0`, the convex sides)
+/// satisfies `r(λb) ≤ λ·r(b)` for `λ ∈ [0, 1]`, so `λ = min h/r(b)` over the broken
+/// inequalities makes all of them hold whenever each broken one has `h > 0` (it holds with
+/// margin at rest: acceleration and velocity limits, torques with gravity inside the
+/// bounds). The cost is a relative increase of `T` by `≈ (1 − λ)/2` (1e-7 at N = 10⁴).
+/// Where some broken inequality has `h ≤ 0`, nothing is changed and the check of the exact
+/// rows (`solve.rs`) decides. The end values `b_0`, `b_N` are constants and stay.
+fn polish(prep: &Prepared, b: &mut [f64]) {
+    let n = b.len() - 1;
+    let mut lambda = 1.0f64;
+    for k in 0..n {
+        for q in prep.kept.interval(k) {
+            let (x, y) = (if k == 0 { 0.0 } else { b[k] }, if k + 1 == n { 0.0 } else { b[k + 1] });
+            let r = q.cx * x + q.cy * y + q.gx * x.sqrt() + q.gy * y.sqrt();
+            if r > q.h {
+                if q.h <= 0.0 {
+                    return;
+                }
+                lambda = lambda.min(q.h / r);
+            }
+        }
+    }
+    for k in (1..n).filter(|&k| prep.box_needed[k]) {
+        if b[k] > prep.upper[k] {
+            lambda = lambda.min(prep.upper[k] / b[k]);
+        }
+    }
+    if lambda < 1.0 {
+        // one ulp more, so that rounding of the products cannot leave a row broken
+        let lambda = lambda * (1.0 - 4.0 * f64::EPSILON);
+        b[1..n].iter_mut().for_each(|x| *x *= lambda);
+    }
+}
+
+/// One Clarabel solve with the stage's tolerances; `refine`: iterative refinement of the
+/// KKT solves (Clarabel's default) or none.
+fn clarabel_solve(
+    p: &CscMatrix<f64>,
+    q: &[f64],
+    a: &CscMatrix<f64>,
+    b: &[f64],
+    cones: &[SupportedConeT<f64>],
+    opt: ClarabelOptions,
+    refine: bool,
+) -> Result<DefaultSolver<f64>, String> {
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .max_iter(opt.max_iter)
+        .tol_gap_abs(opt.tolerance)
+        .tol_gap_rel(opt.tolerance)
+        .tol_feas(opt.tolerance)
+        .iterative_refinement_enable(refine)
+        .build()
+        .map_err(|e| e.to_string())?;
+    let mut solver = DefaultSolver::new(p, q, a, b, cones, settings).map_err(|e| e.to_string())?;
+    solver.solve();
+    Ok(solver)
 }
 
 /// `P` (upper triangle, CSC) and `q` of `Σ w (l·b + l0)²` in the scaled variables `β`:
@@ -481,7 +598,7 @@ mod tests {
         let mut cl = Clipper { poly: vec![], tmp: vec![] };
         cl.run(&ineqs, [0.0, 1.0], [0.0, 1.0]).unwrap();
         let mut out = vec![];
-        cl.keep(&ineqs, &mut out);
+        cl.keep(&ineqs, &mut out, false);
         assert_eq!(out, vec![ineqs[0]]);
         assert!((area(&cl.poly) - 0.5).abs() < 1e-15);
     }
@@ -541,7 +658,7 @@ mod tests {
         let mut cl = Clipper { poly: vec![], tmp: vec![] };
         cl.run(&[tight, loose], [0.0, 1.0], [0.0, 1.0]).unwrap();
         let mut out = vec![];
-        cl.keep(&[tight, loose], &mut out);
+        cl.keep(&[tight, loose], &mut out, false);
         assert_eq!(out, vec![tight]);
     }
 }

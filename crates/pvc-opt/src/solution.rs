@@ -142,6 +142,10 @@ pub struct Solution {
     /// Time-optimal traversal time `T*` before smoothing, s (equal to `traversal_time`
     /// without smoothing).
     pub time_optimal: f64,
+    /// What grid refinement did (rounds, intervals and dense violation of every solve, why it
+    /// stopped); `None` when refinement was off. `s` is then non-uniform where it refined.
+    #[serde(default)]
+    pub refinement: Option<crate::grid::RefinementReport>,
 }
 
 impl Solution {

@@ -37,6 +37,7 @@ use std::time::Instant;
 
 use crate::check;
 use crate::error::SolveError;
+use crate::grid::{self, RefinementOutcome, RefinementReport, RefinementRound, RefinementSettings};
 use crate::problem::Problem;
 use crate::reach;
 use crate::rows::{GridRows, RowLabel};
@@ -50,12 +51,16 @@ use crate::solution::{BackendUsed, Solution, SolveStatus, SolverIterations};
 #[serde(rename_all = "snake_case")]
 pub enum Backend {
     /// The reachability sweep when no row has a `d` term, smoothing is off and the sweep
-    /// succeeds; the SOCP otherwise.
+    /// succeeds with a proven gap of at most [`AUTO_GAP`]·T; the SOCP otherwise (the
+    /// discrete optimum either way). An infeasibility the sweep locates is returned as
+    /// [`SolveError::Infeasible`] with its node, `s` and row.
     #[default]
     Auto,
     /// The Clarabel SOCP (with SCP where `d ≠ 0`).
     Socp,
-    /// The reachability sweep only (an error where it does not apply).
+    /// The reachability sweep only (an error where it does not apply; its infeasibility as
+    /// [`SolveError::Infeasible`]). Its result may lie above the optimum by the gap bound
+    /// the sweep proves.
     Reachability,
 }
 
@@ -112,6 +117,9 @@ pub struct SolveSettings {
     /// Largest relative violation of the exact rows at a collocation point for a solution
     /// to be returned (else `SolveError::Violated`). Default 1e-6.
     pub feasibility_tolerance: f64,
+    /// Grid refinement driven by the dense check ([`crate::grid`]); `None` solves on the
+    /// given grid only. Default on: target 1e-3 of the bound, 4 rounds, 20 000 intervals.
+    pub refinement: Option<RefinementSettings>,
 }
 
 impl Default for SolveSettings {
@@ -127,26 +135,76 @@ impl Default for SolveSettings {
             solver_tolerance: 1e-8,
             accept_almost_solved: true,
             feasibility_tolerance: 1e-6,
+            refinement: Some(RefinementSettings::default()),
         }
     }
 }
 
-/// Solves the problem; the result is checked (see [`Solution::check`]), never assumed.
+/// Solves the problem on a uniform grid of `settings.intervals` intervals, refined where the
+/// dense check finds the limits broken between nodes (`settings.refinement`, on by default;
+/// see [`crate::grid`]); the result is checked (see [`Solution::check`]), never assumed.
 pub fn solve(problem: &Problem, settings: &SolveSettings) -> Result<Solution, SolveError> {
     let start = Instant::now();
     validate_settings(settings)?;
-    let (b0, bn) = validate_problem(problem)?;
+    validate_problem(problem)?;
     let s = grid(problem, settings.intervals)?;
-    let rows = problem.grid_rows(&s);
+    solve_refined(problem, s, settings, start)
+}
+
+/// Solves the problem on the grid `s` (strictly increasing, finite, at least 2 points, inside
+/// the path's range; it need not be uniform nor span the whole range), then refines it like
+/// [`solve`]. `settings.intervals` is ignored.
+pub fn solve_on_grid(problem: &Problem, s: &[f64], settings: &SolveSettings) -> Result<Solution, SolveError> {
+    let start = Instant::now();
+    validate_settings(&SolveSettings { intervals: s.len().saturating_sub(1).max(1), ..*settings })?;
+    validate_problem(problem)?;
+    validate_grid(problem, s)?;
+    solve_refined(problem, s.to_vec(), settings, start)
+}
+
+/// The solve on `s`, then the refinement loop of [`crate::grid`].
+fn solve_refined(problem: &Problem, s: Vec<f64>, settings: &SolveSettings, start: Instant) -> Result<Solution, SolveError> {
+    let mut sol = solve_fixed(problem, &s, settings, start)?;
+    let Some(rf) = settings.refinement else { return Ok(sol) };
+    let round = |sol: &Solution| RefinementRound { intervals: sol.intervals(), dense_max: sol.check.dense_max, traversal_time: sol.traversal_time, worst_s: sol.check.worst.map(|w| w.0) };
+    let mut report = RefinementReport { target: rf.target, rounds: 0, history: vec![round(&sol)], outcome: RefinementOutcome::TargetMet };
+    report.outcome = loop {
+        if sol.check.dense_max <= rf.target {
+            break RefinementOutcome::TargetMet;
+        }
+        if settings.dense_factor < 2 {
+            break RefinementOutcome::NoDenseCheck;
+        }
+        if report.rounds >= rf.max_rounds {
+            break RefinementOutcome::MaxRounds;
+        }
+        let v = grid::interval_violations(problem, &sol.s, &sol.b, &sol.a, settings.dense_factor);
+        let Some(finer) = grid::refine(&sol.s, &v, rf.target, rf.max_intervals) else { break RefinementOutcome::MaxIntervals };
+        match solve_fixed(problem, &finer, settings, start) {
+            Ok(next) => sol = next,
+            Err(e) => break RefinementOutcome::SolveFailed { error: e.to_string() },
+        }
+        report.rounds += 1;
+        report.history.push(round(&sol));
+    };
+    sol.refinement = Some(report);
+    sol.solve_time = start.elapsed();
+    Ok(sol)
+}
+
+/// One solve on the grid `s` (validated): rows, pre-checks, backend, smoothing, check.
+fn solve_fixed(problem: &Problem, s: &[f64], settings: &SolveSettings, start: Instant) -> Result<Solution, SolveError> {
+    let (b0, bn) = validate_problem(problem)?;
+    let rows = problem.grid_rows(s);
     validate_rows(&rows)?;
     precheck(&rows, b0, bn)?;
-    let n = settings.intervals;
+    let n = rows.intervals();
     if n == 1 && b0 + bn == 0.0 {
         return Err(SolveError::InvalidSettings { name: "intervals", reason: "rest to rest needs at least 2 intervals".into() });
     }
     let mut it = SolverIterations { scp_converged: true, ..Default::default() };
     let (mut b, status, backend) = time_optimal(&rows, b0, bn, settings, &mut it)?;
-    let time_optimal = traversal_time(&s, &b);
+    let time_optimal = traversal_time(s, &b);
     let mut status = status;
     if let Some(sm) = settings.smoothing {
         let (bs, st) = smoothing(&rows, &b, time_optimal, &sm, settings, &mut it)?;
@@ -176,6 +234,14 @@ fn validate_settings(st: &SolveSettings) -> Result<(), SolveError> {
     }
     if st.scp_max_iterations < 1 || st.max_clarabel_iterations < 1 {
         return bad("scp_max_iterations / max_clarabel_iterations", "must be ≥ 1");
+    }
+    if let Some(rf) = st.refinement {
+        if !(rf.target.is_finite() && rf.target > 0.0) {
+            return bad("refinement.target", "must be finite and > 0");
+        }
+        if rf.max_intervals > (u32::MAX as usize) / 64 {
+            return bad("refinement.max_intervals", "too large");
+        }
     }
     if let Some(sm) = st.smoothing {
         if !(sm.epsilon.is_finite() && sm.epsilon > 0.0) {
@@ -220,16 +286,40 @@ fn grid(p: &Problem, n: usize) -> Result<Vec<f64>, SolveError> {
     if !(s0.is_finite() && sf.is_finite() && s0 < sf) {
         return Err(SolveError::PathNonFinite { s: if s0.is_finite() { sf } else { s0 } });
     }
-    let s: Vec<f64> = (0..=n).map(|k| if k == n { sf } else { s0 + (sf - s0) * k as f64 / n as f64 }).collect();
+    let s = grid::uniform(s0, sf, n);
+    path_finite_at(p, &s)?;
+    Ok(s)
+}
+
+/// A user's grid: at least 2 points, finite, strictly increasing, inside the path's range,
+/// the path finite at every node.
+fn validate_grid(p: &Problem, s: &[f64]) -> Result<(), SolveError> {
+    let bad = |reason: String| Err(SolveError::InvalidSettings { name: "grid", reason });
+    if s.len() < 2 {
+        return bad(format!("needs at least 2 points, got {}", s.len()));
+    }
+    let (s0, sf) = p.path().s_range();
+    for (k, &sk) in s.iter().enumerate() {
+        if !sk.is_finite() || sk < s0 || sk > sf {
+            return bad(format!("point {k} (s = {sk}) is not finite or outside the path's range [{s0}, {sf}]"));
+        }
+        if k > 0 && sk <= s[k - 1] {
+            return bad(format!("point {k} (s = {sk}) is not above point {} (s = {})", k - 1, s[k - 1]));
+        }
+    }
+    path_finite_at(p, s)
+}
+
+fn path_finite_at(p: &Problem, s: &[f64]) -> Result<(), SolveError> {
     let dof = p.path().dof();
     let (mut q, mut dq, mut ddq) = (vec![0.0; dof], vec![0.0; dof], vec![0.0; dof]);
-    for &sk in &s {
+    for &sk in s {
         p.path().eval(sk, &mut q, &mut dq, &mut ddq);
         if q.iter().chain(&dq).chain(&ddq).any(|v| !v.is_finite()) {
             return Err(SolveError::PathNonFinite { s: sk });
         }
     }
-    Ok(s)
+    Ok(())
 }
 
 fn validate_rows(rows: &GridRows) -> Result<(), SolveError> {
@@ -413,7 +503,11 @@ fn time_optimal(rows: &GridRows, b0: f64, bn: f64, st: &SolveSettings, it: &mut 
     };
     if try_reach {
         match reach::solve(rows, b0, bn) {
+            // Auto returns the discrete optimum: a sweep that may lie above it (non-monotone
+            // stages, issue 6) by more than AUTO_GAP·T is finished by the SOCP
+            Ok(r) if st.backend == Backend::Auto && r.optimality_gap_bound.is_some_and(|g| g > AUTO_GAP * r.time) => {}
             Ok(r) => return Ok((r.b, SolveStatus::Solved, BackendUsed::Reachability)),
+            Err(e @ reach::ReachError::Infeasible { .. }) => return Err(reach_infeasible(e)),
             Err(e) if st.backend == Backend::Reachability => return Err(SolveError::Reach(e)),
             Err(_) => {}
         }
@@ -440,6 +534,27 @@ fn time_optimal(rows: &GridRows, b0: f64, bn: f64, st: &SolveSettings, it: &mut 
     }
     let (b, status) = last.ok_or(SolveError::InvalidSettings { name: "scp_max_iterations", reason: "must be ≥ 1".into() })?;
     Ok((b, status, if has_d { BackendUsed::Scp } else { BackendUsed::Socp }))
+}
+
+/// Relative optimality gap bound of the reachability sweep above which [`Backend::Auto`]
+/// solves the SOCP instead (dimensionless).
+pub const AUTO_GAP: f64 = 1e-6;
+
+/// The sweep's located infeasibility as the solver's: node, `s`, the first row among the
+/// conflicting constraints (joint and kind), and all of them in the reason.
+fn reach_infeasible(e: reach::ReachError) -> SolveError {
+    match e {
+        reach::ReachError::Infeasible { index, s, causes } => {
+            let label = causes.iter().find_map(|c| match c {
+                reach::Binding::Row { label, .. } => Some(*label),
+                _ => None,
+            });
+            let list: Vec<String> = causes.iter().map(|c| c.to_string()).collect();
+            let reason = format!("no admissible speed (reachability sweep); conflicting: {}", list.join("; "));
+            SolveError::Infeasible { s, index, label, reason }
+        }
+        other => SolveError::Reach(other),
+    }
 }
 
 /// The first convex restriction of SCP. The tangent at the first point adds `d·√b̄/2` to a
@@ -564,5 +679,6 @@ fn finish(
         check: chk,
         binding,
         time_optimal,
+        refinement: None,
     })
 }

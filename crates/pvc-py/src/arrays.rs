@@ -144,7 +144,7 @@ pub fn to_py1<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
 
 /// A new 2-D float64 array from row-major data of `cols` columns.
 pub fn to_py2<'py>(py: Python<'py>, data: Vec<f64>, cols: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let rows = if cols == 0 { 0 } else { data.len() / cols };
+    let rows = data.len().checked_div(cols).unwrap_or(0);
     let arr = Array2::from_shape_vec((rows, cols), data)
         .map_err(|e| crate::errors::InternalError::new_err(format!("array shape: {e}")))?;
     Ok(arr.into_pyarray(py))

@@ -15,10 +15,18 @@ pub mod pvc;
 pub mod simulate;
 pub mod solve;
 
+/// Panics inside the boundary guard: lets the tests prove that a Rust panic reaches Python as
+/// `pvc.InternalError` (a `pvc.PvcError`), never as pyo3's `PanicException`. Not API.
+#[pyfunction]
+fn _panic_for_tests(py: Python<'_>) -> PyResult<()> {
+    py.detach(|| errors::guarded("testing the panic guard", || -> PyResult<()> { panic!("deliberate test panic") }))
+}
+
 #[pymodule]
 fn _pvc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
+    m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     paths::register(m)?;
     models::register(m)?;
     solve::register(m)?;

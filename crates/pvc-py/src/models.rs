@@ -303,7 +303,7 @@ impl GridConstraint {
         }
         let (lo, hi) = (bound_table(lo, "lo", points, n)?, bound_table(hi, "hi", points, n)?);
         for i in 0..points * n {
-            if lo[i].is_nan() || hi[i].is_nan() || !(lo[i] < hi[i]) {
+            if lo[i].is_nan() || hi[i].is_nan() || lo[i] >= hi[i] {
                 return Err(ModelError::new_err(format!(
                     "grid index {}, joint {}: lower bound {} is not below upper bound {}", i / n, i % n, lo[i], hi[i]
                 )));
@@ -331,6 +331,11 @@ impl GridConstraint {
     /// Intervals of the coefficient grid (`len(s) - 1`).
     pub fn intervals(&self) -> usize {
         self.s.len() - 1
+    }
+
+    /// The coefficient grid.
+    pub fn grid(&self) -> &[f64] {
+        &self.s
     }
 }
 

@@ -225,7 +225,16 @@ impl PyOutput {
     }
 }
 
-/// The Path Velocity Controller (see `_pvc.pyi`).
+/// Pvc(result, **settings): the Path Velocity Controller (thesis ch. 3). Call
+/// step(beta1, beta2, tau_min, tau_max) once per control period with the controller's
+/// tau = beta1 * sigma_ddot + beta2 per joint and the input limits; it returns a PvcOutput
+/// and advances sigma, sigma_dot, gamma by h. reset() starts over.
+///
+/// Settings (defaults): preset "default" | "thesis", h = 0.004 s, alpha = 0, k = 0,
+/// sfeps = 1e-6, beta1_tolerance = 1e-9, bounds_policy "decelerate" | "pass_through" |
+/// "hardest_joint", integrator "exact" | "forward_euler", interpolation "squared_speed" |
+/// "linear", beta_filter_time_constant = None (s), stall_steps = 25, stall_speed = 1e-6,
+/// accel_limit = 1e6, terminal_landing = True.
 #[pyclass(module = "pvc", name = "Pvc")]
 pub struct PyPvc {
     pvc: Pvc,

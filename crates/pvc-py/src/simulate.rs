@@ -100,7 +100,24 @@ fn pid_gains(n: usize, kp: Option<&Bound<'_, PyAny>>, ki: Option<&Bound<'_, PyAn
     Ok((0..n).map(|j| PidGains { kp: kp[j], ki: ki[j], kv: kv[j] }).collect())
 }
 
-/// Simulates the closed loop on a solved profile (see `_pvc.pyi`).
+/// simulate(result, *, models=None, gain_factors=None, noise_std=(0.0, 0.0), seed=0,
+///          kp=None, ki=None, kv=None, kinematics="auto", t_max=None, settle_time=0.0,
+///          record=True, **pvc_settings) -> Run
+///
+/// The closed loop PVC -> thesis controller (eq. 4.6-4.10) -> thesis plant (K/((T s + 1) s)
+/// per joint, exact zero-order hold, inputs saturated at the models' bounds) on `result`'s
+/// profile, from rest at f(s0), run in Rust with the GIL released.
+///
+/// - models: the controller's and plant's pvc.JointModels (default: those solved with).
+/// - gain_factors: plant gain errors per joint (thesis Simulation 4: [0.8, 1, 1, 1, 1, 1]).
+/// - noise_std: measurement noise (rad, rad/s), seeded by `seed`.
+/// - kp, ki, kv: PID gains, scalars or per joint (default 20, 1, 0.5 on joints 1-3 / 0.3).
+/// - kinematics: "auto" (IRB140 TCP error for 6 joints), "irb140" or None.
+/// - t_max: time limit in s (default 10 T + 1); settle_time: s simulated after the end.
+/// - record: keep the per-period arrays (False: metrics only).
+/// - **pvc_settings: as for pvc.Pvc (h, alpha, k, sfeps, bounds_policy, integrator, ...).
+///
+/// Raises pvc.ControllerError or pvc.InputError. Full reference: pvc/_pvc.pyi.
 #[pyfunction]
 #[pyo3(signature = (result, *, models=None, gain_factors=None, noise_std=(0.0, 0.0), seed=0,
     kp=None, ki=None, kv=None, kinematics="auto", t_max=None, settle_time=0.0, record=true, **settings))]
@@ -172,7 +189,10 @@ pub fn simulate(
     Run::new(py, rec, &setup, sol, pvc)
 }
 
-/// A simulated run: per-period arrays and the run's metrics (see `_pvc.pyi`).
+/// A simulated run. Per-period arrays as attributes (t, sigma, sigma_dot, sigma_ddot, gamma,
+/// u, lower, upper, v1, v2, joint_error, limits_active, limiting_joint, reason; (steps, n):
+/// q_ref, qd_ref, q, qd, q_meas, beta1, beta2, tau; tcp_error_mm (steps, 3) or None), the
+/// metrics (outcome, T, time_ratio, ...), and write_mcap(path).
 #[pyclass(frozen, module = "pvc")]
 pub struct Run {
     records: Vec<StepRecord>,

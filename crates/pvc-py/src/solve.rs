@@ -10,11 +10,14 @@ use numpy::{PyArray1, PyArray2};
 use pvc_opt::rows::{Constraint as RConstraint, RowKind, RowLabel};
 use pvc_opt::solution::{BackendUsed, Solution};
 use pvc_opt::trajectory::{sample_profile, Trajectory as RTrajectory};
-use pvc_opt::{Backend, Problem, SmoothingSettings, SolveError as RSolveError, SolveSettings, SolveStatus};
+use pvc_opt::{
+    Backend, Problem, RefinementOutcome, RefinementSettings, SmoothingSettings, SolveError as RSolveError, SolveSettings,
+    SolveStatus,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
-use crate::arrays::{count, to_py1, to_py2};
+use crate::arrays::{count, require_finite, to_py1, to_py2, vector};
 use crate::errors::{guarded, input_err, InfeasibleError, ModelError, SolveError};
 use crate::models::{Constraint, GridConstraint, JointModels};
 use pvc_opt::models::JointModels as RJoint;
@@ -123,6 +126,33 @@ fn smoothing_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<SmoothingSet
     Err(input_err("smoothing: expected None, a bool, a float (epsilon) or pvc.Smoothing(...)"))
 }
 
+/// `refinement=`: None or True (the defaults: target 1e-3, 4 rounds, 20 000 intervals),
+/// False (solve on the grid given only), or a dict with any of `target`, `max_rounds`,
+/// `max_intervals`.
+fn refinement_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<RefinementSettings>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else { return Ok(Some(RefinementSettings::default())) };
+    if let Ok(b) = obj.cast::<pyo3::types::PyBool>() {
+        return Ok(b.is_true().then(RefinementSettings::default));
+    }
+    let Ok(d) = obj.cast::<pyo3::types::PyDict>() else {
+        return Err(input_err("refinement: expected None/True (on), False (off) or a dict (target, max_rounds, max_intervals)"));
+    };
+    let mut rf = RefinementSettings::default();
+    for (k, v) in d.iter() {
+        let key: String = k.extract()?;
+        let bad = |what: &str| input_err(format!("refinement[{key:?}]: expected {what}"));
+        match key.as_str() {
+            "target" => rf.target = v.extract().map_err(|_| bad("a number"))?,
+            "max_rounds" => rf.max_rounds = count("refinement max_rounds", v.extract().map_err(|_| bad("an integer"))?, 0)?,
+            "max_intervals" => {
+                rf.max_intervals = capped("refinement max_intervals", v.extract().map_err(|_| bad("an integer"))?, MAX_INTERVALS)?
+            }
+            _ => return Err(input_err(format!("refinement: unknown key {key:?} (target, max_rounds, max_intervals)"))),
+        }
+    }
+    Ok(Some(rf))
+}
+
 fn backend_arg(name: &str) -> PyResult<Backend> {
     match name {
         "auto" => Ok(Backend::Auto),
@@ -143,7 +173,7 @@ fn collect_constraints(args: &Bound<'_, PyTuple>) -> PyResult<Collected> {
             input_err(format!("constraints: expected pvc.Constraint objects (models, limits), got {ty}"))
         })?;
         if let Ok(g) = item.cast::<GridConstraint>() {
-            grid_intervals.get_or_insert(g.get().intervals());
+            grid_intervals.get_or_insert(g.get().grid().to_vec());
         }
         if let Ok(j) = item.cast::<JointModels>() {
             joint_models.get_or_insert(j.get().0.clone());
@@ -166,17 +196,64 @@ fn collect_constraints(args: &Bound<'_, PyTuple>) -> PyResult<Collected> {
 /// The constraints of a `solve` call and what the bindings remember about them.
 struct Collected {
     constraints: Vec<Arc<dyn RConstraint>>,
-    /// Intervals of the first `GridConstraint`'s grid (the default `intervals`).
-    grid_intervals: Option<usize>,
+    /// The first `GridConstraint`'s grid (the default grid).
+    grid_intervals: Option<Vec<f64>>,
     /// The first `JointModels` (the default controller and plant of `simulate`).
     joint_models: Option<RJoint>,
 }
 
-/// Solves the minimum-time problem (see `_pvc.pyi` for the arguments).
+/// `grid=`: a strictly increasing 1-D array of at least 2 finite points.
+fn grid_arg(obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let s = vector(obj, "grid")?;
+    if s.len() < 2 {
+        return Err(input_err(format!("grid: need at least 2 points, got {}", s.len())));
+    }
+    if s.len() as i64 - 1 > MAX_INTERVALS {
+        return Err(input_err(format!("grid: at most {MAX_INTERVALS} intervals")));
+    }
+    require_finite(&s, "grid")?;
+    Ok(s)
+}
+
+/// Largest grid a solve accepts from Python (memory: ~1 kB per interval and constraint row).
+pub const MAX_INTERVALS: i64 = 10_000_000;
+
+/// Largest `dense_factor` (the check evaluates every row `N × dense_factor` times).
+pub const MAX_DENSE_FACTOR: i64 = 10_000;
+
+/// A count in `1..=max`.
+fn capped(name: &str, v: i64, max: i64) -> PyResult<usize> {
+    if v > max {
+        return Err(input_err(format!("{name}: at most {max}, got {v}")));
+    }
+    count(name, v, 1)
+}
+
+/// solve(path, *constraints, intervals=None, grid=None, s_dot_start=0.0, s_dot_end=0.0,
+///       smoothing=None, refinement=None, backend="auto", dense_factor=10, ...) -> Result
+///
+/// The minimum-time speed profile along `path` (a pvc.Path) under every constraint given
+/// (models and limits, or lists of them; at least one). Units: SI and radians.
+///
+/// - intervals: grid intervals N, uniform in s (default 1000); or grid: the grid itself
+///   (strictly increasing); with neither, a GridConstraint's own grid.
+/// - s_dot_start, s_dot_end: boundary path speeds in 1/s (rest to rest by default).
+/// - smoothing: None/False (off), True, a float epsilon or pvc.Smoothing(...): the second
+///   stage with T <= (1 + epsilon) T* (thesis §4.3).
+/// - refinement: None/True (default: split intervals until the dense check is within 1e-3
+///   of the bound, at most 4 rounds and 20 000 intervals), False (off) or a dict with
+///   `target`, `max_rounds`, `max_intervals`.
+/// - backend: "auto", "socp" or "reachability"; dense_factor: sub-intervals of the check
+///   between grid points (default 10); scp_tolerance (1e-6), scp_max_iterations (30),
+///   max_clarabel_iterations (200), solver_tolerance (1e-8), accept_almost_solved (True),
+///   feasibility_tolerance (1e-6).
+///
+/// Releases the GIL. Raises pvc.InfeasibleError (where and which joint), pvc.ModelError,
+/// pvc.SolveError, pvc.InputError. Full reference: pvc/_pvc.pyi.
 #[pyfunction]
 #[pyo3(signature = (
-    path, *constraints, intervals=None, s_dot_start=0.0, s_dot_end=0.0, smoothing=None,
-    backend="auto", dense_factor=10, scp_tolerance=1e-6, scp_max_iterations=30,
+    path, *constraints, intervals=None, grid=None, s_dot_start=0.0, s_dot_end=0.0, smoothing=None,
+    refinement=None, backend="auto", dense_factor=10, scp_tolerance=1e-6, scp_max_iterations=30,
     max_clarabel_iterations=200, solver_tolerance=1e-8, accept_almost_solved=true,
     feasibility_tolerance=1e-6
 ))]
@@ -186,9 +263,11 @@ pub fn solve(
     path: &Bound<'_, PyAny>,
     constraints: &Bound<'_, PyTuple>,
     intervals: Option<i64>,
+    grid: Option<&Bound<'_, PyAny>>,
     s_dot_start: f64,
     s_dot_end: f64,
     smoothing: Option<&Bound<'_, PyAny>>,
+    refinement: Option<&Bound<'_, PyAny>>,
     backend: &str,
     dense_factor: i64,
     scp_tolerance: f64,
@@ -209,29 +288,47 @@ pub fn solve(
         return Err(input_err("solve: give at least one constraint (a model or a limit)"));
     }
     let settings = SolveSettings {
-        intervals: count("intervals", intervals.unwrap_or(grid_intervals.unwrap_or(1000) as i64), 1)?,
+        intervals: capped("intervals", intervals.unwrap_or(1000), MAX_INTERVALS)?,
         backend: backend_arg(backend)?,
         scp_tolerance,
         scp_max_iterations: count("scp_max_iterations", scp_max_iterations, 1)?,
-        dense_factor: count("dense_factor", dense_factor, 1)?,
+        dense_factor: capped("dense_factor", dense_factor, MAX_DENSE_FACTOR)?,
         smoothing: smoothing_arg(smoothing)?,
         max_clarabel_iterations: u32::try_from(count("max_clarabel_iterations", max_clarabel_iterations, 1)?)
             .map_err(|_| input_err("max_clarabel_iterations: too large"))?,
         solver_tolerance,
         accept_almost_solved,
         feasibility_tolerance,
+        refinement: refinement_arg(refinement)?,
+    };
+    let grid = match (grid, intervals) {
+        (Some(_), Some(_)) => return Err(input_err("solve: give either intervals or grid, not both")),
+        (Some(g), None) => Some(grid_arg(g)?),
+        (None, Some(_)) => None,
+        (None, None) => grid_intervals,
     };
     let mut problem = Problem::new(path.clone()).boundary_speeds(s_dot_start, s_dot_end);
     for c in &cs {
         problem = problem.with_shared(c.clone());
     }
-    let solution = py.detach(|| guarded("solving", || pvc_opt::solve(&problem, &settings).map_err(solve_err)))?;
+    let solution = py.detach(|| {
+        guarded("solving", || {
+            match &grid {
+                Some(s) => pvc_opt::solve_on_grid(&problem, s, &settings),
+                None => pvc_opt::solve(&problem, &settings),
+            }
+            .map_err(solve_err)
+        })
+    })?;
     let mut result = SolveResult::new(py, solution, path, cs)?;
     result.joint_models = joint_models;
     Ok(result)
 }
 
-/// A solved speed profile on the grid `s_0 < … < s_N` (see `_pvc.pyi`).
+/// A solved speed profile on the grid s_0 < ... < s_N: arrays s, b, v1 (1/s), v2 (1/s²) at the
+/// nodes, a per interval, tau / tau_normalized (N+1, inputs); T (s), status, backend,
+/// iterations, solve_time (s), dense_violation, collocation_violation, refinement;
+/// trajectory(dt) for the time domain.
 #[pyclass(frozen, module = "pvc", name = "Result")]
 pub struct SolveResult {
     pub solution: Arc<Solution>,
@@ -402,6 +499,29 @@ impl SolveResult {
     #[getter]
     fn intervals(&self) -> usize {
         self.solution.intervals()
+    }
+    /// What grid refinement did, or None when it was off: a dict with `target`, `rounds`,
+    /// `outcome` ("target_met", "max_rounds", "max_intervals", "no_dense_check",
+    /// "solve_failed"), `error` (of a failed re-solve, else None) and `history` (a list of
+    /// `(intervals, dense_violation, T)` of every solve, the last being this result's).
+    #[getter]
+    fn refinement<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, pyo3::types::PyDict>>> {
+        let Some(rf) = &self.solution.refinement else { return Ok(None) };
+        let d = pyo3::types::PyDict::new(py);
+        d.set_item("target", rf.target)?;
+        d.set_item("rounds", rf.rounds)?;
+        let (outcome, error) = match &rf.outcome {
+            RefinementOutcome::TargetMet => ("target_met", None),
+            RefinementOutcome::MaxRounds => ("max_rounds", None),
+            RefinementOutcome::MaxIntervals => ("max_intervals", None),
+            RefinementOutcome::NoDenseCheck => ("no_dense_check", None),
+            RefinementOutcome::SolveFailed { error } => ("solve_failed", Some(error.clone())),
+        };
+        d.set_item("outcome", outcome)?;
+        d.set_item("error", error)?;
+        let history: Vec<(usize, f64, f64)> = rf.history.iter().map(|r| (r.intervals, r.dense_max, r.traversal_time)).collect();
+        d.set_item("history", history)?;
+        Ok(Some(d))
     }
     /// `(Σ (a_{k+1} - a_k)², Σ Σ (τ̂_{k+1} - τ̂_k)²)`: the smoothing stage's measures.
     fn roughness(&self) -> (f64, f64) {

@@ -215,8 +215,9 @@ class GridConstraint(Constraint):
     coefficients of ``lo <= m s_ddot + c s_dot² + d s_dot + g <= hi`` given on a grid.
 
     Between grid points the coefficients are interpolated linearly in ``s`` (and held outside
-    the grid); solve on the same grid (``pvc.solve(..., grid=gc.s)``) for the rows to be
-    exact at the collocation points. For rigid-body dynamics ``M(q) q̈ + C(q, q̇) q̇ + g(q) = τ``
+    the grid). ``pvc.solve`` solves on this grid when given neither ``intervals`` nor
+    ``grid``, so the rows are exact at the collocation points; refinement (on by default)
+    then adds nodes where the rows are interpolated. For rigid-body dynamics ``M(q) q̈ + C(q, q̇) q̇ + g(q) = τ``
     along ``q = f(s)``: ``m = M f'``, ``c = M f'' + C(q, f') f'``, ``d = D f'`` (viscous
     friction), ``g = g(q)``."""
 
@@ -270,9 +271,11 @@ def solve(
     path: Path,
     *constraints: Union[Constraint, Sequence[Constraint]],
     intervals: Optional[int] = None,
+    grid: Optional[ArrayLike] = None,
     s_dot_start: float = 0.0,
     s_dot_end: float = 0.0,
     smoothing: Union[None, bool, float, Smoothing] = None,
+    refinement: Union[None, bool, dict[str, float]] = None,
     backend: str = "auto",
     dense_factor: int = 10,
     scp_tolerance: float = 1e-6,
@@ -285,8 +288,14 @@ def solve(
     """The minimum-time speed profile along ``path`` under every constraint given.
 
     constraints: models and limits (or lists of them), at least one.
-    intervals: grid intervals N, uniform in s (default 1000, or the grid of the first
-    GridConstraint). s_dot_start / s_dot_end: boundary path speeds in 1/s (rest to rest by
+    intervals: grid intervals N, uniform in s (default 1000). grid: the grid itself instead
+    (strictly increasing, inside the path's range, need not be uniform); with neither, a
+    GridConstraint's own grid is used if one is given. refinement: after the first solve,
+    split the intervals where the dense check finds the limits broken between nodes and
+    re-solve — None or True (default: target 1e-3 of the bound, at most 4 rounds and 20 000
+    intervals), False (solve on the first grid only), or a dict with any of ``target``,
+    ``max_rounds``, ``max_intervals``; so ``Result.s`` may be non-uniform and longer than
+    ``intervals + 1``. s_dot_start / s_dot_end: boundary path speeds in 1/s (rest to rest by
     default). smoothing: None/False (off), True (Smoothing()), a float (its epsilon) or a
     Smoothing. backend: "auto" (the exact reachability sweep where no velocity-linear term
     and no smoothing, else Clarabel), "socp" or "reachability". dense_factor: sub-intervals
@@ -373,10 +382,16 @@ class Result:
     def binding(self) -> list[Optional[tuple[str, int]]]:
         """Per node, the row closest to its bound as ``(kind, joint)``, or None."""
     @property
+    def refinement(self) -> Optional[dict[str, object]]:
+        """What grid refinement did (None when off): ``target``, ``rounds``, ``outcome``
+        (``"target_met"``, ``"max_rounds"``, ``"max_intervals"``, ``"no_dense_check"``,
+        ``"solve_failed"``), ``error`` (of a failed re-solve) and ``history``: ``(intervals,
+        dense_violation, T)`` of every solve, the last being this result's."""
+    @property
     def dof(self) -> int: ...
     @property
     def intervals(self) -> int:
-        """Number of grid intervals N."""
+        """Number of grid intervals N (after refinement)."""
     def roughness(self) -> tuple[float, float]:
         """``(Σ (a_{k+1} - a_k)², Σ_k Σ_j (τ̂_j(k+1) - τ̂_j(k))²)``: the smoothing measures."""
     def trajectory(self, dt: float) -> Trajectory:

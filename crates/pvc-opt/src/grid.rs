@@ -1,0 +1,236 @@
+//! Grids for [`crate::solve`]: the uniform grid, and refinement driven by the dense check.
+//!
+//! The discretisation of [`crate::rows`] holds every row exactly at both ends of every
+//! interval, with `b` linear in `s` and `a` constant inside it; between the nodes the rows
+//! are re-evaluated from the path, whose `f'`, `f''` vary. Where the path bends sharply
+//! (large, fast-changing `f''`, e.g. where an operator stopped and turned during lead-through)
+//! a uniform grid that is fine elsewhere breaks the limits between the nodes by tens of
+//! percent. Refinement splits exactly the intervals whose dense-check violation exceeds a
+//! target and solves again on the non-uniform grid, until the target holds or a cap is hit.
+//!
+//! How many pieces: between two nodes where a row holds, its violation behaves like
+//! `h²·|row''|/8` for a smooth row (`h` the interval length), so an interval violated by `v`
+//! is split into `⌈√(v/target)⌉ + 1` equal pieces (at least 2, at most
+//! [`MAX_PIECES`]); the next round catches what the estimate missed (the optimum moves when
+//! the grid changes).
+
+use crate::problem::Problem;
+use crate::rows::{PathPoint, Row};
+
+/// Largest number of pieces one interval is split into in one round.
+pub const MAX_PIECES: usize = 64;
+
+/// Intervals violated by more than `MARK·target` are split, aiming at `MARK·target`: the
+/// optimum moves when the grid changes, and intervals just below the target would often
+/// exceed it on the next grid.
+pub const MARK: f64 = 0.5;
+
+/// Settings of the grid refinement after a solve (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RefinementSettings {
+    /// Largest admissible dense-check violation, relative to the bound (dimensionless).
+    /// Default 1e-3 (0.1 % of the bound).
+    pub target: f64,
+    /// Re-solves at most (each on a refined grid). Default 4.
+    pub max_rounds: usize,
+    /// Intervals at most on a refined grid; the worst intervals are split first. Default
+    /// 20 000.
+    pub max_intervals: usize,
+}
+
+impl Default for RefinementSettings {
+    fn default() -> Self {
+        Self { target: 1e-3, max_rounds: 4, max_intervals: 20_000 }
+    }
+}
+
+/// Why refinement stopped.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RefinementOutcome {
+    /// The dense-check violation is at most the target.
+    TargetMet,
+    /// `max_rounds` re-solves done and the target still not met.
+    MaxRounds,
+    /// No interval could be split without exceeding `max_intervals`.
+    MaxIntervals,
+    /// `dense_factor = 1`: there are no points between the nodes to check, nothing to refine.
+    NoDenseCheck,
+    /// A re-solve on a refined grid failed; the solution is the last one that succeeded.
+    SolveFailed {
+        /// The error of the failed re-solve.
+        error: String,
+    },
+}
+
+/// One solve of the refinement sequence.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RefinementRound {
+    /// Intervals of the grid of this solve.
+    pub intervals: usize,
+    /// Its dense-check violation (relative to the bound).
+    pub dense_max: f64,
+    /// Its traversal time (s).
+    pub traversal_time: f64,
+    /// Where its largest dense violation is (`s`), if any.
+    pub worst_s: Option<f64>,
+}
+
+/// What refinement did: reported in every [`crate::Solution`] solved with refinement on.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RefinementReport {
+    /// The target it aimed at (relative violation).
+    pub target: f64,
+    /// Re-solves on refined grids (0: the first grid met the target).
+    pub rounds: usize,
+    /// Every solve in order, the first on the initial grid; the last is the solution's.
+    pub history: Vec<RefinementRound>,
+    /// Why it stopped.
+    pub outcome: RefinementOutcome,
+}
+
+impl RefinementReport {
+    /// True when the solution's dense-check violation is at most the target.
+    pub fn target_met(&self) -> bool {
+        self.outcome == RefinementOutcome::TargetMet
+    }
+}
+
+/// Uniform grid of `n` intervals on `[s0, sf]`, the last node exactly `sf`.
+pub fn uniform(s0: f64, sf: f64, n: usize) -> Vec<f64> {
+    (0..=n).map(|k| if k == n { sf } else { s0 + (sf - s0) * k as f64 / n as f64 }).collect()
+}
+
+/// Per interval, the largest relative violation of the exact rows at the `factor − 1`
+/// interior points of the dense check (`b` linear in `s`, `a = a_k`), NaN counted as `+∞`:
+/// the per-interval form of the solution's `check.dense_max`.
+pub fn interval_violations(problem: &Problem, s: &[f64], b: &[f64], a: &[f64], factor: usize) -> Vec<f64> {
+    let path = problem.path();
+    let n = path.dof();
+    let (mut q, mut dq, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut out: Vec<Row> = Vec::new();
+    (0..a.len())
+        .map(|k| {
+            let mut worst: f64 = 0.0;
+            for i in 1..factor {
+                let t = i as f64 / factor as f64;
+                let sk = s[k] + t * (s[k + 1] - s[k]);
+                let bk = b[k] + t * (b[k + 1] - b[k]);
+                path.eval(sk, &mut q, &mut dq, &mut ddq);
+                out.clear();
+                let point = PathPoint { s: sk, q: &q, dq: &dq, ddq: &ddq };
+                for c in problem.constraints() {
+                    c.rows(&point, &mut out);
+                }
+                for r in &out {
+                    let v = r.relative_violation(a[k], bk);
+                    worst = worst.max(if v.is_nan() { f64::INFINITY } else { v });
+                }
+            }
+            worst
+        })
+        .collect()
+}
+
+/// Pieces for an interval violated by `v` (relative) against `target`; 1 when
+/// `v ≤ MARK·target`.
+fn pieces(v: f64, target: f64) -> usize {
+    if v <= MARK * target {
+        return 1;
+    }
+    let est = (v / (MARK * target)).sqrt().ceil() + 1.0;
+    if est.is_finite() {
+        (est as usize).clamp(2, MAX_PIECES)
+    } else {
+        MAX_PIECES
+    }
+}
+
+/// The grid `s` with every interval whose violation exceeds [`MARK`]·`target` split into equal
+/// pieces (see the module docs), at most `max_intervals` intervals in all: the worst
+/// intervals are split first, and one that no longer fits is left as it is. Returns `None`
+/// when no interval is split.
+pub fn refine(s: &[f64], violation: &[f64], target: f64, max_intervals: usize) -> Option<Vec<f64>> {
+    let mut split = vec![1usize; violation.len()];
+    let mut order: Vec<usize> = (0..violation.len()).filter(|&k| violation[k] > MARK * target).collect();
+    order.sort_by(|&x, &y| violation[y].total_cmp(&violation[x]));
+    let mut total = violation.len();
+    for k in order {
+        let p = pieces(violation[k], target);
+        if total + p - 1 <= max_intervals {
+            split[k] = p;
+            total += p - 1;
+        }
+    }
+    if total == violation.len() {
+        return None;
+    }
+    let mut graded = split.clone();
+    grade(s, &mut graded);
+    if graded.iter().sum::<usize>() <= max_intervals {
+        split = graded;
+    }
+    let mut out = Vec::with_capacity(total + 1);
+    for (k, &p) in split.iter().enumerate() {
+        let (x, y) = (s[k], s[k + 1]);
+        out.extend((0..p).map(|i| x + (y - x) * i as f64 / p as f64));
+    }
+    out.push(s[s.len() - 1]);
+    Some(out)
+}
+
+/// Raises the piece counts until the pieces of neighbouring intervals differ in length by at
+/// most [`GRADING`]: a strongly split interval also splits its neighbours, whose violation
+/// grows when the optimum moves on the finer grid (measured on the IRB140 lead-through path:
+/// without it the largest violation moved to the neighbouring interval round after round).
+fn grade(s: &[f64], split: &mut [usize]) {
+    let h = |k: usize, split: &[usize]| (s[k + 1] - s[k]) / split[k] as f64;
+    let fit = |k: usize, h_next: f64, split: &mut [usize]| {
+        let need = ((s[k + 1] - s[k]) / (GRADING * h_next)).ceil();
+        if need.is_finite() && need as usize > split[k] {
+            split[k] = (need as usize).min(MAX_PIECES * MAX_PIECES);
+        }
+    };
+    for k in 1..split.len() {
+        let hp = h(k - 1, split);
+        fit(k, hp, split);
+    }
+    for k in (0..split.len().saturating_sub(1)).rev() {
+        let hn = h(k + 1, split);
+        fit(k, hn, split);
+    }
+}
+
+/// Largest length ratio of the pieces of neighbouring intervals after [`refine`] (where
+/// the interval cap allows).
+pub const GRADING: f64 = 4.0;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refine_splits_only_violated_intervals_and_keeps_the_nodes() {
+        let s = [0.0, 0.25, 0.5, 1.0];
+        // 8e-3 against 0.5·1e-3: √16 + 1 = 5 pieces; the others (≤ 0.5e-3) stay
+        let r = refine(&s, &[0.0, 8e-3, 0.5e-3], 1e-3, 100).unwrap();
+        assert_eq!(r.len(), 8);
+        for x in s {
+            assert!(r.contains(&x));
+        }
+        assert!(r.windows(2).all(|w| w[0] < w[1]));
+        assert!((r[2] - (0.25 + 0.25 / 5.0)).abs() < 1e-15);
+        assert_eq!(refine(&s, &[0.0, 0.5e-3, 0.0], 1e-3, 100), None);
+    }
+
+    #[test]
+    fn refine_respects_the_interval_cap_worst_first() {
+        let s = [0.0, 0.5, 1.0];
+        // 4.5e-3 wants √9 + 1 = 4 pieces (+3), 2e-3 wants 3 (+2): a cap of 5 admits only
+        // the worse one
+        let r = refine(&s, &[2e-3, 4.5e-3], 1e-3, 5).unwrap();
+        assert_eq!(r.len(), 6);
+        assert!(r[1] == 0.5, "the first interval is kept: {r:?}");
+        assert_eq!(refine(&s, &[2e-3, 4.5e-3], 1e-3, 2), None);
+    }
+}
