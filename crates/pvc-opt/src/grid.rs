@@ -9,10 +9,17 @@
 //! target and solves again on the non-uniform grid, until the target holds or a cap is hit.
 //!
 //! How many pieces: between two nodes where a row holds, its violation behaves like
-//! `h²·|row''|/8` for a smooth row (`h` the interval length), so an interval violated by `v`
-//! is split into `⌈√(v/target)⌉ + 1` equal pieces (at least 2, at most
-//! [`MAX_PIECES`]); the next round catches what the estimate missed (the optimum moves when
-//! the grid changes).
+//! `h²·|row''|/8` where the row is smooth in `s`, but only like `h` across a point where it
+//! has a kink — a knot of a cubic spline, where `f'''` jumps and so does the slope of every
+//! row with an `f''` term (on the IRB140 lead-through path the worst intervals improve about
+//! linearly with `h`). So an interval violated by `v` is split into `⌈v/(MARK·target)⌉ + 1`
+//! equal pieces (at least 2, at most [`MAX_PIECES`]; [`MARK`] = 0.5 also splits intervals
+//! just below the target), its neighbours graded to pieces at most [`GRADING`] times longer;
+//! the next round catches what the estimate missed (the optimum moves when the grid changes).
+//! Measured on that path (thesis models, target 1e-3): from N = 200, 3 rounds to 1526
+//! intervals; from N = 1000, 3 rounds to 1562 (the `√(v/target)` estimate of smooth rows
+//! needed 4 rounds from N = 200; putting the spline's knots into the grid left 65 % at
+//! N = 200, so the kinks are not the main cause there).
 
 use crate::problem::Problem;
 use crate::rows::{PathPoint, Row};
@@ -138,7 +145,7 @@ fn pieces(v: f64, target: f64) -> usize {
     if v <= MARK * target {
         return 1;
     }
-    let est = (v / (MARK * target)).sqrt().ceil() + 1.0;
+    let est = (v / (MARK * target)).ceil() + 1.0;
     if est.is_finite() {
         (est as usize).clamp(2, MAX_PIECES)
     } else {
@@ -212,8 +219,9 @@ mod tests {
     #[test]
     fn refine_splits_only_violated_intervals_and_keeps_the_nodes() {
         let s = [0.0, 0.25, 0.5, 1.0];
-        // 8e-3 against 0.5·1e-3: √16 + 1 = 5 pieces; the others (≤ 0.5e-3) stay
-        let r = refine(&s, &[0.0, 8e-3, 0.5e-3], 1e-3, 100).unwrap();
+        // 2e-3 against 0.5·1e-3: 4 + 1 = 5 pieces; the others (≤ 0.5e-3) stay, the
+        // neighbours graded to pieces at most 4× longer (0.25 / 4 ≥ 0.05: no change)
+        let r = refine(&s, &[0.0, 2e-3, 0.5e-3], 1e-3, 100).unwrap();
         assert_eq!(r.len(), 8);
         for x in s {
             assert!(r.contains(&x));
@@ -224,13 +232,23 @@ mod tests {
     }
 
     #[test]
+    fn grading_splits_the_neighbours_of_a_strongly_split_interval() {
+        let s = [0.0, 1.0, 2.0, 3.0];
+        // the middle interval into 33 pieces (h = 1/33): its neighbours into ⌈33/4⌉ = 9
+        let r = refine(&s, &[0.0, 16e-3, 0.0], 1e-3, 1000).unwrap();
+        assert_eq!(r.len(), 9 + 33 + 9 + 1);
+        let h: Vec<f64> = r.windows(2).map(|w| w[1] - w[0]).collect();
+        assert!(h.windows(2).all(|w| w[0] / w[1] <= GRADING + 1e-12 && w[1] / w[0] <= GRADING + 1e-12));
+    }
+
+    #[test]
     fn refine_respects_the_interval_cap_worst_first() {
         let s = [0.0, 0.5, 1.0];
-        // 4.5e-3 wants √9 + 1 = 4 pieces (+3), 2e-3 wants 3 (+2): a cap of 5 admits only
-        // the worse one
-        let r = refine(&s, &[2e-3, 4.5e-3], 1e-3, 5).unwrap();
+        // 1.5e-3 wants 3 + 1 = 4 pieces (+3), 1e-3 wants 3 (+2): a cap of 5 admits only
+        // the worse one (ungraded: grading would exceed the cap)
+        let r = refine(&s, &[1e-3, 1.5e-3], 1e-3, 5).unwrap();
         assert_eq!(r.len(), 6);
         assert!(r[1] == 0.5, "the first interval is kept: {r:?}");
-        assert_eq!(refine(&s, &[2e-3, 4.5e-3], 1e-3, 2), None);
+        assert_eq!(refine(&s, &[1e-3, 1.5e-3], 1e-3, 2), None);
     }
 }

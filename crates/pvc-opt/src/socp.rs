@@ -386,8 +386,9 @@ pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOpt
         e.push_row(&[(beta(k), 1.0)], u[k] / sigma[k]);
     }
     if let Some(t_max) = stage.t_max {
+        // the budget imposed with a relative margin of `T_BUDGET_MARGIN`, room for `polish`
         let row: Vec<(usize, f64)> = (0..n).map(|k| (eta(k), 2.0 * ds[k] / rho[k] / tn)).collect();
-        e.push_row(&row, t_max / tn);
+        e.push_row(&row, t_max * (1.0 - T_BUDGET_MARGIN) / tn);
     }
     let nonneg = e.rows;
     for k in 1..n {
@@ -447,7 +448,7 @@ pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOpt
     for k in 1..n {
         b[k] = (sol.x[beta(k)] * sigma[k]).max(0.0);
     }
-    if std::env::var("PVC_TMP_NOPOLISH").is_err() { polish(prep, &mut b); }
+    if std::env::var("PVC_TMP_NOPOLISH").is_err() { polish(prep, ds, stage.t_max, &mut b); }
     if std::env::var("PVC_TMP_PRINT").is_ok() { eprintln!("n {n} status {:?} it {}", sol.status, sol.iterations); }
     Ok(ConvexResult { b, status: sol.status.into(), iterations: sol.iterations })
 }
@@ -465,6 +466,10 @@ fn dump_tmp(file: &str, prep: &Prepared, ds: &[f64], a: &CscMatrix<f64>, rhs: &[
     let _ = std::fs::write(file, doc);
 }
 
+/// Relative margin by which a stage's time budget `T ≤ t_max` is tightened, so that
+/// [`polish`] may raise `T` (by `(1 − λ)/2`, ~1e-7 at N = 10⁴) without breaking it.
+const T_BUDGET_MARGIN: f64 = 1e-6;
+
 /// Makes the interior-point answer satisfy every kept inequality and box exactly (up to
 /// rounding) where that is possible by scaling the free `b_k` down by one factor `λ ≤ 1`.
 ///
@@ -481,7 +486,11 @@ fn dump_tmp(file: &str, prep: &Prepared, ds: &[f64], a: &CscMatrix<f64>, rhs: &[
 /// bounds). The cost is a relative increase of `T` by `≈ (1 − λ)/2` (1e-7 at N = 10⁴).
 /// Where some broken inequality has `h ≤ 0`, nothing is changed and the check of the exact
 /// rows (`solve.rs`) decides. The end values `b_0`, `b_N` are constants and stay.
-fn polish(prep: &Prepared, b: &mut [f64]) {
+///
+/// With a time budget `t_max` (smoothing), `T` grows by the factor `1/√λ`: the budget is
+/// imposed with a relative margin [`T_BUDGET_MARGIN`], and the polish is skipped where it
+/// would break the budget itself.
+fn polish(prep: &Prepared, ds: &[f64], t_max: Option<f64>, b: &mut [f64]) {
     let n = b.len() - 1;
     let mut lambda = 1.0f64;
     for k in 0..n {
@@ -504,6 +513,12 @@ fn polish(prep: &Prepared, b: &mut [f64]) {
     if lambda < 1.0 {
         // one ulp more, so that rounding of the products cannot leave a row broken
         let lambda = lambda * (1.0 - 4.0 * f64::EPSILON);
+        if let Some(t_max) = t_max {
+            let t: f64 = (0..n).map(|k| 2.0 * ds[k] / (b[k].sqrt() + b[k + 1].sqrt())).sum();
+            if t / lambda.sqrt() > t_max {
+                return;
+            }
+        }
         b[1..n].iter_mut().for_each(|x| *x *= lambda);
     }
 }

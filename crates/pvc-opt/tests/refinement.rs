@@ -27,10 +27,14 @@ fn recording() -> Vec<f64> {
     text.lines().skip(1).flat_map(|l| l.split(',').map(|x| x.trim().parse::<f64>().expect("a number"))).collect()
 }
 
-/// The thesis models on the lead-through path fitted at 1 mrad (as `examples/irb140.toml`).
+/// The lead-through path fitted at 1 mrad (as `examples/irb140.toml`).
+fn irb140_spline() -> CubicSpline {
+    CubicSpline::fit_recording(&recording(), 6, &FitOptions::with_tolerance(1e-3)).expect("the recording fits").0
+}
+
+/// The thesis models on the lead-through path.
 fn irb140_problem() -> Problem {
-    let (spline, _) = CubicSpline::fit_recording(&recording(), 6, &FitOptions::with_tolerance(1e-3)).expect("the recording fits");
-    Problem::new(Arc::new(spline)).with(JointModels::irb140())
+    Problem::new(Arc::new(irb140_spline())).with(JointModels::irb140())
 }
 
 fn settings(n: usize, refinement: Option<RefinementSettings>) -> SolveSettings {
@@ -51,31 +55,44 @@ fn refined(problem: &Problem, n: usize) -> Solution {
     sol
 }
 
-#[test]
-fn refinement_brings_the_lead_through_path_within_the_dense_target() {
+/// Uniform without refinement (above the target: refinement is what fixes it), then refined:
+/// the target holds, every uniform node is kept, the refinement is local. Returns `T`.
+fn uniform_then_refined(n: usize) -> f64 {
     let problem = irb140_problem();
-    let mut times = Vec::new();
-    for n in [200, 1000] {
-        let uniform = solve(&problem, &settings(n, None)).expect("uniform solve");
-        assert_eq!(uniform.backend, BackendUsed::Scp);
-        assert!(uniform.refinement.is_none());
-        // without refinement the limits break between nodes: refinement is what fixes it
-        assert!(uniform.check.dense_max > 1e-2, "N = {n}: uniform dense violation {:e}", uniform.check.dense_max);
-        let sol = refined(&problem, n);
-        assert!(sol.refinement.as_ref().unwrap().rounds >= 1);
-        // the refined grid keeps every node of the uniform one and adds fewer than N nodes
-        assert!(uniform.s.iter().all(|x| sol.s.contains(x)));
-        // local: far fewer intervals than a uniform grid as fine as the finest interval
-        let finest = sol.s.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
-        assert!((sol.intervals() as f64) < 0.25 / finest, "N = {n}: {} intervals, finest {finest:e}", sol.intervals());
-        println!("N = {n}: uniform dense {:.2e} T {:.6}; refined to {} intervals in {} rounds, dense {:.2e} T {:.6}", uniform.check.dense_max, uniform.traversal_time, sol.intervals(), sol.refinement.as_ref().unwrap().rounds, sol.check.dense_max, sol.traversal_time);
-        for r in &sol.refinement.as_ref().unwrap().history {
-            println!("  {} intervals: dense {:.2e} at {:?}, T {:.6}", r.intervals, r.dense_max, r.worst_s, r.traversal_time);
-        }
-        times.push(sol.traversal_time);
+    let uniform = solve(&problem, &settings(n, None)).expect("uniform solve");
+    assert_eq!(uniform.backend, BackendUsed::Scp);
+    assert!(uniform.refinement.is_none());
+    assert!(uniform.check.dense_max > 1e-2, "N = {n}: uniform dense violation {:e}", uniform.check.dense_max);
+    let sol = refined(&problem, n);
+    let rep = sol.refinement.as_ref().unwrap();
+    assert!(rep.rounds >= 1);
+    assert_eq!(rep.history[0].traversal_time, uniform.traversal_time);
+    assert!(uniform.s.iter().all(|x| sol.s.contains(x)));
+    // local: far fewer intervals than a uniform grid as fine as the finest interval
+    let finest = sol.s.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
+    assert!((sol.intervals() as f64) < 0.25 / finest, "N = {n}: {} intervals, finest {finest:e}", sol.intervals());
+    println!("N = {n}: uniform dense {:.2e} T {:.6}; refined to {} intervals in {} rounds, dense {:.2e} T {:.6}", uniform.check.dense_max, uniform.traversal_time, sol.intervals(), rep.rounds, sol.check.dense_max, sol.traversal_time);
+    for r in &rep.history {
+        println!("  {} intervals: dense {:.2e} at {:?}, T {:.6}", r.intervals, r.dense_max, r.worst_s, r.traversal_time);
     }
-    // the two refined grids approximate the same continuous optimum
-    assert!((times[0] - times[1]).abs() <= 2e-3 * times[1], "T {times:?}");
+    sol.traversal_time
+}
+
+/// Refined `T` from N = 200 (measured 9.7496 s) lies above the one from N = 1000 (9.6834 s),
+/// within 1 %: `T` converges from above at first order in the base grid (uniform: 9.7900,
+/// 9.6969, 9.6723, 9.6590 s at N = 200, 1000, 2000, 4000); the release-only test below
+/// compares both with a uniform N = 8000.
+#[test]
+fn refinement_brings_the_lead_through_path_within_the_dense_target_from_200() {
+    let t200 = uniform_then_refined(200);
+    let problem = irb140_problem();
+    let t1000 = refined(&problem, 1000).traversal_time;
+    assert!(t1000 < t200 && t200 - t1000 <= 1e-2 * t1000, "T {t200} (N = 200), {t1000} (N = 1000)");
+}
+
+#[test]
+fn refinement_brings_the_lead_through_path_within_the_dense_target_from_1000() {
+    uniform_then_refined(1000);
 }
 
 #[test]
@@ -117,7 +134,8 @@ fn refined_time_matches_a_much_finer_uniform_grid() {
             sol.check.dense_max,
             sol.solve_time
         );
-        assert!(rel.abs() <= 2e-3, "N = {n}: refined T {} vs {}", sol.traversal_time, reference.traversal_time);
+        // first order in the base grid: within 1 % from N = 200, 0.5 % from N = 1000
+        assert!(rel.abs() <= 2.0 / n as f64, "N = {n}: refined T {} vs {}", sol.traversal_time, reference.traversal_time);
     }
 }
 
