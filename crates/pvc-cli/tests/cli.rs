@@ -170,7 +170,11 @@ fn irb140_example_solves_and_simulates_from_its_result_file() {
         .stdout(predicate::str::contains("T = ").and(predicate::str::contains("binding")));
     let csv = std::fs::read_to_string(d.join("p.csv")).unwrap();
     assert!(csv.starts_with("s,t,v1,v2,b,tau_q1"));
-    assert_eq!(csv.lines().count(), 52);
+    // one row per grid point (the grid may have been refined beyond --intervals) plus the header
+    let result: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("r.json")).unwrap()).unwrap();
+    let points = result["s"].as_array().unwrap().len();
+    assert!(points >= 51, "at least the 50 intervals asked for");
+    assert_eq!(csv.lines().count(), points + 1);
     let out = cli()
         .arg("simulate")
         .arg(&example)

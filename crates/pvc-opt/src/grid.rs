@@ -219,15 +219,15 @@ mod tests {
     #[test]
     fn refine_splits_only_violated_intervals_and_keeps_the_nodes() {
         let s = [0.0, 0.25, 0.5, 1.0];
-        // 2e-3 against 0.5·1e-3: 4 + 1 = 5 pieces; the others (≤ 0.5e-3) stay, the
-        // neighbours graded to pieces at most 4× longer (0.25 / 4 ≥ 0.05: no change)
+        // 2e-3 against 0.5·1e-3: 4 + 1 = 5 pieces of 0.05; the others (≤ 0.5e-3) are not
+        // violated but graded to pieces at most 4× longer: ⌈0.25/0.2⌉ = 2 and ⌈0.5/0.2⌉ = 3
         let r = refine(&s, &[0.0, 2e-3, 0.5e-3], 1e-3, 100).unwrap();
-        assert_eq!(r.len(), 8);
+        assert_eq!(r.len(), 2 + 5 + 3 + 1);
         for x in s {
             assert!(r.contains(&x));
         }
         assert!(r.windows(2).all(|w| w[0] < w[1]));
-        assert!((r[2] - (0.25 + 0.25 / 5.0)).abs() < 1e-15);
+        assert!((r[1] - 0.125).abs() < 1e-15 && (r[3] - 0.3).abs() < 1e-15, "{r:?}");
         assert_eq!(refine(&s, &[0.0, 0.5e-3, 0.0], 1e-3, 100), None);
     }
 

@@ -355,10 +355,6 @@ pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOpt
     let free = |k: usize| k > 0 && k < n;
     let rho: Vec<f64> = (0..n).map(|k| root[k] + root[k + 1]).collect();
     let tn: f64 = (0..n).map(|k| 2.0 * ds[k] / rho[k]).sum();
-    // time objective per interval O(1) (sum ≈ N, not 1): the duals of the optimum are then
-    // O(1) like the solver's starting point (with a sum of 1 they are O(1/N) and Clarabel
-    // spends ~log N extra iterations closing the gap: 22 → 18 at N = 1000, 29 → 16 at 10⁴)
-    let q_scale = (n as f64).powf(std::env::var("PVC_TMP_QP").ok().and_then(|v| v.parse().ok()).unwrap_or(1.0)) / tn;
     let mut e = Entries { rows: 0, trip: Vec::with_capacity(8 * prep.kept.ineqs.len() + 12 * n), rhs: Vec::new() };
     let mut cols: Vec<(usize, f64)> = Vec::with_capacity(4);
     // kept inequalities, each scaled to unit largest coefficient
@@ -423,19 +419,16 @@ pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOpt
     let p = match &stage.quadratic {
         None => {
             for k in 0..n {
-                qv[eta(k)] = 2.0 * ds[k] / rho[k] * q_scale;
+                qv[eta(k)] = 2.0 * ds[k] / rho[k] / tn;
             }
             CscMatrix::zeros((nv, nv))
         }
         Some(quad) => quadratic_csc(quad, n, &sigma, &mut qv),
     };
-    if let Ok(file) = std::env::var("PVC_SOCP_DUMP_TMP") {
-        dump_tmp(&file, prep, ds, &a, &e.rhs, &qv, nonneg, n);
-    }
     // first without iterative refinement of the KKT solves (~35 % of the time per iteration
     // on this well-scaled problem, and the same iterates); where that does not end `Solved`,
     // again with Clarabel's default refinement
-    let mut solver = clarabel_solve(&p, &qv, &a, &e.rhs, &cones, opt, std::env::var("PVC_TMP_REFINE").is_ok())?;
+    let mut solver = clarabel_solve(&p, &qv, &a, &e.rhs, &cones, opt, false)?;
     if SolveStatus::from(solver.solution.status) != SolveStatus::Solved {
         let first = solver.solution.iterations;
         solver = clarabel_solve(&p, &qv, &a, &e.rhs, &cones, opt, true)?;
@@ -448,22 +441,8 @@ pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOpt
     for k in 1..n {
         b[k] = (sol.x[beta(k)] * sigma[k]).max(0.0);
     }
-    if std::env::var("PVC_TMP_NOPOLISH").is_err() { polish(prep, ds, stage.t_max, &mut b); }
-    if std::env::var("PVC_TMP_PRINT").is_ok() { eprintln!("n {n} status {:?} it {}", sol.status, sol.iterations); }
+    polish(prep, ds, stage.t_max, &mut b);
     Ok(ConvexResult { b, status: sol.status.into(), iterations: sol.iterations })
-}
-
-#[allow(clippy::too_many_arguments)]
-fn dump_tmp(file: &str, prep: &Prepared, ds: &[f64], a: &CscMatrix<f64>, rhs: &[f64], q: &[f64], nonneg: usize, n: usize) {
-    let f = |v: &[f64]| format!("[{}]", v.iter().map(|x| format!("{x:e}")).collect::<Vec<_>>().join(","));
-    let u = |v: &[usize]| format!("[{}]", v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(","));
-    let kept: Vec<f64> = prep.kept.ineqs.iter().flat_map(|q| [q.cx, q.cy, q.gx, q.gy, q.h, q.src as f64]).collect();
-    let bx: Vec<usize> = prep.box_needed.iter().map(|&b| b as usize).collect();
-    let doc = format!(
-        "{{\"upper\":{},\"box_needed\":{},\"kept\":{},\"offsets\":{},\"ds\":{},\"m\":{},\"n\":{},\"colptr\":{},\"rowval\":{},\"nzval\":{},\"rhs\":{},\"q\":{},\"nonneg\":{},\"N\":{}}}",
-        f(&prep.upper), u(&bx), f(&kept), u(&prep.kept.offsets), f(ds), a.m, a.n, u(&a.colptr), u(&a.rowval), f(&a.nzval), f(rhs), f(q), nonneg, n
-    );
-    let _ = std::fs::write(file, doc);
 }
 
 /// Relative margin by which a stage's time budget `T ≤ t_max` is tightened, so that
@@ -663,6 +642,53 @@ mod tests {
                 assert!(v <= 1e-7 * (q.h.abs() + 1.0), "interval {k}: {q:?} broken by {v}");
             }
         }
+    }
+
+    #[test]
+    fn end_interval_keeps_only_the_rows_that_bound_its_segment() {
+        // b_0 = 0 fixed: the polygon is the segment x = 0, y ∈ [0, 1]; y ≤ 0.5 cuts it, the
+        // others hold with margin on all of it (a velocity row far from its limit, as at rest)
+        let ineqs = [lin(0.0, 1.0, 0.5, 0), lin(0.0, 1.0, 10.0, 2), lin(0.0, 3.9e-5, 20.5, 4), lin(0.0, -1.0, 0.0, 6)];
+        let mut cl = Clipper { poly: vec![], tmp: vec![] };
+        cl.run(&ineqs, [0.0, 0.0], [0.0, 1.0]).unwrap();
+        let mut out = vec![];
+        assert_eq!(cl.keep(&ineqs, &mut out, true), (true, true));
+        // y ≥ 0 holds with equality at the lower end: kept, as the box's lower side would be
+        assert_eq!(out, vec![ineqs[0], ineqs[3]]);
+    }
+
+    /// Two intervals, free node 1 between fixed ends at rest, `b_1 ≤ 0.5` from both sides.
+    fn one_free_node(h_left: f64) -> Prepared {
+        let kept = Intervals { ineqs: vec![lin(0.0, 1.0, h_left, 0), lin(2.0, 0.0, 1.0, 1)], offsets: vec![0, 1, 2] };
+        Prepared { upper: vec![0.0, 0.6, 0.0], box_needed: vec![false, true, false], kept }
+    }
+
+    #[test]
+    fn polish_scales_a_slightly_infeasible_answer_onto_the_rows() {
+        let ds = [0.5, 0.5];
+        let mut b = vec![0.0, 0.5 * (1.0 + 3e-7), 0.0];
+        polish(&one_free_node(0.5), &ds, None, &mut b);
+        assert!(b[1] <= 0.5 && b[1] >= 0.5 * (1.0 - 1e-14), "{}", b[1]);
+        assert_eq!((b[0], b[2]), (0.0, 0.0));
+        // a feasible answer is left alone
+        let mut c = vec![0.0, 0.4, 0.0];
+        polish(&one_free_node(0.5), &ds, None, &mut c);
+        assert_eq!(c[1], 0.4);
+    }
+
+    #[test]
+    fn polish_leaves_the_answer_when_scaling_cannot_help_or_breaks_the_budget() {
+        let ds = [0.5, 0.5];
+        // a broken row with h ≤ 0 does not hold at rest: scaling cannot repair it
+        let mut b = vec![0.0, 1e-9, 0.0];
+        polish(&one_free_node(0.0), &ds, None, &mut b);
+        assert_eq!(b[1], 1e-9);
+        // T = 2·(2·0.5/√b_1) exactly at the budget: scaling b down would exceed it
+        let b1: f64 = 0.5 * (1.0 + 3e-7);
+        let t = 2.0 * (2.0 * 0.5 / b1.sqrt());
+        let mut c = vec![0.0, b1, 0.0];
+        polish(&one_free_node(0.5), &ds, Some(t), &mut c);
+        assert_eq!(c[1], b1);
     }
 
     #[test]

@@ -1,10 +1,13 @@
 //! `solve`: from a [`Problem`] to a checked [`Solution`].
 //!
-//! Steps: validate the settings, the models and the path; rows on a uniform grid
-//! ([`crate::rows`] says which discretisation); located pre-checks (constant rows out of
-//! bounds, boundary speeds above the velocity limits, no admissible `a` at a fixed end); the
-//! backend; the optional smoothing stage; the check of the exact rows at the collocation
-//! points and on a `dense_factor`× denser grid. Files: `socp.rs` (the conic program),
+//! Steps: validate the settings, the models and the path; rows on a uniform grid (or the
+//! user's, [`solve_on_grid`]; [`crate::rows`] says which discretisation); located pre-checks
+//! (constant rows out of bounds, boundary speeds above the velocity limits, no admissible `a`
+//! at a fixed end); the backend; the optional smoothing stage; the check of the exact rows at
+//! the collocation points and on a `dense_factor`× denser grid; then, while the dense check
+//! exceeds `refinement.target`, the violated intervals are split and all of it repeated on
+//! the finer, non-uniform grid ([`crate::grid`]; the solution's `refinement` says what was
+//! done and whether the target was met). Files: `socp.rs` (the conic program),
 //! `scp.rs` (convex restrictions), `smooth.rs` (second-stage objective), `check.rs`.
 //!
 //! ## The SOCP (Verscheure et al. 2009), lean
@@ -91,7 +94,8 @@ impl Default for SmoothingSettings {
 /// Settings of [`solve`]; every default is documented with its unit.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SolveSettings {
-    /// Number of grid intervals `N` (uniform in `s`), ≥ 1. Default 1000.
+    /// Number of grid intervals `N` (uniform in `s`), ≥ 1, before refinement adds intervals
+    /// where the dense check needs them. Default 1000.
     pub intervals: usize,
     /// Backend of the time-optimal stage. Default [`Backend::Auto`].
     pub backend: Backend,
