@@ -68,7 +68,9 @@ pub(crate) fn advance_gamma(scheme: Integrator, h: f64, k: f64, gamma: f64, sd: 
         Integrator::ExactConstantAcceleration => target + (gamma - target) * libm::exp(-k * sd * h),
     };
     if next.is_finite() {
-        next.clamp(target.clamp(0.0, 1.0), gamma.clamp(0.0, 1.0))
+        // `γ v1 ≥ σ̇` does not imply `σ̇/v1 ≤ γ` after rounding: never let the bounds cross
+        let hi = gamma.clamp(0.0, 1.0);
+        next.clamp(target.clamp(0.0, 1.0).min(hi), hi)
     } else {
         gamma
     }
@@ -110,5 +112,16 @@ mod tests {
         // small steps: Euler γ = 1 + 0.004·(0.5·50·(0.5 − 1)) = 0.95
         let g = advance_gamma(Integrator::ForwardEuler, 0.004, 50.0, 1.0, 0.5, 1.0);
         assert!((g - 0.95).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_target_rounded_just_above_gamma_holds_gamma_instead_of_panicking() {
+        // the caller checked γ·v1 ≥ σ̇, yet σ̇/v1 may round above γ (seen in an IRB140 run)
+        let gamma = 0.998_298_106_421_133_1;
+        let sd = f64::from_bits((gamma * 0.3_f64).to_bits() + 1);
+        for scheme in [Integrator::ForwardEuler, Integrator::ExactConstantAcceleration] {
+            assert_eq!(advance_gamma(scheme, 0.004, 50.0, gamma, sd, 0.3), gamma);
+            assert_eq!(advance_gamma(scheme, 0.004, 50.0, gamma, 0.5000000000000001, 0.5), gamma);
+        }
     }
 }

@@ -11,12 +11,17 @@
 //! an edge of positive length of the interval's polygon (box ∩ half-planes); an inequality
 //! with `c` is kept unless it holds with margin at every vertex of that polygon with
 //! `c = √b` (its left side is convex in `b`, so its maximum over the polygon is at a
-//! vertex). `b_k` is scaled by `σ_k = U_k` to O(1).
+//! vertex). In the end intervals (`b_0` or `b_N` fixed) the polygon is a segment, and an
+//! inequality is kept iff it holds with equality at one of its ends. `b_k` is scaled by
+//! `σ_k = U_k` to O(1).
 //!
 //! [`build`] writes the conic program (Verscheure et al. 2009):
 //! minimise `Σ 2Δs_k e_k` subject to the kept inequalities, `b_k ≤ U_k`,
 //! `c_k² ≤ b_k` (SOC `(b+1, 2c, b−1)`) and `e_k (c_k + c_{k+1}) ≥ 1` (SOC `(e+w, e−w, 2)`),
-//! so that `T = Σ 2Δs_k / (√b_k + √b_{k+1})` at the optimum.
+//! so that `T = Σ 2Δs_k / (√b_k + √b_{k+1})` at the optimum. Clarabel runs without
+//! iterative refinement first (again with it if that does not end `Solved`), and [`polish`]
+//! then scales the free `b` onto the kept inequalities, which the interior-point residual
+//! breaks by `~residual·N/2` of their bound (figures: `benches/README.md`, solver section).
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SupportedConeT};

@@ -22,8 +22,9 @@ fn grid(n: usize) -> Vec<f64> {
     (0..=n).map(|k| if k == n { 1.0 } else { k as f64 / n as f64 }).collect()
 }
 
+/// The uniform grid of `n` intervals, no refinement: both backends on the same discrete problem.
 fn settings(n: usize, backend: Backend) -> SolveSettings {
-    SolveSettings { intervals: n, backend, ..SolveSettings::default() }
+    SolveSettings { intervals: n, backend, refinement: None, ..SolveSettings::default() }
 }
 
 /// Solves with both backends at `n` intervals and checks: both satisfy the rows at every

@@ -164,8 +164,10 @@ fn socp_and_reachability_agree_on_the_same_discrete_problem() {
     let p = Problem::new(spline())
         .with(VelocityLimits::new(IRB140_MAX_JOINT_SPEED.to_vec()).unwrap())
         .with(AccelerationLimits::symmetric(vec![20.0, 20.0, 25.0, 30.0, 30.0, 40.0]).unwrap());
-    let socp_sol = solve(&p, &socp(300)).unwrap();
-    let auto = solve(&p, &SolveSettings { intervals: 300, ..Default::default() }).unwrap();
+    // the same uniform grid for both (no refinement); the sweep forced (Auto would finish
+    // with the SOCP where the sweep's gap bound exceeds 1e-6·T)
+    let socp_sol = solve(&p, &SolveSettings { refinement: None, ..socp(300) }).unwrap();
+    let auto = solve(&p, &SolveSettings { intervals: 300, backend: Backend::Reachability, refinement: None, ..Default::default() }).unwrap();
     assert_eq!(auto.backend, BackendUsed::Reachability);
     let (ts, tr) = (socp_sol.traversal_time, auto.traversal_time);
     // the SOCP is the global optimum; reachability is greedy (optimal where stages are

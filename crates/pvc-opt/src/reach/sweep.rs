@@ -182,7 +182,7 @@ fn backward(rows: &GridRows, bn: f64, stage: &mut Stage) -> Result<Sets, ReachEr
         };
         let top = extreme([1.0, 0.0], &mut hint_max, stage)?;
         let hi = top[0].min(bx.hi[0]);
-        partner[k] = top[1].clamp(bx.lo[1], bx.hi[1]);
+        partner[k] = top[1].min(bx.hi[1]).max(bx.lo[1]); // not clamp: it panics if rounding crossed the box
         let lo = extreme([-1.0, 0.0], &mut hint_min, stage)?[0].max(bx.lo[0]);
         ctrl[k] = if lo <= hi { [lo, hi] } else { [hi, hi] };
     }
