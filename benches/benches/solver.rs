@@ -83,8 +83,10 @@ impl Measurement for ThreadCpuTime {
     }
 }
 
+/// One solve on the fixed uniform grid (no refinement rounds): what the targets and the
+/// peers, which solve on the same grid, measure.
 fn settings(intervals: usize) -> SolveSettings {
-    SolveSettings { intervals, backend: Backend::Socp, ..SolveSettings::default() }
+    SolveSettings { intervals, backend: Backend::Socp, refinement: None, ..SolveSettings::default() }
 }
 
 /// Solves once and prints what criterion does not measure.

@@ -164,7 +164,9 @@ fn write_export(file: &str, doc: &Value) -> Result<(), String> {
 /// `{"status": "error", "error": …}` (and still exports the problem) and fails.
 fn run(args: &Args) -> Result<(), String> {
     let problem = args.fixture.problem();
-    let mut settings = SolveSettings { intervals: args.intervals, backend: args.backend, ..SolveSettings::default() };
+    // one solve on the uniform grid the peers use too: no refinement rounds
+    let mut settings =
+        SolveSettings { intervals: args.intervals, backend: args.backend, refinement: None, ..SolveSettings::default() };
     if let Some(tol) = args.solver_tolerance {
         settings.solver_tolerance = tol;
     }

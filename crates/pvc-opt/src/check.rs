@@ -25,12 +25,25 @@ pub(crate) fn collocation(rows: &GridRows, b: &[f64], a: &[f64]) -> (f64, usize,
 /// Largest violation on `factor` sub-intervals per interval (the interior points; the nodes
 /// are the collocation check's): `b` linear in `s`, `a = a_k`, rows from the path at each `s`.
 pub(crate) fn dense(problem: &Problem, s: &[f64], b: &[f64], a: &[f64], factor: usize) -> (f64, Option<(f64, RowLabel)>) {
+    dense_by_interval(problem, s, b, a, factor).into_iter().fold((0.0, None), |w, v| if v.0 > w.0 { v } else { w })
+}
+
+/// [`dense`] per interval: the worst relative violation inside interval `k`, with where and
+/// which row (`None` when nothing is violated). Grid refinement splits on these.
+pub(crate) fn dense_by_interval(
+    problem: &Problem,
+    s: &[f64],
+    b: &[f64],
+    a: &[f64],
+    factor: usize,
+) -> Vec<(f64, Option<(f64, RowLabel)>)> {
     let path = problem.path();
     let n = path.dof();
     let (mut q, mut dq, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let mut out: Vec<Row> = Vec::new();
-    let mut worst = (0.0, None);
+    let mut per_interval = Vec::with_capacity(a.len());
     for k in 0..a.len() {
+        let mut worst = (0.0, None);
         for i in 1..factor {
             let t = i as f64 / factor as f64;
             let sk = s[k] + t * (s[k + 1] - s[k]);
@@ -50,8 +63,9 @@ pub(crate) fn dense(problem: &Problem, s: &[f64], b: &[f64], a: &[f64], factor: 
                 }
             }
         }
+        per_interval.push(worst);
     }
-    worst
+    per_interval
 }
 
 /// Both checks as reported in a solution.

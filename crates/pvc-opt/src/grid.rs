@@ -22,7 +22,6 @@
 //! N = 200, so the kinks are not the main cause there).
 
 use crate::problem::Problem;
-use crate::rows::{PathPoint, Row};
 
 /// Largest number of pieces one interval is split into in one round.
 pub const MAX_PIECES: usize = 64;
@@ -112,31 +111,7 @@ pub fn uniform(s0: f64, sf: f64, n: usize) -> Vec<f64> {
 /// interior points of the dense check (`b` linear in `s`, `a = a_k`), NaN counted as `+∞`:
 /// the per-interval form of the solution's `check.dense_max`.
 pub fn interval_violations(problem: &Problem, s: &[f64], b: &[f64], a: &[f64], factor: usize) -> Vec<f64> {
-    let path = problem.path();
-    let n = path.dof();
-    let (mut q, mut dq, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    let mut out: Vec<Row> = Vec::new();
-    (0..a.len())
-        .map(|k| {
-            let mut worst: f64 = 0.0;
-            for i in 1..factor {
-                let t = i as f64 / factor as f64;
-                let sk = s[k] + t * (s[k + 1] - s[k]);
-                let bk = b[k] + t * (b[k + 1] - b[k]);
-                path.eval(sk, &mut q, &mut dq, &mut ddq);
-                out.clear();
-                let point = PathPoint { s: sk, q: &q, dq: &dq, ddq: &ddq };
-                for c in problem.constraints() {
-                    c.rows(&point, &mut out);
-                }
-                for r in &out {
-                    let v = r.relative_violation(a[k], bk);
-                    worst = worst.max(if v.is_nan() { f64::INFINITY } else { v });
-                }
-            }
-            worst
-        })
-        .collect()
+    crate::check::dense_by_interval(problem, s, b, a, factor).into_iter().map(|(v, _)| v).collect()
 }
 
 /// Pieces for an interval violated by `v` (relative) against `target`; 1 when
