@@ -6,20 +6,10 @@ use pvc_core::pvc::Reason;
 
 use crate::topics::{Joints, PvcState, TcpError};
 
-/// The name of a PVC reason as logged in `/pvc/state.reason` (snake case).
+/// The name of a PVC reason as logged in `/pvc/state.reason` (snake case): the core's own
+/// [`Reason::as_str`], so logs, the CLI and Python all spell it the same.
 pub fn reason_name(r: Reason) -> &'static str {
-    match r {
-        Reason::Nominal => "nominal",
-        Reason::SaturatedLow => "saturated_low",
-        Reason::SaturatedHigh => "saturated_high",
-        Reason::BoundsInverted => "bounds_inverted",
-        Reason::Scaling => "scaling",
-        Reason::Stopping => "stopping",
-        Reason::Stopped => "stopped",
-        Reason::Off => "off",
-        Reason::Stalled => "stalled",
-        Reason::InvalidInput => "invalid_input",
-    }
+    r.as_str()
 }
 
 /// `x` mapped affinely from `[lo, hi]` to `[−1, 1]` (unchanged when a limit is infinite).

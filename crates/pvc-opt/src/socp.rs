@@ -430,24 +430,63 @@ pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOpt
         }
         Some(quad) => quadratic_csc(quad, n, &sigma, &mut qv),
     };
-    // first without iterative refinement of the KKT solves (~35 % of the time per iteration
-    // on this well-scaled problem, and the same iterates); where that does not end `Solved`,
-    // again with Clarabel's default refinement
-    let mut solver = clarabel_solve(&p, &qv, &a, &e.rhs, &cones, opt, false)?;
-    if SolveStatus::from(solver.solution.status) != SolveStatus::Solved {
-        let first = solver.solution.iterations;
-        solver = clarabel_solve(&p, &qv, &a, &e.rhs, &cones, opt, true)?;
-        solver.solution.iterations += first;
+    let to_b = |x: &[f64]| {
+        let mut b = vec![0.0; n + 1];
+        b[0] = b0;
+        b[n] = bn;
+        for k in 1..n {
+            b[k] = (x[beta(k)] * sigma[k]).max(0.0);
+        }
+        b
+    };
+    let mut spent = 0;
+    if stage.quadratic.is_none() {
+        // the time objective scaled to O(1) per interval (sum ≈ N), so that the optimum's
+        // duals are O(1) like Clarabel's starting point: fewer opening iterations; kept only
+        // when the answer needs (almost) no polish, else solved again normalised to 1
+        let scaled: Vec<f64> = qv.iter().map(|v| v * n as f64).collect();
+        let (sol, it) = clarabel_run(&p, &scaled, &a, &e.rhs, &cones, opt)?;
+        spent = it;
+        if SolveStatus::from(sol.status) == SolveStatus::Solved {
+            let mut b = to_b(&sol.x);
+            let lambda = polish(prep, ds, stage.t_max, &mut b);
+            if std::env::var_os("PVC_SOCP_DEBUG").is_some() {
+                eprintln!("scaled: n {n} it {it} lambda {lambda:?}");
+            }
+            if lambda.is_some_and(|l| 1.0 - l <= SCALED_POLISH_MAX) {
+                return Ok(ConvexResult { b, status: sol.status.into(), iterations: it });
+            }
+        }
     }
-    let sol = &solver.solution;
-    let mut b = vec![0.0; n + 1];
-    b[0] = b0;
-    b[n] = bn;
-    for k in 1..n {
-        b[k] = (sol.x[beta(k)] * sigma[k]).max(0.0);
-    }
+    let (sol, it) = clarabel_run(&p, &qv, &a, &e.rhs, &cones, opt)?;
+    let mut b = to_b(&sol.x);
     polish(prep, ds, stage.t_max, &mut b);
-    Ok(ConvexResult { b, status: sol.status.into(), iterations: sol.iterations })
+    Ok(ConvexResult { b, status: sol.status.into(), iterations: spent + it })
+}
+
+/// Largest `1 − λ` of [`polish`] with which the answer of the N-scaled objective is kept
+/// (`T` rises by `(1 − λ)/2`).
+const SCALED_POLISH_MAX: f64 = 2e-9;
+
+/// Clarabel first without iterative refinement of the KKT solves (~35 % of the time per
+/// iteration on this well-scaled problem, and the same iterates); where that does not end
+/// `Solved`, again with Clarabel's default refinement. Returns the solution and the
+/// iterations of both.
+fn clarabel_run(
+    p: &CscMatrix<f64>,
+    q: &[f64],
+    a: &CscMatrix<f64>,
+    b: &[f64],
+    cones: &[SupportedConeT<f64>],
+    opt: ClarabelOptions,
+) -> Result<(clarabel::solver::DefaultSolution<f64>, u32), String> {
+    let mut solver = clarabel_solve(p, q, a, b, cones, opt, false)?;
+    let mut it = solver.solution.iterations;
+    if SolveStatus::from(solver.solution.status) != SolveStatus::Solved {
+        solver = clarabel_solve(p, q, a, b, cones, opt, true)?;
+        it += solver.solution.iterations;
+    }
+    Ok((solver.solution, it))
 }
 
 /// Relative margin by which a stage's time budget `T ≤ t_max` is tightened, so that
@@ -474,7 +513,7 @@ const T_BUDGET_MARGIN: f64 = 1e-6;
 /// With a time budget `t_max` (smoothing), `T` grows by the factor `1/√λ`: the budget is
 /// imposed with a relative margin [`T_BUDGET_MARGIN`], and the polish is skipped where it
 /// would break the budget itself.
-fn polish(prep: &Prepared, ds: &[f64], t_max: Option<f64>, b: &mut [f64]) {
+fn polish(prep: &Prepared, ds: &[f64], t_max: Option<f64>, b: &mut [f64]) -> Option<f64> {
     let n = b.len() - 1;
     let mut lambda = 1.0f64;
     for k in 0..n {
@@ -483,7 +522,7 @@ fn polish(prep: &Prepared, ds: &[f64], t_max: Option<f64>, b: &mut [f64]) {
             let r = q.cx * x + q.cy * y + q.gx * x.sqrt() + q.gy * y.sqrt();
             if r > q.h {
                 if q.h <= 0.0 {
-                    return;
+                    return None;
                 }
                 lambda = lambda.min(q.h / r);
             }
@@ -500,11 +539,12 @@ fn polish(prep: &Prepared, ds: &[f64], t_max: Option<f64>, b: &mut [f64]) {
         if let Some(t_max) = t_max {
             let t: f64 = (0..n).map(|k| 2.0 * ds[k] / (b[k].sqrt() + b[k + 1].sqrt())).sum();
             if t / lambda.sqrt() > t_max {
-                return;
+                return None;
             }
         }
         b[1..n].iter_mut().for_each(|x| *x *= lambda);
     }
+    Some(lambda)
 }
 
 /// One Clarabel solve with the stage's tolerances; `refine`: iterative refinement of the

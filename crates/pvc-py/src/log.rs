@@ -1,14 +1,14 @@
 //! Writes a simulated run to MCAP with `pvc_log::RunLog` — the one writer the CLI uses too —
 //! in the CLI's topic layout (`/pvc/state`, `/joints`, `/tcp_error`, `/profile/nominal`,
-//! `/log`; see `docs/mcap-layout.md`), messages in log-time order. The mapping from a
-//! `StepRecord` to messages mirrors `pvc-cli`'s `simulate` recorder field for field.
+//! `/log`; see `docs/mcap-layout.md`), messages in log-time order, each made by `pvc_log`'s
+//! mapping from a `StepRecord` (the CLI's too).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use pvc_core::closed_loop::{Outcome, RunMetrics, StepRecord};
 use pvc_core::pvc::{PvcSettings, Reason};
-use pvc_log::{Joints, Level, NominalPoint, PvcState, RunInfo, RunLog, TcpError};
+use pvc_log::{Level, NominalPoint, RunInfo, RunLog};
 use pvc_opt::solution::Solution;
 use pvc_opt::trajectory::TimeLaw;
 use pyo3::PyResult;
@@ -34,15 +34,6 @@ fn log_err(e: pvc_log::LogError) -> pyo3::PyErr {
     LogError::new_err(e.to_string())
 }
 
-/// `τ` mapped from `[lo, hi]` to `[−1, 1]`.
-fn normalize(x: f64, lo: f64, hi: f64) -> f64 {
-    if lo.is_finite() && hi.is_finite() && hi > lo {
-        (2.0 * x - (hi + lo)) / (hi - lo)
-    } else {
-        x
-    }
-}
-
 fn nominal_points(sol: &Solution) -> Vec<NominalPoint> {
     let times = TimeLaw::new(&sol.s, &sol.b).map(|l| l.node_times().to_vec()).unwrap_or_default();
     let nj = sol.tau_joints.len();
@@ -56,41 +47,6 @@ fn nominal_points(sol: &Solution) -> Vec<NominalPoint> {
             tau_normalized: sol.tau_normalized.get(k * nj..(k + 1) * nj).map(<[f64]>::to_vec).unwrap_or_default(),
         })
         .collect()
-}
-
-fn state(r: &StepRecord) -> PvcState {
-    let o = &r.pvc;
-    PvcState {
-        t: r.t,
-        sigma: o.sigma,
-        sigma_dot: o.sigma_dot,
-        sigma_ddot: o.sigma_ddot,
-        gamma: o.gamma,
-        u: o.u,
-        sigma_ddot_min: o.lower,
-        sigma_ddot_max: o.upper,
-        v1_nominal: o.v1,
-        v2_nominal: o.v2,
-        limits_active: o.limits_active,
-        reason: reason_name(o.reason).into(),
-    }
-}
-
-fn joints(r: &StepRecord, lo: &[f64], hi: &[f64]) -> Joints {
-    let n = r.dof;
-    Joints {
-        t: r.t,
-        sigma: r.sigma,
-        q_ref: r.q_ref[..n].to_vec(),
-        q: r.q[..n].to_vec(),
-        dq_ref: r.qd_ref[..n].to_vec(),
-        dq: r.qd[..n].to_vec(),
-        error: (0..n).map(|j| r.q_ref[j] - r.q[j]).collect(),
-        input: r.tau[..n].to_vec(),
-        input_min: lo.to_vec(),
-        input_max: hi.to_vec(),
-        input_normalized: (0..n).map(|j| normalize(r.tau[j], lo[j], hi[j])).collect(),
-    }
 }
 
 /// Reason changes and the first profile scaling, as the CLI logs them.
@@ -181,12 +137,10 @@ pub fn write(path: &Path, d: &RunData<'_>) -> PyResult<PathBuf> {
             log.nominal(&pt).map_err(log_err)?;
         }
         events.put(&mut log, r)?;
-        log.state(&state(r)).map_err(log_err)?;
-        log.joints(&joints(r, d.u_min, d.u_max)).map_err(log_err)?;
-        if let Some(e) = r.tcp_error_mm {
-            let m = [e[0] * 1e-3, e[1] * 1e-3, e[2] * 1e-3];
-            let norm = (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]).sqrt();
-            log.tcp_error(&TcpError { t: r.t, sigma: r.sigma, x: m[0], y: m[1], z: m[2], norm }).map_err(log_err)?;
+        log.state(&pvc_log::state_message(r)).map_err(log_err)?;
+        log.joints(&pvc_log::joints_message(r, d.u_min, d.u_max)).map_err(log_err)?;
+        if let Some(tcp) = pvc_log::tcp_message(r) {
+            log.tcp_error(&tcp).map_err(log_err)?;
         }
     }
     let t_end = d.records.last().map_or(0.0, |r| r.t);

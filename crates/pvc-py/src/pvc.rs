@@ -16,18 +16,7 @@ use crate::errors::{guarded, ControllerError};
 use crate::solve::SolveResult;
 
 pub fn reason_name(r: Reason) -> &'static str {
-    match r {
-        Reason::Nominal => "nominal",
-        Reason::SaturatedLow => "saturated_low",
-        Reason::SaturatedHigh => "saturated_high",
-        Reason::BoundsInverted => "bounds_inverted",
-        Reason::Scaling => "scaling",
-        Reason::Stopping => "stopping",
-        Reason::Stopped => "stopped",
-        Reason::Off => "off",
-        Reason::Stalled => "stalled",
-        Reason::InvalidInput => "invalid_input",
-    }
+    r.as_str()
 }
 
 fn policy(name: &str) -> PyResult<BoundsPolicy> {
