@@ -60,6 +60,12 @@ impl Series {
     }
 }
 
+/// The dashed lines at `±1` of a panel of inputs normalised to their limits, over `x`.
+pub fn unit_limit_lines(x: &[f64]) -> [Series; 2] {
+    let at = |level: f64, label: &str| Series::new(label, x.to_vec(), vec![level; x.len()], 7, Stroke::Dashed);
+    [at(1.0, "limits"), at(-1.0, "")]
+}
+
 /// One chart: title, axis labels (with units) and series.
 #[derive(Clone, Debug)]
 pub struct Panel {

@@ -7,7 +7,7 @@ use pvc_core::closed_loop::{RunMetrics, REASONS};
 use pvc_core::pvc::Reason;
 use pvc_log::reason_name;
 
-use crate::plot::{Figure, Panel, Series, Stroke};
+use crate::plot::{unit_limit_lines, Figure, Panel, Series, Stroke};
 use crate::result::ResultFile;
 use crate::simulate::Run;
 use crate::solve::Prepared;
@@ -204,20 +204,7 @@ pub fn run_figure(r: &ResultFile, run: &Run) -> Figure {
             )
         })
         .collect();
-    inputs.push(Series::new(
-        "limits",
-        sig.clone(),
-        vec![1.0; sig.len()],
-        7,
-        Stroke::Dashed,
-    ));
-    inputs.push(Series::new(
-        "",
-        sig.clone(),
-        vec![-1.0; sig.len()],
-        7,
-        Stroke::Dashed,
-    ));
+    inputs.extend(unit_limit_lines(&sig));
     panels.push(Panel {
         title: "Inputs relative to their limits τ_i / τmax_i".into(),
         x_label: "σ [-]".into(),

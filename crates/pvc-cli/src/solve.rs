@@ -10,7 +10,7 @@ use pvc_opt::{Backend, Problem, SmoothingSettings, Solution, SolveError, SolveSe
 
 use crate::build::{self, BuiltPath};
 use crate::error::CliError;
-use crate::plot::{Figure, Panel, Series, Stroke};
+use crate::plot::{unit_limit_lines, Figure, Panel, Series, Stroke};
 use crate::problem::{self, Loaded, ModelSpec};
 use crate::result::{row_name, ResultFile};
 
@@ -307,20 +307,7 @@ pub fn profile_figure(r: &ResultFile, input_unit: &str) -> Figure {
         let y = r.tau_normalized.iter().map(|row| row[c]).collect();
         tau.push(Series::new(format!("q{j}"), s.clone(), y, c, Stroke::Solid));
     }
-    tau.push(Series::new(
-        "limits",
-        s.clone(),
-        vec![1.0; s.len()],
-        7,
-        Stroke::Dashed,
-    ));
-    tau.push(Series::new(
-        "",
-        s.clone(),
-        vec![-1.0; s.len()],
-        7,
-        Stroke::Dashed,
-    ));
+    tau.extend(unit_limit_lines(&s));
     Figure {
         panels: vec![
             Panel {

@@ -466,7 +466,7 @@ pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOpt
 
 /// Largest `1 − λ` of [`polish`] with which the answer of the N-scaled objective is kept
 /// (`T` rises by `(1 − λ)/2`).
-const SCALED_POLISH_MAX: f64 = 2e-9;
+const SCALED_POLISH_MAX: f64 = 3e-7;
 
 /// Clarabel first without iterative refinement of the KKT solves (~35 % of the time per
 /// iteration on this well-scaled problem, and the same iterates); where that does not end
