@@ -16,6 +16,7 @@
 //! Run: `cargo bench -p pvc-benches --bench closed_loop`.
 
 use criterion::{criterion_group, Criterion};
+use pvc_benches::thread_cpu_ns;
 use pvc_core::closed_loop::{LoopSettings, NullSink};
 use pvc_core::irb140::{self, Irb140Options};
 use pvc_core::path::CubicSplineRef;
@@ -24,30 +25,6 @@ use pvc_core::pvc::PvcSettings;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-/// CPU time of the calling thread in ns: `clock_gettime(CLOCK_THREAD_CPUTIME_ID)` on Linux
-/// (exact to the nanosecond, unlike `/proc/thread-self/schedstat`, which advances only at
-/// scheduler events and reads 0 over short samples); a monotonic clock elsewhere.
-fn thread_cpu_ns() -> u64 {
-    #[cfg(target_os = "linux")]
-    {
-        #[repr(C)]
-        struct Timespec {
-            tv_sec: i64,
-            tv_nsec: i64,
-        }
-        extern "C" {
-            fn clock_gettime(clock: i32, tp: *mut Timespec) -> i32;
-        }
-        const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
-        let mut ts = Timespec { tv_sec: 0, tv_nsec: 0 };
-        // SAFETY: `ts` is a valid, writable timespec; the call only writes it.
-        if unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) } == 0 {
-            return ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64;
-        }
-    }
-    static START: std::sync::OnceLock<Instant> = std::sync::OnceLock::new();
-    START.get_or_init(Instant::now).elapsed().as_nanos() as u64
-}
 
 /// Runs `f` `iters` times and returns the CPU time of this thread it took.
 fn cpu_time(iters: u64, mut f: impl FnMut()) -> Duration {

@@ -15,20 +15,12 @@
 //! Run: `cargo bench -p pvc-benches --bench pvc_step`.
 
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode};
+use pvc_benches::thread_cpu_ns;
 use pvc_core::profile::Profile;
 use pvc_core::pvc::{Pvc, PvcSettings};
 use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-/// CPU time of the calling thread in ns, from `/proc/thread-self/schedstat` (its first
-/// field); falls back to a monotonic clock where that file does not exist.
-fn thread_cpu_ns() -> u64 {
-    static START: std::sync::OnceLock<Instant> = std::sync::OnceLock::new();
-    let from_proc = std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|t| t.split_whitespace().next().and_then(|f| f.parse::<u64>().ok()));
-    from_proc.unwrap_or_else(|| START.get_or_init(Instant::now).elapsed().as_nanos() as u64)
-}
 
 const BETA1: [f64; 6] = [0.30, -0.25, 0.20, 0.15, -0.10, 0.05];
 const BETA2: [f64; 6] = [0.0, 2e-5, 4e-5, 6e-5, 8e-5, 1e-4];

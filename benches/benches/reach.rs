@@ -21,31 +21,24 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use pvc_benches::{limits_problem, QDD_MAX, QD_MAX, WAYPOINTS};
+use pvc_benches::{limits_problem, thread_cpu_ns, QDD_MAX, QD_MAX, WAYPOINTS};
 use pvc_opt::models::{AccelerationLimits, VelocityLimits};
 use pvc_opt::path::{CubicSpline, SplineOptions};
 use pvc_opt::reach;
 use pvc_opt::Problem;
 
-/// CPU time of this thread (ns), or wall time where `/proc/thread-self/schedstat` is missing.
-fn cpu_ns(start: Instant) -> u64 {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|t| t.split_whitespace().next().and_then(|f| f.parse().ok()))
-        .unwrap_or_else(|| start.elapsed().as_nanos() as u64)
-}
 
 /// CPU time of `iters` calls of `f` on this thread. The kernel's counter may advance only at
 /// scheduler ticks, so at least 50 ms of calls are made and the time is scaled to `iters`.
 fn cpu_time<T>(iters: u64, mut f: impl FnMut() -> T) -> Duration {
     let start = Instant::now();
-    let c0 = cpu_ns(start);
+    let c0 = thread_cpu_ns();
     let mut done = 0u64;
     while done < iters || start.elapsed() < Duration::from_millis(50) {
         black_box(f());
         done += 1;
     }
-    let ns = cpu_ns(start).saturating_sub(c0) as f64 * iters as f64 / done as f64;
+    let ns = thread_cpu_ns().saturating_sub(c0) as f64 * iters as f64 / done as f64;
     Duration::from_nanos(ns as u64)
 }
 

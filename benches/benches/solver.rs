@@ -12,23 +12,14 @@
 //! for the slow cases. Figures and the command: benches/README.md. Filter with e.g.
 //! `cargo bench -p pvc-benches --bench solver -- cpu/`.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use pvc_benches::{limits_problem, thesis_problem, SCP_INTERVALS, SOCP_INTERVALS};
+use pvc_benches::{limits_problem, thesis_problem, thread_cpu_ns, SCP_INTERVALS, SOCP_INTERVALS};
 use pvc_opt::problem::Problem;
 use pvc_opt::solve::{solve, Backend, SolveSettings};
 
-/// CPU time of the calling thread in ns, from `/proc/thread-self/schedstat` (its first
-/// field); falls back to a monotonic clock where that file does not exist.
-fn thread_cpu_ns() -> u64 {
-    static START: std::sync::OnceLock<Instant> = std::sync::OnceLock::new();
-    let from_proc = std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|t| t.split_whitespace().next().and_then(|f| f.parse::<u64>().ok()));
-    from_proc.unwrap_or_else(|| START.get_or_init(Instant::now).elapsed().as_nanos() as u64)
-}
 
 /// Criterion measurement: CPU time of the benchmark thread, in ns.
 struct ThreadCpuTime;

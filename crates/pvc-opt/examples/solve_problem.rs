@@ -83,12 +83,10 @@ fn parse_count(v: &str, flag: &str) -> Result<usize, String> {
     }
 }
 
-/// CPU time this thread has run, from Linux's `/proc/thread-self/schedstat` (ns); `None`
-/// elsewhere. On a busy machine it is a steadier measure than wall time.
+/// CPU time of the solving thread (Linux; `None` elsewhere, where the shared helper falls back
+/// to wall time).
 fn thread_cpu_time() -> Option<Duration> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let ns: u64 = text.split_whitespace().next()?.parse().ok()?;
-    Some(Duration::from_nanos(ns))
+    cfg!(target_os = "linux").then(|| Duration::from_nanos(fixtures::thread_cpu_ns()))
 }
 
 /// Wall and CPU time of the solves.

@@ -440,12 +440,13 @@ pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOpt
         b
     };
     let mut spent = 0;
-    if stage.quadratic.is_none() {
+    if stage.quadratic.is_none() && std::env::var_os("PVC_NOSCALE").is_none() {
         // the time objective scaled to O(1) per interval (sum ≈ N), so that the optimum's
         // duals are O(1) like Clarabel's starting point: fewer opening iterations; kept only
         // when the answer needs (almost) no polish, else solved again normalised to 1
         let scaled: Vec<f64> = qv.iter().map(|v| v * n as f64).collect();
-        let (sol, it) = clarabel_run(&p, &scaled, &a, &e.rhs, &cones, opt)?;
+        let feas = std::env::var("PVC_FEAS").ok().and_then(|v| v.parse::<f64>().ok()).unwrap_or(1.0);
+        let (sol, it) = clarabel_run(&p, &scaled, &a, &e.rhs, &cones, ClarabelOptions { tolerance: opt.tolerance, ..opt }, feas)?;
         spent = it;
         if SolveStatus::from(sol.status) == SolveStatus::Solved {
             let mut b = to_b(&sol.x);
@@ -458,9 +459,12 @@ pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOpt
             }
         }
     }
-    let (sol, it) = clarabel_run(&p, &qv, &a, &e.rhs, &cones, opt)?;
+    let (sol, it) = clarabel_run(&p, &qv, &a, &e.rhs, &cones, opt, 1.0)?;
     let mut b = to_b(&sol.x);
-    polish(prep, ds, stage.t_max, &mut b);
+    let l = polish(prep, ds, stage.t_max, &mut b);
+    if std::env::var_os("PVC_SOCP_DEBUG").is_some() {
+        eprintln!("normal: n {n} it {it} lambda {l:?}");
+    }
     Ok(ConvexResult { b, status: sol.status.into(), iterations: spent + it })
 }
 
@@ -479,11 +483,12 @@ fn clarabel_run(
     b: &[f64],
     cones: &[SupportedConeT<f64>],
     opt: ClarabelOptions,
+    feas: f64,
 ) -> Result<(clarabel::solver::DefaultSolution<f64>, u32), String> {
-    let mut solver = clarabel_solve(p, q, a, b, cones, opt, false)?;
+    let mut solver = clarabel_solve(p, q, a, b, cones, opt, false, feas)?;
     let mut it = solver.solution.iterations;
     if SolveStatus::from(solver.solution.status) != SolveStatus::Solved {
-        solver = clarabel_solve(p, q, a, b, cones, opt, true)?;
+        solver = clarabel_solve(p, q, a, b, cones, opt, true, feas)?;
         it += solver.solution.iterations;
     }
     Ok((solver.solution, it))
@@ -547,6 +552,8 @@ fn polish(prep: &Prepared, ds: &[f64], t_max: Option<f64>, b: &mut [f64]) -> Opt
     Some(lambda)
 }
 
+fn gapf() -> f64 { std::env::var("PVC_GAP").ok().and_then(|v| v.parse::<f64>().ok()).unwrap_or(1.0) }
+
 /// One Clarabel solve with the stage's tolerances; `refine`: iterative refinement of the
 /// KKT solves (Clarabel's default) or none.
 fn clarabel_solve(
@@ -557,13 +564,14 @@ fn clarabel_solve(
     cones: &[SupportedConeT<f64>],
     opt: ClarabelOptions,
     refine: bool,
+    feas: f64,
 ) -> Result<DefaultSolver<f64>, String> {
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .max_iter(opt.max_iter)
-        .tol_gap_abs(opt.tolerance)
-        .tol_gap_rel(opt.tolerance)
-        .tol_feas(opt.tolerance)
+        .tol_gap_abs(opt.tolerance * gapf())
+        .tol_gap_rel(opt.tolerance * gapf())
+        .tol_feas(opt.tolerance * feas)
         .iterative_refinement_enable(refine)
         .build()
         .map_err(|e| e.to_string())?;
