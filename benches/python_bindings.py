@@ -42,7 +42,7 @@ WAYPOINTS = np.array([
     [-0.90, -0.15, 0.10, 0.40, 0.90, -1.20],
 ])
 QD_MAX = np.array([3.49, 3.49, 4.53, 6.28, 6.28, 7.85])
-QDD_MAX = np.array([12.0, 10.0, 14.0, 25.0, 25.0, 35.0])
+QDD_MAX = np.array([24.0, 20.0, 28.0, 50.0, 50.0, 70.0])  # = benches/lib.rs QDD_MAX
 
 
 def solve_overhead(name, path, constraints, repeats, **kwargs):
