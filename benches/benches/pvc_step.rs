@@ -9,7 +9,7 @@
 //! whole traversals.
 //!
 //! Each case is measured in wall time (`pvc_step/…`) and in CPU time of the benchmark thread
-//! (`pvc_step_cpu/…`, from Linux's `/proc/thread-self/schedstat`, read once per criterion
+//! (`pvc_step_cpu/…`, `pvc_benches::thread_cpu_ns`, read once per criterion
 //! sample of ~0.5 s, flat sampling), which stays meaningful when other jobs share the cores.
 //!
 //! Run: `cargo bench -p pvc-benches --bench pvc_step`.
@@ -50,7 +50,7 @@ fn bench_case(c: &mut Criterion, name: &str, settings: PvcSettings) {
     let mut group = c.benchmark_group("pvc_step");
     group.bench_function(name, |b| b.iter(|| period(&mut pvc)));
     group.finish();
-    // flat sampling, 20 samples of ~0.5 s each: far above schedstat's tick resolution
+    // flat sampling, 20 samples of ~0.5 s each: far above the clock's resolution
     let mut group = c.benchmark_group("pvc_step_cpu");
     group.sampling_mode(SamplingMode::Flat).sample_size(20).measurement_time(Duration::from_secs(10));
     group.bench_function(name, |b| {

@@ -10,7 +10,7 @@
 //! and `reach_dof/D`: the sweep at N = 1 000 on a D-joint spline (the fixture's waypoints
 //! tiled over D joints), to show the cost is linear in the number of joints.
 //!
-//! Times are CPU time of the benchmark thread (Linux `/proc/thread-self/schedstat`, read
+//! Times are CPU time of the benchmark thread (`pvc_benches::thread_cpu_ns`, read
 //! around each batch of iterations through criterion's `iter_custom`), which stays meaningful
 //! when other jobs share the cores; where that file is missing, wall time.
 //!

@@ -5,7 +5,7 @@
 //! - `scp_thesis_models/1000`: the same path with the thesis's IRB140 joint models (SCP).
 //!
 //! Each case is measured twice: in wall time (`wall/…`) and in CPU time of the benchmark
-//! thread (`cpu/…`, from Linux's `/proc/thread-self/schedstat`), which stays meaningful when
+//! thread (`cpu/…`, `pvc_benches::thread_cpu_ns`), which stays meaningful when
 //! other jobs share the cores (this machine has 2 cores and is usually busy). Before timing,
 //! each case is solved once and its traversal time, Clarabel status, iterations and
 //! constraint violations are printed (criterion reports only time). Sample counts are small

@@ -529,12 +529,16 @@ fn polish(prep: &Prepared, ds: &[f64], t_max: Option<f64>, b: &mut [f64]) -> Opt
                 if q.h <= 0.0 {
                     return None;
                 }
+                if q.h / r < lambda && std::env::var_os("PVC_SOCP_DEBUG").is_some() {
+                    eprintln!("row k {k} {q:?} b {x} {y} rel {}", r / q.h - 1.0);
+                }
                 lambda = lambda.min(q.h / r);
             }
         }
     }
     for k in (1..n).filter(|&k| prep.box_needed[k]) {
         if b[k] > prep.upper[k] {
+            if std::env::var_os("PVC_SOCP_DEBUG").is_some() && prep.upper[k] / b[k] < lambda { eprintln!("box k {k} rel {}", b[k] / prep.upper[k] - 1.0); }
             lambda = lambda.min(prep.upper[k] / b[k]);
         }
     }
