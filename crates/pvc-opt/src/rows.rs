@@ -145,7 +145,7 @@ impl GridRows {
     pub fn build(path: &dyn PathEval, constraints: &[&dyn Constraint], s: &[f64]) -> Self {
         let n = path.dof();
         let (mut q, mut dq, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        let rows_per_node = constraints.iter().map(|c| c.num_rows()).sum();
+        let rows_per_node: usize = constraints.iter().map(|c| c.num_rows()).sum();
         let mut rows = Vec::with_capacity(rows_per_node * s.len());
         let mut scratch = Vec::new();
         let mut rows_at = |sk: f64, out: &mut Vec<Row>| {
@@ -158,14 +158,18 @@ impl GridRows {
         for &sk in s {
             rows_at(sk, &mut rows);
         }
+        // the interval's end samples are its nodes: take their caps from the rows just built
+        let cap_of = |rows: &[Row], cap: f64| rows.iter().filter(|r| r.is_b_only()).fold(cap, |cap, r| cap.min(b_upper(r)));
+        let node_cap: Vec<f64> = rows.chunks(rows_per_node.max(1)).map(|node| cap_of(node, f64::INFINITY)).collect();
+        let cap_at = |k: usize| node_cap.get(k).copied().unwrap_or(f64::INFINITY);
         let mut b_cap = Vec::with_capacity(s.len().saturating_sub(1));
-        for w in s.windows(2) {
-            let mut cap = f64::INFINITY;
-            for i in 0..B_CAP_SAMPLES {
+        for (k, w) in s.windows(2).enumerate() {
+            let mut cap = cap_at(k).min(cap_at(k + 1));
+            for i in 1..B_CAP_SAMPLES - 1 {
                 let t = i as f64 / (B_CAP_SAMPLES - 1) as f64;
                 scratch.clear();
                 rows_at(w[0] + t * (w[1] - w[0]), &mut scratch);
-                cap = scratch.iter().filter(|r| r.is_b_only()).fold(cap, |cap, r| cap.min(b_upper(r)));
+                cap = cap_of(&scratch, cap);
             }
             b_cap.push(cap);
         }
