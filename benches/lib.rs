@@ -120,8 +120,44 @@ impl Fixture {
 
 /// IRB140 joint ranges (rad) the waypoints must respect: `(min, max)` per axis (ABB's
 /// product specification: ±180°, −90…+110°, −230…+50°, ±200°, ±115°, ±400°).
-pub const IRB140_JOINT_RANGES: [(f64, f64); DOF] =
-    [(-3.14, 3.14), (-1.57, 1.92), (-4.01, 0.87), (-3.49, 3.49), (-2.01, 2.01), (-6.98, 6.98)];
+pub const IRB140_JOINT_RANGES: [(f64, f64); DOF] = [
+    (deg(-180.0), deg(180.0)),
+    (deg(-90.0), deg(110.0)),
+    (deg(-230.0), deg(50.0)),
+    (deg(-200.0), deg(200.0)),
+    (deg(-115.0), deg(115.0)),
+    (deg(-400.0), deg(400.0)),
+];
+
+/// Degrees to radians.
+const fn deg(x: f64) -> f64 {
+    x * (std::f64::consts::PI / 180.0)
+}
+
+/// CPU time of the calling thread in ns: `clock_gettime(CLOCK_THREAD_CPUTIME_ID)` on Linux
+/// (exact to the nanosecond, unlike `/proc/thread-self/schedstat`, which advances only at
+/// scheduler events and reads 0 over short samples); a monotonic clock elsewhere.
+pub fn thread_cpu_ns() -> u64 {
+    #[cfg(target_os = "linux")]
+    {
+        #[repr(C)]
+        struct Timespec {
+            tv_sec: i64,
+            tv_nsec: i64,
+        }
+        extern "C" {
+            fn clock_gettime(clock: i32, tp: *mut Timespec) -> i32;
+        }
+        const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+        let mut ts = Timespec { tv_sec: 0, tv_nsec: 0 };
+        // SAFETY: `ts` is a valid, writable timespec; the call only writes it.
+        if unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) } == 0 {
+            return ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64;
+        }
+    }
+    static START: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
+    START.get_or_init(std::time::Instant::now).elapsed().as_nanos() as u64
+}
 
 #[cfg(test)]
 mod tests {
@@ -165,29 +201,4 @@ mod tests {
         assert!(vel > 0.98, "largest |q̇|/q̇max = {vel}");
         assert!(acc > 0.98, "largest |q̈|/q̈max = {acc}");
     }
-}
-
-/// CPU time of the calling thread in ns: `clock_gettime(CLOCK_THREAD_CPUTIME_ID)` on Linux
-/// (exact to the nanosecond, unlike `/proc/thread-self/schedstat`, which advances only at
-/// scheduler events and reads 0 over short samples); a monotonic clock elsewhere.
-pub fn thread_cpu_ns() -> u64 {
-    #[cfg(target_os = "linux")]
-    {
-        #[repr(C)]
-        struct Timespec {
-            tv_sec: i64,
-            tv_nsec: i64,
-        }
-        extern "C" {
-            fn clock_gettime(clock: i32, tp: *mut Timespec) -> i32;
-        }
-        const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
-        let mut ts = Timespec { tv_sec: 0, tv_nsec: 0 };
-        // SAFETY: `ts` is a valid, writable timespec; the call only writes it.
-        if unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) } == 0 {
-            return ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64;
-        }
-    }
-    static START: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
-    START.get_or_init(std::time::Instant::now).elapsed().as_nanos() as u64
 }
