@@ -18,10 +18,17 @@
 //! [`build`] writes the conic program (Verscheure et al. 2009):
 //! minimise `Σ 2Δs_k e_k` subject to the kept inequalities, `b_k ≤ U_k`,
 //! `c_k² ≤ b_k` (SOC `(b+1, 2c, b−1)`) and `e_k (c_k + c_{k+1}) ≥ 1` (SOC `(e+w, e−w, 2)`),
-//! so that `T = Σ 2Δs_k / (√b_k + √b_{k+1})` at the optimum. Clarabel runs without
-//! iterative refinement first (again with it if that does not end `Solved`), and [`polish`]
-//! then scales the free `b` onto the kept inequalities, which the interior-point residual
-//! breaks by `~residual·N/2` of their bound (figures: `benches/README.md`, solver section).
+//! so that `T = Σ 2Δs_k / (√b_k + √b_{k+1})` at the optimum. Where the upper bounds
+//! themselves (tightened, [`tightened_upper`]) satisfy every kept row, they are the optimum
+//! and no conic program is solved (bang-bang profiles). Otherwise the time objective is first
+//! scaled by `N` (each interval's term O(1), like Clarabel's starting duals: 17 instead of
+//! 22–30 iterations on the limits fixture); where that answer needs a [`polish`] factor
+//! further than [`SCALED_POLISH_MAX`] from 1 (degenerate problems, e.g. every box and
+//! acceleration row active, where it ends with rows broken by ~3e-6), the stage is solved
+//! again with the objective normalised to a sum of 1. Clarabel runs without iterative
+//! refinement first (again with it if that does not end `Solved`), and [`polish`] then
+//! scales the free `b` onto the kept inequalities, which the interior-point residual breaks
+//! by `~residual·N/2` of their bound (figures: `benches/README.md`, solver section).
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SupportedConeT};
@@ -347,6 +354,14 @@ pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOpt
     let n = ds.len();
     let u = &prep.upper;
     let (b0, bn) = (u[0], u[n]);
+    let top = (stage.quadratic.is_none() && stage.t_max.is_none()).then(|| tightened_upper(prep)).flatten();
+    if let Some(mut b) = top.filter(|b| is_feasible(prep, b)) {
+        // `T` decreases in every `b_k` and every feasible `b` is `≤ b`: `b` is the optimum,
+        // up to rounding, which the polish removes at a cost `(1 − λ)/2` in `T`
+        if polish(prep, ds, None, &mut b).is_some_and(|l| 1.0 - l <= UPPER_POLISH_MAX) {
+            return Ok(ConvexResult { b, status: SolveStatus::Solved, iterations: 0 });
+        }
+    }
     // per-node scale σ_k = U_k (b_k = σ_k β_k, β ∈ [0, 1]), floored for nodes forced to rest
     let umax = u.iter().copied().fold(0.0, f64::max);
     let sigma: Vec<f64> = (0..=n)
@@ -440,36 +455,31 @@ pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOpt
         b
     };
     let mut spent = 0;
-    if stage.quadratic.is_none() && std::env::var_os("PVC_NOSCALE").is_none() {
+    if stage.quadratic.is_none() {
         // the time objective scaled to O(1) per interval (sum ≈ N), so that the optimum's
         // duals are O(1) like Clarabel's starting point: fewer opening iterations; kept only
         // when the answer needs (almost) no polish, else solved again normalised to 1
         let scaled: Vec<f64> = qv.iter().map(|v| v * n as f64).collect();
-        let feas = std::env::var("PVC_FEAS").ok().and_then(|v| v.parse::<f64>().ok()).unwrap_or(1.0);
-        let (sol, it) = clarabel_run(&p, &scaled, &a, &e.rhs, &cones, ClarabelOptions { tolerance: opt.tolerance, ..opt }, feas)?;
+        let (sol, it) = clarabel_run(&p, &scaled, &a, &e.rhs, &cones, opt)?;
         spent = it;
         if SolveStatus::from(sol.status) == SolveStatus::Solved {
             let mut b = to_b(&sol.x);
             let lambda = polish(prep, ds, stage.t_max, &mut b);
-            if std::env::var_os("PVC_SOCP_DEBUG").is_some() {
-                eprintln!("scaled: n {n} it {it} lambda {lambda:?}");
-            }
             if lambda.is_some_and(|l| 1.0 - l <= SCALED_POLISH_MAX) {
                 return Ok(ConvexResult { b, status: sol.status.into(), iterations: it });
             }
         }
     }
-    let (sol, it) = clarabel_run(&p, &qv, &a, &e.rhs, &cones, opt, 1.0)?;
+    let (sol, it) = clarabel_run(&p, &qv, &a, &e.rhs, &cones, opt)?;
     let mut b = to_b(&sol.x);
-    let l = polish(prep, ds, stage.t_max, &mut b);
-    if std::env::var_os("PVC_SOCP_DEBUG").is_some() {
-        eprintln!("normal: n {n} it {it} lambda {l:?}");
-    }
+    polish(prep, ds, stage.t_max, &mut b);
     Ok(ConvexResult { b, status: sol.status.into(), iterations: spent + it })
 }
 
-/// Largest `1 − λ` of [`polish`] with which the answer of the N-scaled objective is kept
-/// (`T` rises by `(1 − λ)/2`).
+/// Largest `1 − λ` of [`polish`] with which the answer of the N-scaled objective is kept:
+/// `T` rises by `(1 − λ)/2`, at most 1.5e-7 relative (measured on the limits fixture:
+/// `1 − λ` = 1e-7 at N = 10³, 1.9e-7 at N = 10⁴; the degenerate thesis 2-axis example
+/// without damping: 3.4e-6, so it is solved again normalised).
 const SCALED_POLISH_MAX: f64 = 3e-7;
 
 /// Clarabel first without iterative refinement of the KKT solves (~35 % of the time per
@@ -483,15 +493,56 @@ fn clarabel_run(
     b: &[f64],
     cones: &[SupportedConeT<f64>],
     opt: ClarabelOptions,
-    feas: f64,
 ) -> Result<(clarabel::solver::DefaultSolution<f64>, u32), String> {
-    let mut solver = clarabel_solve(p, q, a, b, cones, opt, false, feas)?;
+    let mut solver = clarabel_solve(p, q, a, b, cones, opt, false)?;
     let mut it = solver.solution.iterations;
     if SolveStatus::from(solver.solution.status) != SolveStatus::Solved {
-        solver = clarabel_solve(p, q, a, b, cones, opt, true, feas)?;
+        solver = clarabel_solve(p, q, a, b, cones, opt, true)?;
         it += solver.solution.iterations;
     }
     Ok((solver.solution, it))
+}
+
+/// Largest `1 − λ` of [`polish`] with which the bound of [`tightened_upper`] is returned as
+/// the optimum (`T` within 1e-9 relative of the bound's).
+const UPPER_POLISH_MAX: f64 = 2e-9;
+
+/// `U` tightened by one forward and one backward pass over the linear kept inequalities
+/// that bound `b_{k+1}` from above given an upper bound of `b_k` (`cy > 0`, `cx ≤ 0`, e.g.
+/// `b_{k+1} − b_k ≤ 2Δs·a_max`) and vice versa: still an upper bound of every feasible `b`,
+/// without the clipping tolerance of [`prepare`] (`1e-12` of a box that may be `1e9` wide).
+/// `None` where a bound turns negative (then the solver reports the problem).
+fn tightened_upper(prep: &Prepared) -> Option<Vec<f64>> {
+    let mut b = prep.upper.clone();
+    let n = b.len() - 1;
+    for k in 0..n - 1 {
+        for q in prep.kept.interval(k).iter().filter(|q| q.is_linear() && q.cy > 0.0 && q.cx <= 0.0) {
+            b[k + 1] = b[k + 1].min((q.h - q.cx * b[k]) / q.cy);
+        }
+    }
+    for k in (1..n).rev() {
+        for q in prep.kept.interval(k).iter().filter(|q| q.is_linear() && q.cx > 0.0 && q.cy <= 0.0) {
+            b[k] = b[k].min((q.h - q.cy * b[k + 1]) / q.cx);
+        }
+    }
+    b.iter().all(|&x| x >= 0.0).then_some(b)
+}
+
+/// Whether `b` satisfies every kept inequality up to rounding (`1e-12` of the row's largest
+/// term; [`polish`] then makes it exact). For `b` an upper bound of every feasible `b`
+/// ([`tightened_upper`]) it is then the minimum-time optimum: the bang-bang profile of
+/// problems with only `b`- and `a`-rows active, where the interior-point method is slow and
+/// inexact (every box and row active, degenerate duals).
+fn is_feasible(prep: &Prepared, b: &[f64]) -> bool {
+    (0..b.len() - 1).all(|k| {
+        let (x, y) = (b[k], b[k + 1]);
+        prep.kept.interval(k).iter().all(|q| {
+            let (rx, ry) = (x.sqrt(), y.sqrt());
+            let r = q.cx * x + q.cy * y + q.gx * rx + q.gy * ry;
+            let mag = (q.cx * x).abs() + (q.cy * y).abs() + (q.gx * rx).abs() + (q.gy * ry).abs() + q.h.abs();
+            r - q.h <= 1e-12 * mag
+        })
+    })
 }
 
 /// Relative margin by which a stage's time budget `T ≤ t_max` is tightened, so that
@@ -518,6 +569,9 @@ const T_BUDGET_MARGIN: f64 = 1e-6;
 /// With a time budget `t_max` (smoothing), `T` grows by the factor `1/√λ`: the budget is
 /// imposed with a relative margin [`T_BUDGET_MARGIN`], and the polish is skipped where it
 /// would break the budget itself.
+///
+/// Returns the factor `λ` applied (1: nothing was broken), or `None` where scaling could
+/// not apply (a broken row with `h ≤ 0`, or the budget) and `b` is unchanged.
 fn polish(prep: &Prepared, ds: &[f64], t_max: Option<f64>, b: &mut [f64]) -> Option<f64> {
     let n = b.len() - 1;
     let mut lambda = 1.0f64;
@@ -529,16 +583,12 @@ fn polish(prep: &Prepared, ds: &[f64], t_max: Option<f64>, b: &mut [f64]) -> Opt
                 if q.h <= 0.0 {
                     return None;
                 }
-                if q.h / r < lambda && std::env::var_os("PVC_SOCP_DEBUG").is_some() {
-                    eprintln!("row k {k} {q:?} b {x} {y} rel {}", r / q.h - 1.0);
-                }
                 lambda = lambda.min(q.h / r);
             }
         }
     }
     for k in (1..n).filter(|&k| prep.box_needed[k]) {
         if b[k] > prep.upper[k] {
-            if std::env::var_os("PVC_SOCP_DEBUG").is_some() && prep.upper[k] / b[k] < lambda { eprintln!("box k {k} rel {}", b[k] / prep.upper[k] - 1.0); }
             lambda = lambda.min(prep.upper[k] / b[k]);
         }
     }
@@ -556,8 +606,6 @@ fn polish(prep: &Prepared, ds: &[f64], t_max: Option<f64>, b: &mut [f64]) -> Opt
     Some(lambda)
 }
 
-fn gapf() -> f64 { std::env::var("PVC_GAP").ok().and_then(|v| v.parse::<f64>().ok()).unwrap_or(1.0) }
-
 /// One Clarabel solve with the stage's tolerances; `refine`: iterative refinement of the
 /// KKT solves (Clarabel's default) or none.
 fn clarabel_solve(
@@ -568,14 +616,13 @@ fn clarabel_solve(
     cones: &[SupportedConeT<f64>],
     opt: ClarabelOptions,
     refine: bool,
-    feas: f64,
 ) -> Result<DefaultSolver<f64>, String> {
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .max_iter(opt.max_iter)
-        .tol_gap_abs(opt.tolerance * gapf())
-        .tol_gap_rel(opt.tolerance * gapf())
-        .tol_feas(opt.tolerance * feas)
+        .tol_gap_abs(opt.tolerance)
+        .tol_gap_rel(opt.tolerance)
+        .tol_feas(opt.tolerance)
         .iterative_refinement_enable(refine)
         .build()
         .map_err(|e| e.to_string())?;
@@ -746,6 +793,29 @@ mod tests {
         let mut c = vec![0.0, b1, 0.0];
         polish(&one_free_node(0.5), &ds, Some(t), &mut c);
         assert_eq!(c[1], b1);
+    }
+
+    #[test]
+    fn bang_bang_bounds_are_returned_as_the_optimum_without_iterations() {
+        // |a| ≤ 2 and b ≤ 0.9 on s ∈ [0, 1], at rest at both ends: the optimum is the
+        // closed form b(s) = min(2·2·s, 2·2·(1 − s), 0.9), which the sweep bounds reach
+        let (n, amax) = (40, 2.0);
+        let ds = vec![1.0 / n as f64; n];
+        let mut iv = Intervals { ineqs: vec![], offsets: vec![0] };
+        for k in 0..n {
+            let h = 2.0 * ds[k] * amax;
+            iv.ineqs.extend_from_slice(&[lin(-1.0, 1.0, h, 0), lin(1.0, -1.0, h, 2)]);
+            iv.offsets.push(iv.ineqs.len());
+        }
+        let prep = prepare(&iv, &vec![0.9; n], 0.0, 0.0).unwrap();
+        let opt = ClarabelOptions { max_iter: 200, tolerance: 1e-8 };
+        let res = solve(&prep, &ds, &Stage::default(), opt).unwrap();
+        assert_eq!((res.iterations, res.status), (0, SolveStatus::Solved));
+        for (k, b) in res.b.iter().enumerate() {
+            let s = k as f64 / n as f64;
+            let closed = (2.0 * amax * s).min(2.0 * amax * (1.0 - s)).min(0.9);
+            assert!((b - closed).abs() < 1e-12, "node {k}: {b} vs {closed}");
+        }
     }
 
     #[test]
