@@ -11,6 +11,10 @@
 #[path = "../../../benches/lib.rs"]
 mod fixtures;
 
+mod reference;
+
+use reference::phase_plane_time;
+
 use std::sync::Arc;
 
 use pvc_opt::models::{JointModels, LinearDynamics};
@@ -137,29 +141,6 @@ fn refined_time_is_nearer_a_much_finer_uniform_grid() {
         );
         assert!(rel.abs() < rel_u.abs(), "N = {n}: refined T {} vs uniform {} vs reference {t_ref}", sol.traversal_time, uniform.traversal_time);
     }
-}
-
-/// `ṡ`-parametrised phase-plane reference of the thesis's 2-axis example with damping (as in
-/// `tests/thesis_2axis.rs`): forward from rest with `τ1 = +1`, backward with `τ1 = −1`,
-/// meeting where the distances add up to 1.
-fn phase_plane_time() -> f64 {
-    fn rk4(f: impl Fn(f64) -> f64, v_end: f64, steps: usize) -> f64 {
-        let h = v_end / steps as f64;
-        (0..steps).map(|i| i as f64 * h).map(|v| h / 6.0 * (f(v) + 4.0 * f(v + 0.5 * h) + f(v + h))).sum()
-    }
-    let steps = 4000;
-    let dist = |v: f64| rk4(|x| 4.0 * x / (1.0 - 2.0 * x), v, steps) + rk4(|x| 4.0 * x / (1.0 + 2.0 * x), v, steps);
-    let (mut lo, mut hi) = (0.0, 0.4999);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if dist(mid) < 1.0 {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let v = 0.5 * (lo + hi);
-    rk4(|x| 4.0 / (1.0 - 2.0 * x), v, steps) + rk4(|x| 4.0 / (1.0 + 2.0 * x), v, steps)
 }
 
 fn two_axis(damping: [f64; 2]) -> Problem {
