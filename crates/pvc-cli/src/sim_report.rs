@@ -10,7 +10,7 @@ use pvc_log::reason_name;
 use crate::plot::{unit_limit_lines, Figure, Panel, Series, Stroke};
 use crate::result::ResultFile;
 use crate::simulate::Run;
-use crate::solve::Prepared;
+use crate::solve::{header_line, Prepared};
 
 fn reason_shares(m: &RunMetrics) -> Vec<(&'static str, f64)> {
     let moving: u64 = REASONS
@@ -73,13 +73,7 @@ pub fn summary_entries(v: &serde_json::Value) -> BTreeMap<String, String> {
 
 pub fn summary_text(prep: &Prepared, run: &Run) -> String {
     let m = &run.metrics;
-    let name = prep
-        .loaded
-        .problem
-        .name
-        .clone()
-        .unwrap_or_else(|| prep.loaded.file.display().to_string());
-    let mut out = format!("{name}: {} joints, {}\n", prep.dof, prep.path.note);
+    let mut out = header_line(prep);
     if !m.reached_end() {
         out += &format!(
             "did not reach the end: stopped at σ = {:.4} after {:.4} s\n",

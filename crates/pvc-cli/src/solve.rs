@@ -365,14 +365,14 @@ fn binding_text(r: &ResultFile) -> String {
     out
 }
 
+/// The first summary line of both commands: the problem's name (or file), joints, the path.
+pub fn header_line(prep: &Prepared) -> String {
+    let name = prep.loaded.problem.name.clone().unwrap_or_else(|| prep.loaded.file.display().to_string());
+    format!("{name}: {} joints, {}\n", prep.dof, prep.path.note)
+}
+
 fn summary_text(prep: &Prepared, r: &ResultFile) -> String {
-    let name = prep
-        .loaded
-        .problem
-        .name
-        .clone()
-        .unwrap_or_else(|| prep.loaded.file.display().to_string());
-    let mut out = format!("{name}: {} joints, {}\n", prep.dof, prep.path.note);
+    let mut out = header_line(prep);
     out += &format!(
         "T = {:.4} s (time-optimal {:.4} s)   grid N = {}   status {} ({})\n",
         r.traversal_time, r.time_optimal, r.intervals, r.status, r.backend
