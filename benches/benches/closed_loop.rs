@@ -25,7 +25,6 @@ use pvc_core::pvc::PvcSettings;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-
 /// Runs `f` `iters` times and returns the CPU time of this thread it took.
 fn cpu_time(iters: u64, mut f: impl FnMut()) -> Duration {
     let t0 = thread_cpu_ns();
@@ -78,7 +77,11 @@ fn settings() -> PvcSettings {
 }
 
 fn options(tcp_error: bool) -> Irb140Options {
-    Irb140Options { tcp_error, loop_settings: LoopSettings { t_max: 60.0, ..LoopSettings::default() }, ..Default::default() }
+    Irb140Options {
+        tcp_error,
+        loop_settings: LoopSettings { t_max: 60.0, ..LoopSettings::default() },
+        ..Default::default()
+    }
 }
 
 fn bench_closed_loop(c: &mut Criterion) {
@@ -154,7 +157,11 @@ fn bench_parts(c: &mut Criterion) {
     r.sigma_dot = 0.2;
     let mut hint = 0;
     c.bench_function("cpu/part_path_eval_hinted", |b| {
-        b.iter_custom(|iters| cpu_time(iters, || path.eval_hinted(&mut hint, black_box(0.4), &mut r.f[..6], &mut r.df[..6], &mut r.ddf[..6])))
+        b.iter_custom(|iters| {
+            cpu_time(iters, || {
+                path.eval_hinted(&mut hint, black_box(0.4), &mut r.f[..6], &mut r.df[..6], &mut r.ddf[..6])
+            })
+        })
     });
     let mut ctrl = ThesisController::new(&irb140::GAIN, &irb140::TIME_CONSTANT, &irb140::pid_gains()).unwrap();
     let (q, qd) = ([0.1; 6], [0.01; 6]);
@@ -170,7 +177,10 @@ fn bench_parts(c: &mut Criterion) {
     });
     let lim = irb140::input_limit();
     let lo = lim.map(|x| -x);
-    let mut plant = JointPlant::new(&irb140::GAIN, &irb140::TIME_CONSTANT, &[0.0; 6]).unwrap().with_input_limits(&lo, &lim).unwrap();
+    let mut plant = JointPlant::new(&irb140::GAIN, &irb140::TIME_CONSTANT, &[0.0; 6])
+        .unwrap()
+        .with_input_limits(&lo, &lim)
+        .unwrap();
     let (mut qm, mut qdm) = ([0.0; 6], [0.0; 6]);
     c.bench_function("cpu/part_plant_measure_step", |b| {
         b.iter_custom(|iters| {

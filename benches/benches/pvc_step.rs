@@ -21,7 +21,6 @@ use pvc_core::pvc::{Pvc, PvcSettings};
 use std::hint::black_box;
 use std::time::Duration;
 
-
 const BETA1: [f64; 6] = [0.30, -0.25, 0.20, 0.15, -0.10, 0.05];
 const BETA2: [f64; 6] = [0.0, 2e-5, 4e-5, 6e-5, 8e-5, 1e-4];
 const TAU_MAX: [f64; 6] = [0.0035; 6];

@@ -27,7 +27,6 @@ use pvc_opt::path::{CubicSpline, SplineOptions};
 use pvc_opt::reach;
 use pvc_opt::Problem;
 
-
 /// CPU time of `iters` calls of `f` on this thread. The kernel's counter may advance only at
 /// scheduler ticks, so at least 50 ms of calls are made and the time is scaled to `iters`.
 fn cpu_time<T>(iters: u64, mut f: impl FnMut() -> T) -> Duration {
@@ -50,8 +49,10 @@ fn grid(n: usize) -> Vec<f64> {
 /// The fixture's waypoints and limits tiled over `dof` joints (copy `i` scaled by
 /// `1 + 0.1 i`, so the copies are not identical rows).
 fn tiled_problem(dof: usize) -> Problem {
-    let wp: Vec<f64> = WAYPOINTS.iter().flat_map(|w| (0..dof).map(move |j| w[j % 6] * (1.0 + 0.1 * (j / 6) as f64))).collect();
-    let spline = CubicSpline::through_waypoints(&wp, dof, &SplineOptions::default()).expect("tiled waypoints form a spline");
+    let wp: Vec<f64> =
+        WAYPOINTS.iter().flat_map(|w| (0..dof).map(move |j| w[j % 6] * (1.0 + 0.1 * (j / 6) as f64))).collect();
+    let spline =
+        CubicSpline::through_waypoints(&wp, dof, &SplineOptions::default()).expect("tiled waypoints form a spline");
     let qd = VelocityLimits::new((0..dof).map(|j| QD_MAX[j % 6]).collect()).expect("valid limits");
     let qdd = AccelerationLimits::symmetric((0..dof).map(|j| QDD_MAX[j % 6]).collect()).expect("valid limits");
     Problem::new(Arc::new(spline)).with(qd).with(qdd).boundary_speeds(0.0, 0.0)
@@ -62,9 +63,13 @@ fn rows_and_sweep(c: &mut Criterion) {
     for n in [100usize, 1_000, 10_000] {
         let s = grid(n);
         let rows = problem.grid_rows(&s);
-        c.bench_with_input(BenchmarkId::new("reach_rows", n), &s, |b, s| b.iter_custom(|it| cpu_time(it, || problem.grid_rows(black_box(s)))));
+        c.bench_with_input(BenchmarkId::new("reach_rows", n), &s, |b, s| {
+            b.iter_custom(|it| cpu_time(it, || problem.grid_rows(black_box(s))))
+        });
         c.bench_with_input(BenchmarkId::new("reach_sweep", n), &rows, |b, rows| {
-            b.iter_custom(|it| cpu_time(it, || reach::solve(black_box(rows), 0.0, 0.0).expect("the fixture is feasible")))
+            b.iter_custom(|it| {
+                cpu_time(it, || reach::solve(black_box(rows), 0.0, 0.0).expect("the fixture is feasible"))
+            })
         });
     }
 }
@@ -74,7 +79,9 @@ fn dof_scaling(c: &mut Criterion) {
     for dof in [1usize, 3, 6, 12, 24] {
         let rows = tiled_problem(dof).grid_rows(&s);
         c.bench_with_input(BenchmarkId::new("reach_dof", dof), &rows, |b, rows| {
-            b.iter_custom(|it| cpu_time(it, || reach::solve(black_box(rows), 0.0, 0.0).expect("the tiled problem is feasible")))
+            b.iter_custom(|it| {
+                cpu_time(it, || reach::solve(black_box(rows), 0.0, 0.0).expect("the tiled problem is feasible"))
+            })
         });
     }
 }

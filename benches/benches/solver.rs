@@ -20,7 +20,6 @@ use pvc_benches::{limits_problem, thesis_problem, thread_cpu_ns, SCP_INTERVALS, 
 use pvc_opt::problem::Problem;
 use pvc_opt::solve::{solve, Backend, SolveSettings};
 
-
 /// Criterion measurement: CPU time of the benchmark thread, in ns.
 struct ThreadCpuTime;
 

@@ -8,9 +8,7 @@ use std::sync::Arc;
 
 use pvc_core::closed_loop::HintedPath;
 use pvc_core::path::PathEval;
-use pvc_opt::path::{
-    Boundary, CubicSpline, FitOptions, Line, Parametrisation, PathError, SplineOptions,
-};
+use pvc_opt::path::{Boundary, CubicSpline, FitOptions, Line, Parametrisation, PathError, SplineOptions};
 
 use crate::error::CliError;
 use crate::problem::{self, Loaded, ModelSpec, PathSpec};
@@ -49,14 +47,7 @@ impl PathEval for CliPath {
 }
 
 impl HintedPath for CliPath {
-    fn eval_hinted(
-        &self,
-        hint: &mut usize,
-        s: f64,
-        q: &mut [f64],
-        dq: &mut [f64],
-        ddq: &mut [f64],
-    ) {
+    fn eval_hinted(&self, hint: &mut usize, s: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]) {
         match self {
             CliPath::Line(l) => l.eval(s, q, dq, ddq),
             CliPath::Spline(sp) => *hint = sp.as_ref().eval_from(*hint, s, q, dq, ddq),
@@ -83,21 +74,10 @@ pub fn path(loaded: &Loaded) -> Result<BuiltPath, CliError> {
             problem::check_finite("path.start", start)?;
             problem::check_vec("path.end", end, start.len())?;
             let line = Line::new(start, end).map_err(|e| path_error("path (line)", e))?;
-            Ok(BuiltPath {
-                path: CliPath::Line(line),
-                note: "straight line".into(),
-            })
+            Ok(BuiltPath { path: CliPath::Line(line), note: "straight line".into() })
         }
-        PathSpec::Waypoints {
-            points,
-            parametrisation,
-            boundary,
-        } => waypoints(points, parametrisation, boundary),
-        PathSpec::Csv {
-            file,
-            tolerance,
-            max_knots,
-        } => {
+        PathSpec::Waypoints { points, parametrisation, boundary } => waypoints(points, parametrisation, boundary),
+        PathSpec::Csv { file, tolerance, max_knots } => {
             problem::check_scalar("path.tolerance", *tolerance, |x| x > 0.0, "> 0 rad")?;
             let file = loaded.resolve(file);
             let samples = crate::pathcsv::read(&file)?;
@@ -106,8 +86,8 @@ pub fn path(loaded: &Loaded) -> Result<BuiltPath, CliError> {
                 options.max_knots = *k;
             }
             let what = format!("path CSV {}", file.display());
-            let (spline, report) = CubicSpline::fit_recording(&samples.data, samples.dof, &options)
-                .map_err(|e| path_error(&what, e))?;
+            let (spline, report) =
+                CubicSpline::fit_recording(&samples.data, samples.dof, &options).map_err(|e| path_error(&what, e))?;
             let note = format!(
                 "fit of {} samples ({}): {} knots, max deviation {:.2e} rad (tolerance {:.1e})",
                 report.samples,
@@ -116,19 +96,12 @@ pub fn path(loaded: &Loaded) -> Result<BuiltPath, CliError> {
                 report.max_deviation,
                 tolerance
             );
-            Ok(BuiltPath {
-                path: CliPath::Spline(spline),
-                note,
-            })
+            Ok(BuiltPath { path: CliPath::Spline(spline), note })
         }
     }
 }
 
-fn waypoints(
-    points: &[Vec<f64>],
-    param: &Option<String>,
-    boundary: &Option<String>,
-) -> Result<BuiltPath, CliError> {
+fn waypoints(points: &[Vec<f64>], param: &Option<String>, boundary: &Option<String>) -> Result<BuiltPath, CliError> {
     let dof = points.first().map_or(0, |r| r.len());
     for (i, row) in points.iter().enumerate() {
         problem::check_vec(&format!("path.points[{i}]"), row, dof)?;
@@ -155,16 +128,9 @@ fn waypoints(
         }
     };
     let flat: Vec<f64> = points.iter().flatten().copied().collect();
-    let options = SplineOptions {
-        parametrisation,
-        boundary,
-    };
-    let spline = CubicSpline::through_waypoints(&flat, dof, &options)
-        .map_err(|e| path_error("path.points", e))?;
-    Ok(BuiltPath {
-        path: CliPath::Spline(spline),
-        note: format!("spline through {} waypoints", points.len()),
-    })
+    let options = SplineOptions { parametrisation, boundary };
+    let spline = CubicSpline::through_waypoints(&flat, dof, &options).map_err(|e| path_error("path.points", e))?;
+    Ok(BuiltPath { path: CliPath::Spline(spline), note: format!("spline through {} waypoints", points.len()) })
 }
 
 /// Gains `K_i` and time constants `T_i` (s) of joint models.
@@ -179,12 +145,8 @@ pub fn joint_parameters(model: &ModelSpec, n: usize) -> Result<Option<JointParam
             Ok(Some((k, t)))
         }
         ModelSpec::Linear { mass, damping } => {
-            let (m, d) = (
-                matrix("model.mass", mass, n)?,
-                matrix("model.damping", damping, n)?,
-            );
-            let diagonal = (0..n)
-                .all(|i| (0..n).all(|j| i == j || (m[i * n + j] == 0.0 && d[i * n + j] == 0.0)));
+            let (m, d) = (matrix("model.mass", mass, n)?, matrix("model.damping", damping, n)?);
+            let diagonal = (0..n).all(|i| (0..n).all(|j| i == j || (m[i * n + j] == 0.0 && d[i * n + j] == 0.0)));
             if !diagonal || (0..n).any(|i| d[i * n + i] <= 0.0 || m[i * n + i] <= 0.0) {
                 return Ok(None);
             }
@@ -197,12 +159,7 @@ pub fn joint_parameters(model: &ModelSpec, n: usize) -> Result<Option<JointParam
 
 /// `K`, `T` of a joint-models section (preset and overrides), checked for `n` joints.
 pub fn joint_models(model: &ModelSpec, n: usize) -> Result<(Vec<f64>, Vec<f64>), CliError> {
-    let ModelSpec::JointModels {
-        preset,
-        gain,
-        time_constant,
-    } = model
-    else {
+    let ModelSpec::JointModels { preset, gain, time_constant } = model else {
         return Err(CliError::invalid("model.kind", "is not joint_models"));
     };
     let (mut k, mut t) = match preset.as_deref() {
@@ -211,10 +168,7 @@ pub fn joint_models(model: &ModelSpec, n: usize) -> Result<(Vec<f64>, Vec<f64>),
             (Some(m.k), Some(m.t))
         }
         Some(other) => {
-            return Err(CliError::invalid(
-                "model.preset",
-                format!("`{other}` is not a known preset (irb140)"),
-            ))
+            return Err(CliError::invalid("model.preset", format!("`{other}` is not a known preset (irb140)")))
         }
         None => (None, None),
     };
@@ -224,28 +178,16 @@ pub fn joint_models(model: &ModelSpec, n: usize) -> Result<(Vec<f64>, Vec<f64>),
     if time_constant.is_some() {
         t = time_constant.clone();
     }
-    let k = k.ok_or_else(|| {
-        CliError::invalid("model.gain", "is missing (give it, or preset = \"irb140\")")
-    })?;
-    let t = t.ok_or_else(|| {
-        CliError::invalid(
-            "model.time_constant",
-            "is missing (give it, or preset = \"irb140\")",
-        )
-    })?;
+    let k = k.ok_or_else(|| CliError::invalid("model.gain", "is missing (give it, or preset = \"irb140\")"))?;
+    let t =
+        t.ok_or_else(|| CliError::invalid("model.time_constant", "is missing (give it, or preset = \"irb140\")"))?;
     problem::check_vec("model.gain", &k, n)?;
     problem::check_vec("model.time_constant", &t, n)?;
     if let Some(j) = k.iter().position(|&x| x == 0.0) {
-        return Err(CliError::invalid(
-            "model.gain",
-            format!("joint {}: K must be non-zero", j + 1),
-        ));
+        return Err(CliError::invalid("model.gain", format!("joint {}: K must be non-zero", j + 1)));
     }
     if let Some(j) = t.iter().position(|&x| x < 0.0) {
-        return Err(CliError::invalid(
-            "model.time_constant",
-            format!("joint {}: T must be ≥ 0 s", j + 1),
-        ));
+        return Err(CliError::invalid("model.time_constant", format!("joint {}: T must be ≥ 0 s", j + 1)));
     }
     Ok((k, t))
 }
@@ -253,10 +195,7 @@ pub fn joint_models(model: &ModelSpec, n: usize) -> Result<(Vec<f64>, Vec<f64>),
 /// A square `n × n` matrix from TOML rows, row-major, finite.
 pub fn matrix(field: &str, rows: &[Vec<f64>], n: usize) -> Result<Vec<f64>, CliError> {
     if rows.len() != n {
-        return Err(CliError::invalid(
-            field,
-            format!("has {} rows but the path has {n} joints", rows.len()),
-        ));
+        return Err(CliError::invalid(field, format!("has {} rows but the path has {n} joints", rows.len())));
     }
     let mut out = Vec::with_capacity(n * n);
     for (i, r) in rows.iter().enumerate() {
@@ -270,11 +209,7 @@ pub fn matrix(field: &str, rows: &[Vec<f64>], n: usize) -> Result<Vec<f64>, CliE
 /// path).
 pub fn model_joints(model: &ModelSpec) -> Option<usize> {
     match model {
-        ModelSpec::JointModels {
-            preset,
-            gain,
-            time_constant,
-        } => gain
+        ModelSpec::JointModels { preset, gain, time_constant } => gain
             .as_ref()
             .map(|v| v.len())
             .or(time_constant.as_ref().map(|v| v.len()))

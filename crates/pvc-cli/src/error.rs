@@ -83,23 +83,15 @@ pub enum CliError {
 impl CliError {
     /// An [`CliError::Invalid`] for a field.
     pub fn invalid(field: impl Into<String>, message: impl Into<String>) -> Self {
-        CliError::Invalid {
-            field: field.into(),
-            message: message.into(),
-        }
+        CliError::Invalid { field: field.into(), message: message.into() }
     }
 
     /// The process exit code for this error.
     pub fn exit_code(&self) -> i32 {
         match self {
             CliError::Read { .. } | CliError::Toml { .. } | CliError::Csv { .. } => 2,
-            CliError::Invalid { .. }
-            | CliError::Path(_)
-            | CliError::Result { .. }
-            | CliError::OutputDir { .. } => 2,
-            CliError::Log(
-                pvc_log::LogError::MissingDirectory { .. } | pvc_log::LogError::NotMcap { .. },
-            ) => 2,
+            CliError::Invalid { .. } | CliError::Path(_) | CliError::Result { .. } | CliError::OutputDir { .. } => 2,
+            CliError::Log(pvc_log::LogError::MissingDirectory { .. } | pvc_log::LogError::NotMcap { .. }) => 2,
             CliError::Solve(_) => 3,
             CliError::Simulation(_) => 4,
             CliError::Write { .. } | CliError::Log(_) => 1,
@@ -109,9 +101,5 @@ impl CliError {
 
 /// Reads a text file, naming it in the error.
 pub fn read_text(file: &Path, what: &'static str) -> Result<String, CliError> {
-    std::fs::read_to_string(file).map_err(|source| CliError::Read {
-        what,
-        file: file.to_path_buf(),
-        source,
-    })
+    std::fs::read_to_string(file).map_err(|source| CliError::Read { what, file: file.to_path_buf(), source })
 }

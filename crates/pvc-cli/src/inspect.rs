@@ -9,18 +9,12 @@ use crate::error::CliError;
 pub fn run(file: &Path, json: bool) -> Result<String, CliError> {
     if !file.exists() {
         let source = std::io::Error::new(std::io::ErrorKind::NotFound, "no such file");
-        return Err(CliError::Read {
-            what: "MCAP log",
-            file: file.to_path_buf(),
-            source,
-        });
+        return Err(CliError::Read { what: "MCAP log", file: file.to_path_buf(), source });
     }
     let info = pvc_log::inspect(file)?;
     if json {
-        let v = serde_json::to_string_pretty(&info).map_err(|e| CliError::Write {
-            file: "stdout".into(),
-            message: e.to_string(),
-        })?;
+        let v = serde_json::to_string_pretty(&info)
+            .map_err(|e| CliError::Write { file: "stdout".into(), message: e.to_string() })?;
         return Ok(v);
     }
     Ok(text(file, &info))
@@ -35,13 +29,7 @@ fn text(file: &Path, info: &pvc_log::LogInfo) -> String {
     for t in &info.topics {
         out += &format!(
             "  {:<18} {:<18} {:>7} msgs  {:>8.3} … {:>8.3} s  ({}/{})\n",
-            t.topic,
-            t.schema_name,
-            t.messages,
-            t.first_time,
-            t.last_time,
-            t.schema_encoding,
-            t.message_encoding
+            t.topic, t.schema_name, t.messages, t.first_time, t.last_time, t.schema_encoding, t.message_encoding
         );
     }
     if let Some(pvc) = info.metadata.get("pvc") {
@@ -58,11 +46,7 @@ fn text(file: &Path, info: &pvc_log::LogInfo) -> String {
         }
     }
     let notable: Vec<_> = info.events.iter().filter(|e| e.level >= 3).collect();
-    out += &format!(
-        "\nevents: {} on /log ({} warnings or errors)\n",
-        info.events.len(),
-        notable.len()
-    );
+    out += &format!("\nevents: {} on /log ({} warnings or errors)\n", info.events.len(), notable.len());
     for e in notable.iter().take(20) {
         let level = if e.level >= 4 { "ERROR" } else { "WARN" };
         out += &format!("  {:>8.3} s  {level}  {}\n", e.time, e.message);

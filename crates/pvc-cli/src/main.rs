@@ -122,21 +122,8 @@ enum Command {
 fn run(cli: Cli) -> Result<String, error::CliError> {
     let (quiet, json) = (cli.quiet, cli.json);
     match cli.command {
-        Command::Solve {
-            problem,
-            output,
-            csv,
-            plot,
-            mcap,
-            intervals,
-        } => {
-            let out = solve::Outputs {
-                json: output,
-                csv,
-                plot,
-                mcap,
-                intervals,
-            };
+        Command::Solve { problem, output, csv, plot, mcap, intervals } => {
+            let out = solve::Outputs { json: output, csv, plot, mcap, intervals };
             solve::run(&problem, &out, quiet, json)
         }
         Command::Simulate {
@@ -154,22 +141,8 @@ fn run(cli: Cli) -> Result<String, error::CliError> {
             output,
             intervals,
         } => {
-            let o = simulate::Overrides {
-                alpha,
-                k,
-                h,
-                sfeps,
-                model_error,
-                seed,
-                t_max,
-                result,
-                intervals,
-            };
-            let out = simulate::SimOutputs {
-                mcap,
-                plot,
-                json: output,
-            };
+            let o = simulate::Overrides { alpha, k, h, sfeps, model_error, seed, t_max, result, intervals };
+            let out = simulate::SimOutputs { mcap, plot, json: output };
             simulate::run(&problem, &o, &out, quiet, json)
         }
         Command::Inspect { log } => inspect::run(&log, json),

@@ -14,10 +14,7 @@ fn parent_dir(path: &Path) -> Result<PathBuf, CliError> {
         _ => PathBuf::from("."),
     };
     if !dir.is_dir() {
-        return Err(CliError::OutputDir {
-            file: path.to_path_buf(),
-            dir,
-        });
+        return Err(CliError::OutputDir { file: path.to_path_buf(), dir });
     }
     Ok(dir)
 }
@@ -30,18 +27,12 @@ pub fn check_writable(path: &Path) -> Result<(), CliError> {
 /// A temporary file beside `path` whose name ends in `suffix`.
 pub fn temp_beside(path: &Path, suffix: &str) -> Result<NamedTempFile, CliError> {
     let dir = parent_dir(path)?;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     tempfile::Builder::new()
         .prefix(&format!(".{name}."))
         .suffix(suffix)
         .tempfile_in(dir)
-        .map_err(|e| CliError::Write {
-            file: path.to_path_buf(),
-            message: e.to_string(),
-        })
+        .map_err(|e| CliError::Write { file: path.to_path_buf(), message: e.to_string() })
 }
 
 /// Gives a finished file the usual permissions (temporary files are created 0600).
@@ -57,19 +48,15 @@ pub fn make_readable(file: &std::fs::File) {
 /// Moves a finished temporary file to `path`.
 pub fn persist(temp: NamedTempFile, path: &Path) -> Result<(), CliError> {
     make_readable(temp.as_file());
-    temp.persist(path).map(|_| ()).map_err(|e| CliError::Write {
-        file: path.to_path_buf(),
-        message: e.error.to_string(),
-    })
+    temp.persist(path)
+        .map(|_| ())
+        .map_err(|e| CliError::Write { file: path.to_path_buf(), message: e.error.to_string() })
 }
 
 /// Writes `bytes` to `path` atomically.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     let mut temp = temp_beside(path, ".part")?;
-    let werr = |e: std::io::Error| CliError::Write {
-        file: path.to_path_buf(),
-        message: e.to_string(),
-    };
+    let werr = |e: std::io::Error| CliError::Write { file: path.to_path_buf(), message: e.to_string() };
     temp.write_all(bytes).map_err(werr)?;
     temp.as_file().sync_all().map_err(werr)?;
     persist(temp, path)

@@ -25,10 +25,7 @@ impl Samples {
 /// Reads `file` (see the module docs).
 pub fn read(file: &Path) -> Result<Samples, CliError> {
     let text = crate::error::read_text(file, "path CSV")?;
-    parse(&text).map_err(|message| CliError::Csv {
-        file: file.to_path_buf(),
-        message,
-    })
+    parse(&text).map_err(|message| CliError::Csv { file: file.to_path_buf(), message })
 }
 
 /// Parses CSV text; the error message names the line.
@@ -39,18 +36,11 @@ pub fn parse(text: &str) -> Result<Samples, String> {
         .comment(Some(b'#'))
         .trim(csv::Trim::All)
         .from_reader(text.as_bytes());
-    let header = reader
-        .headers()
-        .map_err(|e| format!("cannot read the header: {e}"))?
-        .clone();
+    let header = reader.headers().map_err(|e| format!("cannot read the header: {e}"))?.clone();
     let dof = header.len();
     for (j, name) in header.iter().enumerate() {
         if name != format!("q{}", j + 1) {
-            return Err(format!(
-                "line 1: header column {} is `{name}`, expected `q{}` (header q1,…,qn)",
-                j + 1,
-                j + 1
-            ));
+            return Err(format!("line 1: header column {} is `{name}`, expected `q{}` (header q1,…,qn)", j + 1, j + 1));
         }
     }
     if dof == 0 {
@@ -61,20 +51,13 @@ pub fn parse(text: &str) -> Result<Samples, String> {
         let record = record.map_err(|e| format!("{e}"))?;
         let line = record.position().map_or(0, |p| p.line());
         if record.len() != dof {
-            return Err(format!(
-                "line {line}: {} fields, expected {dof} (q1..q{dof})",
-                record.len()
-            ));
+            return Err(format!("line {line}: {} fields, expected {dof} (q1..q{dof})", record.len()));
         }
         for (j, field) in record.iter().enumerate() {
-            let x: f64 = field.parse().map_err(|_| {
-                format!("line {line}, column q{}: `{field}` is not a number", j + 1)
-            })?;
+            let x: f64 =
+                field.parse().map_err(|_| format!("line {line}, column q{}: `{field}` is not a number", j + 1))?;
             if !x.is_finite() {
-                return Err(format!(
-                    "line {line}, column q{}: `{field}` is not a finite number",
-                    j + 1
-                ));
+                return Err(format!("line {line}, column q{}: `{field}` is not a finite number", j + 1));
             }
             data.push(x);
         }

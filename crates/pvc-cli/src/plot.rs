@@ -43,20 +43,8 @@ pub struct Series {
 
 impl Series {
     /// A series from points.
-    pub fn new(
-        label: impl Into<String>,
-        x: Vec<f64>,
-        y: Vec<f64>,
-        color: usize,
-        stroke: Stroke,
-    ) -> Self {
-        Self {
-            label: label.into(),
-            x,
-            y,
-            color,
-            stroke,
-        }
+    pub fn new(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>, color: usize, stroke: Stroke) -> Self {
+        Self { label: label.into(), x, y, color, stroke }
     }
 }
 
@@ -114,11 +102,8 @@ fn register() {
 
 /// Range of all finite values, padded by 5 %; a flat range is widened to stay drawable.
 fn range(values: impl Iterator<Item = f64>, pad: bool) -> (f64, f64) {
-    let (lo, hi) = values
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(v), b.max(v))
-        });
+    let (lo, hi) =
+        values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
@@ -136,18 +121,10 @@ fn range(values: impl Iterator<Item = f64>, pad: bool) -> (f64, f64) {
 
 /// Tick labels with as many decimals as the axis span needs, and no `-0`.
 fn tick_format(span: f64) -> impl Fn(&f64) -> String {
-    let decimals = if span > 0.0 {
-        (1.0 - span.log10().floor()).clamp(0.0, 9.0) as usize
-    } else {
-        2
-    };
+    let decimals = if span > 0.0 { (1.0 - span.log10().floor()).clamp(0.0, 9.0) as usize } else { 2 };
     move |v: &f64| {
         let text = format!("{v:.decimals$}");
-        if text
-            .trim_start_matches('-')
-            .chars()
-            .all(|c| c == '0' || c == '.')
-        {
+        if text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
             text.trim_start_matches('-').to_string()
         } else {
             text
@@ -155,10 +132,7 @@ fn tick_format(span: f64) -> impl Fn(&f64) -> String {
     }
 }
 
-fn draw_panel<DB: DrawingBackend>(
-    area: &DrawingArea<DB, plotters::coord::Shift>,
-    panel: &Panel,
-) -> Result<(), String> {
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, plotters::coord::Shift>, panel: &Panel) -> Result<(), String> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let xr = range(panel.series.iter().flat_map(|s| s.x.iter().copied()), false);
     let yr = range(panel.series.iter().flat_map(|s| s.y.iter().copied()), true);
@@ -183,25 +157,13 @@ fn draw_panel<DB: DrawingBackend>(
         .map_err(err)?;
     for s in &panel.series {
         let color = palette(s.color);
-        let style = ShapeStyle {
-            color: color.to_rgba(),
-            filled: false,
-            stroke_width: 2,
-        };
+        let style = ShapeStyle { color: color.to_rgba(), filled: false, stroke_width: 2 };
         let points: Vec<(f64, f64)> =
-            s.x.iter()
-                .zip(&s.y)
-                .filter(|(x, y)| x.is_finite() && y.is_finite())
-                .map(|(x, y)| (*x, *y))
-                .collect();
+            s.x.iter().zip(&s.y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(x, y)| (*x, *y)).collect();
         let legend = move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 20, y)], style);
         let drawn = match s.stroke {
-            Stroke::Solid => chart
-                .draw_series(LineSeries::new(points, style))
-                .map_err(err)?,
-            Stroke::Dashed => chart
-                .draw_series(DashedLineSeries::new(points, 8, 5, style))
-                .map_err(err)?,
+            Stroke::Solid => chart.draw_series(LineSeries::new(points, style)).map_err(err)?,
+            Stroke::Dashed => chart.draw_series(DashedLineSeries::new(points, 8, 5, style)).map_err(err)?,
         };
         if !s.label.is_empty() {
             drawn.label(s.label.clone()).legend(legend);
@@ -220,10 +182,7 @@ fn draw_panel<DB: DrawingBackend>(
     Ok(())
 }
 
-fn draw<DB: DrawingBackend>(
-    root: DrawingArea<DB, plotters::coord::Shift>,
-    fig: &Figure,
-) -> Result<(), String> {
+fn draw<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, fig: &Figure) -> Result<(), String> {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let areas = root.split_evenly((fig.panels.len().max(1), 1));
     for (area, panel) in areas.iter().zip(&fig.panels) {
@@ -242,25 +201,13 @@ pub fn save(fig: &Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf>, CliErr
     let svg_path = dir.join(format!("{stem}.svg"));
     let png_path = dir.join(format!("{stem}.png"));
     let mut svg = String::new();
-    draw(
-        SVGBackend::with_string(&mut svg, size(fig)).into_drawing_area(),
-        fig,
-    )
-    .map_err(|message| CliError::Write {
-        file: svg_path.clone(),
-        message,
-    })?;
+    draw(SVGBackend::with_string(&mut svg, size(fig)).into_drawing_area(), fig)
+        .map_err(|message| CliError::Write { file: svg_path.clone(), message })?;
     crate::output::write_atomic(&svg_path, svg.as_bytes())?;
     // The PNG encoder writes to a path: render into a temporary `.png` beside the target.
     let temp = crate::output::temp_beside(&png_path, ".png")?;
-    draw(
-        BitMapBackend::new(temp.path(), size(fig)).into_drawing_area(),
-        fig,
-    )
-    .map_err(|message| CliError::Write {
-        file: png_path.clone(),
-        message,
-    })?;
+    draw(BitMapBackend::new(temp.path(), size(fig)).into_drawing_area(), fig)
+        .map_err(|message| CliError::Write { file: png_path.clone(), message })?;
     crate::output::persist(temp, &png_path)?;
     Ok(vec![svg_path, png_path])
 }
@@ -283,23 +230,12 @@ mod tests {
                 Series::new("", x, vec![0.1; 50], 7, Stroke::Dashed),
             ],
         };
-        let files = save(
-            &Figure {
-                panels: vec![panel],
-            },
-            dir.path(),
-            "f",
-        )
-        .unwrap();
+        let files = save(&Figure { panels: vec![panel] }, dir.path(), "f").unwrap();
         let svg = std::fs::read_to_string(&files[0]).unwrap();
         assert!(svg.contains("v1 [1/s]") && svg.contains("path parameter s [-]"));
         let png = std::fs::read(&files[1]).unwrap();
         assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
-        assert_eq!(
-            std::fs::read_dir(dir.path()).unwrap().count(),
-            2,
-            "no temporary file left"
-        );
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2, "no temporary file left");
     }
 
     #[test]

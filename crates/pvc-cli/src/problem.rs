@@ -145,10 +145,7 @@ fn default_intervals() -> usize {
 
 impl Default for GridSpec {
     fn default() -> Self {
-        Self {
-            intervals: default_intervals(),
-            backend: None,
-        }
+        Self { intervals: default_intervals(), backend: None }
     }
 }
 
@@ -283,15 +280,8 @@ impl Loaded {
 /// Reads and parses a problem file; does not validate numbers (see [`validate`]).
 pub fn load(file: &Path) -> Result<Loaded, CliError> {
     let text = crate::error::read_text(file, "problem file")?;
-    let problem = parse(&text).map_err(|message| CliError::Toml {
-        file: file.to_path_buf(),
-        message,
-    })?;
-    Ok(Loaded {
-        problem,
-        file: file.to_path_buf(),
-        text,
-    })
+    let problem = parse(&text).map_err(|message| CliError::Toml { file: file.to_path_buf(), message })?;
+    Ok(Loaded { problem, file: file.to_path_buf(), text })
 }
 
 /// Parses TOML text; the error text has line and column (toml's own message).
@@ -316,10 +306,7 @@ fn locate(text: &str, e: &toml::de::Error) -> String {
 /// Checks one vector: length `n` and finite entries, naming the field and joint.
 pub fn check_vec(field: &str, v: &[f64], n: usize) -> Result<(), CliError> {
     if v.len() != n {
-        return Err(CliError::invalid(
-            field,
-            format!("has {} entries but the path has {n} joints", v.len()),
-        ));
+        return Err(CliError::invalid(field, format!("has {} entries but the path has {n} joints", v.len())));
     }
     check_finite(field, v)
 }
@@ -327,31 +314,17 @@ pub fn check_vec(field: &str, v: &[f64], n: usize) -> Result<(), CliError> {
 /// Checks that every entry is finite, naming the field and (1-based) joint.
 pub fn check_finite(field: &str, v: &[f64]) -> Result<(), CliError> {
     match v.iter().position(|x| !x.is_finite()) {
-        Some(j) => Err(CliError::invalid(
-            field,
-            format!(
-                "entry {} (joint {}) is {}, not a finite number",
-                j + 1,
-                j + 1,
-                v[j]
-            ),
-        )),
+        Some(j) => {
+            Err(CliError::invalid(field, format!("entry {} (joint {}) is {}, not a finite number", j + 1, j + 1, v[j])))
+        }
         None => Ok(()),
     }
 }
 
 /// Checks a scalar: finite and inside `(lo, hi)` style constraints given as a predicate.
-pub fn check_scalar(
-    field: &str,
-    x: f64,
-    ok: impl Fn(f64) -> bool,
-    what: &str,
-) -> Result<(), CliError> {
+pub fn check_scalar(field: &str, x: f64, ok: impl Fn(f64) -> bool, what: &str) -> Result<(), CliError> {
     if !x.is_finite() {
-        return Err(CliError::invalid(
-            field,
-            format!("is {x}, not a finite number"),
-        ));
+        return Err(CliError::invalid(field, format!("is {x}, not a finite number")));
     }
     if !ok(x) {
         return Err(CliError::invalid(field, format!("is {x}; must be {what}")));
@@ -382,10 +355,7 @@ pub fn input_limits(l: &LimitsSpec, n: usize) -> Result<(Vec<f64>, Vec<f64>), Cl
 pub fn positive_limits(field: &str, v: &[f64], n: usize) -> Result<(), CliError> {
     check_vec(field, v, n)?;
     match v.iter().position(|&x| x <= 0.0) {
-        Some(j) => Err(CliError::invalid(
-            field,
-            format!("joint {}: limit {} must be > 0", j + 1, v[j]),
-        )),
+        Some(j) => Err(CliError::invalid(field, format!("joint {}: limit {} must be > 0", j + 1, v[j]))),
         None => Ok(()),
     }
 }
@@ -425,12 +395,7 @@ mod tests {
     use super::*;
 
     fn example(name: &str) -> String {
-        std::fs::read_to_string(
-            Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("../../examples")
-                .join(name),
-        )
-        .unwrap()
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples").join(name)).unwrap()
     }
 
     #[test]
@@ -457,34 +422,17 @@ mod tests {
 
     #[test]
     fn input_limits_default_to_symmetric_and_refuse_inverted_pairs() {
-        let l = LimitsSpec {
-            input_max: vec![1.0, 2.0],
-            input_min: None,
-            velocity: None,
-            acceleration: None,
-        };
-        assert_eq!(
-            input_limits(&l, 2).unwrap(),
-            (vec![-1.0, -2.0], vec![1.0, 2.0])
-        );
-        let l = LimitsSpec {
-            input_min: Some(vec![0.0, 2.0]),
-            ..l
-        };
+        let l = LimitsSpec { input_max: vec![1.0, 2.0], input_min: None, velocity: None, acceleration: None };
+        assert_eq!(input_limits(&l, 2).unwrap(), (vec![-1.0, -2.0], vec![1.0, 2.0]));
+        let l = LimitsSpec { input_min: Some(vec![0.0, 2.0]), ..l };
         let e = input_limits(&l, 2).unwrap_err().to_string();
         assert!(e.contains("joint 2"), "{e}");
     }
 
     #[test]
     fn per_joint_values_expand_one_value_to_all_joints() {
-        assert_eq!(
-            per_joint("f", &Some(vec![2.0]), 3, |_| 0.0).unwrap(),
-            vec![2.0; 3]
-        );
-        assert_eq!(
-            per_joint("f", &None, 2, |j| j as f64).unwrap(),
-            vec![0.0, 1.0]
-        );
+        assert_eq!(per_joint("f", &Some(vec![2.0]), 3, |_| 0.0).unwrap(), vec![2.0; 3]);
+        assert_eq!(per_joint("f", &None, 2, |j| j as f64).unwrap(), vec![0.0, 1.0]);
         assert!(per_joint("f", &Some(vec![1.0, 2.0]), 3, |_| 0.0).is_err());
     }
 }

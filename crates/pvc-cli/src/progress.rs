@@ -23,13 +23,7 @@ impl Progress {
     fn new(bar: ProgressBar, quiet: bool) -> Self {
         bar.set_draw_target(ProgressDrawTarget::hidden());
         let enabled = !quiet && std::io::stderr().is_terminal();
-        Self {
-            bar,
-            enabled,
-            shown: false,
-            start: Instant::now(),
-            done: Arc::new(AtomicBool::new(false)),
-        }
+        Self { bar, enabled, shown: false, start: Instant::now(), done: Arc::new(AtomicBool::new(false)) }
     }
 
     /// A bar to `len` units of work (`update` advances it).

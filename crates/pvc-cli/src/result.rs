@@ -103,19 +103,10 @@ fn binding(sol: &Solution) -> Vec<Option<String>> {
     let nj = sol.tau_joints.len();
     (0..sol.s.len())
         .map(|k| {
-            let row = if nj > 0 {
-                &sol.tau_normalized[k * nj..(k + 1) * nj]
-            } else {
-                &[][..]
-            };
-            let best = row
-                .iter()
-                .enumerate()
-                .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
+            let row = if nj > 0 { &sol.tau_normalized[k * nj..(k + 1) * nj] } else { &[][..] };
+            let best = row.iter().enumerate().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
             match best {
-                Some((c, x)) if x.abs() >= 1.0 - BINDING_TOLERANCE => {
-                    Some(format!("input q{}", sol.tau_joints[c] + 1))
-                }
+                Some((c, x)) if x.abs() >= 1.0 - BINDING_TOLERANCE => Some(format!("input q{}", sol.tau_joints[c] + 1)),
                 _ => sol.binding.get(k).copied().flatten().map(|l| row_name(&l)),
             }
         })
@@ -123,10 +114,7 @@ fn binding(sol: &Solution) -> Vec<Option<String>> {
 }
 
 fn snake<T: Serialize>(v: &T) -> String {
-    serde_json::to_value(v)
-        .ok()
-        .and_then(|v| v.as_str().map(str::to_string))
-        .unwrap_or_default()
+    serde_json::to_value(v).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default()
 }
 
 fn rows(flat: &[f64], cols: usize) -> Vec<Vec<f64>> {
@@ -151,10 +139,7 @@ pub fn units(input_unit: &str) -> BTreeMap<String, String> {
         ("tau_normalized", "1"),
         ("check", "relative to the bound"),
     ];
-    pairs
-        .iter()
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect()
+    pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect()
 }
 
 impl ResultFile {
@@ -200,11 +185,7 @@ impl ResultFile {
         let mut t = vec![0.0; self.s.len()];
         for k in 1..self.s.len() {
             let den = self.v1[k - 1] + self.v1[k];
-            let dt = if den > 0.0 {
-                2.0 * (self.s[k] - self.s[k - 1]) / den
-            } else {
-                0.0
-            };
+            let dt = if den > 0.0 { 2.0 * (self.s[k] - self.s[k - 1]) / den } else { 0.0 };
             t[k] = t[k - 1] + dt;
         }
         t
@@ -213,25 +194,17 @@ impl ResultFile {
     /// Reads a result file written by `solve -o`, checking the tables.
     pub fn read(file: &Path) -> Result<Self, CliError> {
         let text = crate::error::read_text(file, "result JSON")?;
-        let bad = |message: String| CliError::Result {
-            file: file.to_path_buf(),
-            message,
-        };
-        let r: ResultFile = serde_json::from_str(&text)
-            .map_err(|e| bad(format!("line {}, column {}: {e}", e.line(), e.column())))?;
+        let bad = |message: String| CliError::Result { file: file.to_path_buf(), message };
+        let r: ResultFile =
+            serde_json::from_str(&text).map_err(|e| bad(format!("line {}, column {}: {e}", e.line(), e.column())))?;
         if r.format != FORMAT {
             return Err(bad(format!("format `{}`, expected `{FORMAT}`", r.format)));
         }
         if let Err(e) = pvc_core::profile::Profile::new(&r.s, &r.v1, &r.v2) {
-            return Err(bad(format!(
-                "profile tables s, v1, v2 are not usable: {e:?}"
-            )));
+            return Err(bad(format!("profile tables s, v1, v2 are not usable: {e:?}")));
         }
         if !(r.traversal_time.is_finite() && r.traversal_time > 0.0) {
-            return Err(bad(format!(
-                "traversal_time {} is not a positive number of seconds",
-                r.traversal_time
-            )));
+            return Err(bad(format!("traversal_time {} is not a positive number of seconds", r.traversal_time)));
         }
         Ok(r)
     }
@@ -248,10 +221,7 @@ impl ResultFile {
         }
         out.push('\n');
         for (k, tk) in t.iter().enumerate() {
-            out += &format!(
-                "{},{tk},{},{},{}",
-                self.s[k], self.v1[k], self.v2[k], self.b[k]
-            );
+            out += &format!("{},{tk},{},{},{}", self.s[k], self.v1[k], self.v2[k], self.b[k]);
             for row in [&self.tau, &self.tau_normalized] {
                 if let Some(r) = row.get(k) {
                     for x in r {

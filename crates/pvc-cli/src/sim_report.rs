@@ -13,11 +13,7 @@ use crate::simulate::Run;
 use crate::solve::{header_line, Prepared};
 
 fn reason_shares(m: &RunMetrics) -> Vec<(&'static str, f64)> {
-    let moving: u64 = REASONS
-        .iter()
-        .filter(|r| !matches!(r, Reason::Stopped | Reason::Off))
-        .map(|r| m.count(*r))
-        .sum();
+    let moving: u64 = REASONS.iter().filter(|r| !matches!(r, Reason::Stopped | Reason::Off)).map(|r| m.count(*r)).sum();
     let mut v: Vec<(&'static str, f64)> = REASONS
         .iter()
         .filter(|r| !matches!(r, Reason::Stopped | Reason::Off))
@@ -30,10 +26,8 @@ fn reason_shares(m: &RunMetrics) -> Vec<(&'static str, f64)> {
 
 pub fn summary_json(prep: &Prepared, run: &Run) -> serde_json::Value {
     let m = &run.metrics;
-    let reasons: serde_json::Map<String, serde_json::Value> = reason_shares(m)
-        .into_iter()
-        .map(|(k, v)| (k.to_string(), serde_json::json!(v)))
-        .collect();
+    let reasons: serde_json::Map<String, serde_json::Value> =
+        reason_shares(m).into_iter().map(|(k, v)| (k.to_string(), serde_json::json!(v))).collect();
     serde_json::json!({
         "problem_file": prep.loaded.file.display().to_string(),
         "reached_end": m.reached_end(),
@@ -75,10 +69,7 @@ pub fn summary_text(prep: &Prepared, run: &Run) -> String {
     let m = &run.metrics;
     let mut out = header_line(prep);
     if !m.reached_end() {
-        out += &format!(
-            "did not reach the end: stopped at σ = {:.4} after {:.4} s\n",
-            m.final_sigma, m.traversal_time
-        );
+        out += &format!("did not reach the end: stopped at σ = {:.4} after {:.4} s\n", m.final_sigma, m.traversal_time);
     }
     out += &format!(
         "T = {:.4} s   T/T* = {:.4} (T* = {:.4} s time-optimal, nominal profile {:.4} s)   {} periods\n",
@@ -88,11 +79,7 @@ pub fn summary_text(prep: &Prepared, run: &Run) -> String {
         run.nominal_time,
         m.steps
     );
-    out += &format!(
-        "max joint error {:.3e} rad (joint {})",
-        m.max_joint_error,
-        m.max_joint_error_joint + 1
-    );
+    out += &format!("max joint error {:.3e} rad (joint {})", m.max_joint_error, m.max_joint_error_joint + 1);
     if let Some(e) = m.max_tcp_error_mm {
         out += &format!("   max TCP error {e:.3} mm");
     }
@@ -103,10 +90,7 @@ pub fn summary_text(prep: &Prepared, run: &Run) -> String {
         100.0 * m.limits_active_share,
         m.final_gamma
     );
-    let reasons: Vec<String> = reason_shares(m)
-        .iter()
-        .map(|(k, v)| format!("{k} {:.1} %", 100.0 * v))
-        .collect();
+    let reasons: Vec<String> = reason_shares(m).iter().map(|(k, v)| format!("{k} {:.1} %", 100.0 * v)).collect();
     out += &format!("why: {}\n", reasons.join(", "));
     let total: u64 = run.limiting.iter().sum();
     if total > 0 {
@@ -117,10 +101,7 @@ pub fn summary_text(prep: &Prepared, run: &Run) -> String {
             .filter(|(_, c)| **c > 0)
             .map(|(j, c)| format!("q{} {:.0} %", j + 1, 100.0 * *c as f64 / total as f64))
             .collect();
-        out += &format!(
-            "limiting joints (share of saturated periods): {}\n",
-            joints.join(", ")
-        );
+        out += &format!("limiting joints (share of saturated periods): {}\n", joints.join(", "));
     }
     out
 }
@@ -135,13 +116,7 @@ pub fn run_figure(r: &ResultFile, run: &Run) -> Figure {
             x_label: "σ [-]".into(),
             y_label: "dσ/dt [1/s]".into(),
             series: vec![
-                Series::new(
-                    "obtained dσ/dt",
-                    sig.clone(),
-                    s.sigma_dot.clone(),
-                    0,
-                    Stroke::Solid,
-                ),
+                Series::new("obtained dσ/dt", sig.clone(), s.sigma_dot.clone(), 0, Stroke::Solid),
                 Series::new("nominal v1", r.s.clone(), r.v1.clone(), 7, Stroke::Dashed),
             ],
         },
@@ -150,13 +125,7 @@ pub fn run_figure(r: &ResultFile, run: &Run) -> Figure {
             x_label: "σ [-]".into(),
             y_label: "d²σ/dt² [1/s²]".into(),
             series: vec![
-                Series::new(
-                    "obtained d²σ/dt²",
-                    sig.clone(),
-                    s.sigma_ddot.clone(),
-                    1,
-                    Stroke::Solid,
-                ),
+                Series::new("obtained d²σ/dt²", sig.clone(), s.sigma_ddot.clone(), 1, Stroke::Solid),
                 Series::new("nominal v2", r.s.clone(), r.v2.clone(), 7, Stroke::Dashed),
             ],
         },
@@ -178,13 +147,7 @@ pub fn run_figure(r: &ResultFile, run: &Run) -> Figure {
         title: "Velocity profile scaling γ".into(),
         x_label: "σ [-]".into(),
         y_label: "γ [-]".into(),
-        series: vec![Series::new(
-            "γ",
-            sig.clone(),
-            s.gamma.clone(),
-            4,
-            Stroke::Solid,
-        )],
+        series: vec![Series::new("γ", sig.clone(), s.gamma.clone(), 4, Stroke::Solid)],
     });
     let n = s.tau_normalized.first().map_or(0, |v| v.len());
     let mut inputs: Vec<Series> = (0..n)

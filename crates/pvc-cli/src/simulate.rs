@@ -60,17 +60,9 @@ pub struct SimOutputs {
 
 /// Parses `JOINT=FACTOR` (joint 1-based).
 pub fn parse_model_error(s: &str) -> Result<(usize, f64), String> {
-    let (j, f) = s
-        .split_once('=')
-        .ok_or_else(|| format!("`{s}`: expected JOINT=FACTOR, e.g. 1=0.8"))?;
-    let j: usize = j
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{j}` is not a joint number (1, 2, …)"))?;
-    let f: f64 = f
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{f}` is not a number"))?;
+    let (j, f) = s.split_once('=').ok_or_else(|| format!("`{s}`: expected JOINT=FACTOR, e.g. 1=0.8"))?;
+    let j: usize = j.trim().parse().map_err(|_| format!("`{j}` is not a joint number (1, 2, …)"))?;
+    let f: f64 = f.trim().parse().map_err(|_| format!("`{f}` is not a number"))?;
     if j == 0 {
         return Err("joints are numbered from 1".into());
     }
@@ -149,10 +141,7 @@ fn pvc_settings(spec: &PvcSpec, o: &Overrides) -> Result<PvcSettings, CliError> 
         None | Some("exact") => Integrator::ExactConstantAcceleration,
         Some("forward_euler") => Integrator::ForwardEuler,
         Some(x) => {
-            return Err(CliError::invalid(
-                "simulate.pvc.integrator",
-                format!("`{x}`: expected exact or forward_euler"),
-            ))
+            return Err(CliError::invalid("simulate.pvc.integrator", format!("`{x}`: expected exact or forward_euler")))
         }
     };
     s.interpolation = match spec.interpolation.as_deref() {
@@ -164,16 +153,10 @@ fn pvc_settings(spec: &PvcSpec, o: &Overrides) -> Result<PvcSettings, CliError> 
         }
     };
     if let Some(t) = spec.beta_filter_time_constant {
-        problem::check_scalar(
-            "simulate.pvc.beta_filter_time_constant",
-            t,
-            |x| x > 0.0,
-            "> 0 s",
-        )?;
+        problem::check_scalar("simulate.pvc.beta_filter_time_constant", t, |x| x > 0.0, "> 0 s")?;
         s.beta_filter_time_constant = Some(t);
     }
-    s.validate()
-        .map_err(|e| CliError::invalid("simulate.pvc", e.to_string()))?;
+    s.validate().map_err(|e| CliError::invalid("simulate.pvc", e.to_string()))?;
     Ok(s)
 }
 
@@ -192,47 +175,23 @@ struct LoopParts {
 fn loop_parts(prep: &Prepared, o: &Overrides) -> Result<LoopParts, CliError> {
     let n = prep.dof;
     if n > pvc_core::pvc::MAX_DOF {
-        let m = format!(
-            "has {n} joints; the PVC simulates at most {}",
-            pvc_core::pvc::MAX_DOF
-        );
+        let m = format!("has {n} joints; the PVC simulates at most {}", pvc_core::pvc::MAX_DOF);
         return Err(CliError::invalid("path", m));
     }
     let sim = &prep.loaded.problem.simulate;
-    let Some((gain, time_constant)) = build::joint_parameters(&prep.loaded.problem.model, n)?
-    else {
+    let Some((gain, time_constant)) = build::joint_parameters(&prep.loaded.problem.model, n)? else {
         let m = "simulate needs joint models or a diagonal linear model with positive M, D (coupled M, D cannot be simulated yet)";
         return Err(CliError::invalid("model", m));
     };
     if let Some(j) = time_constant.iter().position(|&t| t <= 0.0) {
-        return Err(CliError::invalid(
-            "model.time_constant",
-            format!("joint {}: the plant needs T > 0 s", j + 1),
-        ));
+        return Err(CliError::invalid("model.time_constant", format!("joint {}: the plant needs T > 0 s", j + 1)));
     }
     let c = &sim.controller;
     let kp = problem::per_joint("simulate.controller.kp", &c.kp, n, |_| 20.0)?;
     let ki = problem::per_joint("simulate.controller.ki", &c.ki, n, |_| 1.0)?;
-    let kv = problem::per_joint("simulate.controller.kv", &c.kv, n, |j| {
-        if j < 3 {
-            0.5
-        } else {
-            0.3
-        }
-    })?;
-    let pid = (0..n)
-        .map(|j| PidGains {
-            kp: kp[j],
-            ki: ki[j],
-            kv: kv[j],
-        })
-        .collect();
-    let mut gain_factor = problem::per_joint(
-        "simulate.plant.gain_factor",
-        &sim.plant.gain_factor,
-        n,
-        |_| 1.0,
-    )?;
+    let kv = problem::per_joint("simulate.controller.kv", &c.kv, n, |j| if j < 3 { 0.5 } else { 0.3 })?;
+    let pid = (0..n).map(|j| PidGains { kp: kp[j], ki: ki[j], kv: kv[j] }).collect();
+    let mut gain_factor = problem::per_joint("simulate.plant.gain_factor", &sim.plant.gain_factor, n, |_| 1.0)?;
     for &(j, f) in &o.model_error {
         if j > n {
             return Err(CliError::invalid(
@@ -243,55 +202,23 @@ fn loop_parts(prep: &Prepared, o: &Overrides) -> Result<LoopParts, CliError> {
         gain_factor[j - 1] = f;
     }
     if let Some(j) = gain_factor.iter().position(|&f| f <= 0.0) {
-        return Err(CliError::invalid(
-            "simulate.plant.gain_factor",
-            format!("joint {}: factor must be > 0", j + 1),
-        ));
+        return Err(CliError::invalid("simulate.plant.gain_factor", format!("joint {}: factor must be > 0", j + 1)));
     }
-    let nq = problem::per_joint(
-        "simulate.plant.noise_position",
-        &sim.plant.noise_position,
-        n,
-        |_| 0.0,
-    )?;
-    let nqd = problem::per_joint(
-        "simulate.plant.noise_velocity",
-        &sim.plant.noise_velocity,
-        n,
-        |_| 0.0,
-    )?;
+    let nq = problem::per_joint("simulate.plant.noise_position", &sim.plant.noise_position, n, |_| 0.0)?;
+    let nqd = problem::per_joint("simulate.plant.noise_velocity", &sim.plant.noise_velocity, n, |_| 0.0)?;
     if nq.iter().chain(&nqd).any(|&x| x < 0.0) {
-        return Err(CliError::invalid(
-            "simulate.plant.noise_*",
-            "standard deviations must be ≥ 0",
-        ));
+        return Err(CliError::invalid("simulate.plant.noise_*", "standard deviations must be ≥ 0"));
     }
     let seed = o.seed.or(sim.plant.seed).unwrap_or(1);
-    let noise = nq
-        .iter()
-        .chain(&nqd)
-        .any(|&x| x > 0.0)
-        .then_some((nq, nqd, seed));
+    let noise = nq.iter().chain(&nqd).any(|&x| x > 0.0).then_some((nq, nqd, seed));
     let kinematics = match sim.kinematics.as_deref() {
-        None if n == 6 => Some(Irb140 {
-            tool: sim.tool.unwrap_or([0.0; 3]),
-        }),
+        None if n == 6 => Some(Irb140 { tool: sim.tool.unwrap_or([0.0; 3]) }),
         None | Some("none") => None,
-        Some("irb140") if n == 6 => Some(Irb140 {
-            tool: sim.tool.unwrap_or([0.0; 3]),
-        }),
+        Some("irb140") if n == 6 => Some(Irb140 { tool: sim.tool.unwrap_or([0.0; 3]) }),
         Some("irb140") => {
-            return Err(CliError::invalid(
-                "simulate.kinematics",
-                format!("irb140 needs 6 joints, the path has {n}"),
-            ))
+            return Err(CliError::invalid("simulate.kinematics", format!("irb140 needs 6 joints, the path has {n}")))
         }
-        Some(x) => {
-            return Err(CliError::invalid(
-                "simulate.kinematics",
-                format!("`{x}`: expected irb140 or none"),
-            ))
-        }
+        Some(x) => return Err(CliError::invalid("simulate.kinematics", format!("`{x}`: expected irb140 or none"))),
     };
     if let Some(tool) = sim.tool {
         problem::check_finite("simulate.tool", &tool)?;
@@ -301,44 +228,23 @@ fn loop_parts(prep: &Prepared, o: &Overrides) -> Result<LoopParts, CliError> {
         problem::check_scalar("simulate.t_max", t, |x| x > 0.0, "> 0 s")?;
     }
     let pvc = pvc_settings(&sim.pvc, o)?;
-    Ok(LoopParts {
-        pvc,
-        gain,
-        time_constant,
-        pid,
-        gain_factor,
-        noise,
-        kinematics,
-        t_max,
-    })
+    Ok(LoopParts { pvc, gain, time_constant, pid, gain_factor, noise, kinematics, t_max })
 }
 
 fn profile_result(prep: &Prepared, o: &Overrides, quiet: bool) -> Result<ResultFile, CliError> {
     let Some(file) = &o.result else {
         let sol = crate::solve::run_solver(prep, quiet)?;
-        return Ok(ResultFile::from_solution(
-            &sol,
-            &prep.loaded.file.display().to_string(),
-            &prep.input_unit,
-        ));
+        return Ok(ResultFile::from_solution(&sol, &prep.loaded.file.display().to_string(), &prep.input_unit));
     };
     let r = ResultFile::read(file)?;
     let (s0, sf) = prep.path.path.s_range();
     let (r0, rf) = (r.s[0], r.s[r.s.len() - 1]);
-    let bad = |message: String| CliError::Result {
-        file: file.clone(),
-        message,
-    };
+    let bad = |message: String| CliError::Result { file: file.clone(), message };
     if r.dof != prep.dof {
-        return Err(bad(format!(
-            "is for {} joints, the problem's path has {}",
-            r.dof, prep.dof
-        )));
+        return Err(bad(format!("is for {} joints, the problem's path has {}", r.dof, prep.dof)));
     }
     if (r0 - s0).abs() > 1e-9 || (rf - sf).abs() > 1e-9 {
-        return Err(bad(format!(
-            "profile covers s ∈ [{r0}, {rf}], the path s ∈ [{s0}, {sf}]"
-        )));
+        return Err(bad(format!("profile covers s ∈ [{r0}, {rf}], the path s ∈ [{s0}, {sf}]")));
     }
     Ok(r)
 }
@@ -407,28 +313,19 @@ impl Recorder<'_> {
     fn events(&mut self, rec: &StepRecord) {
         let (t, o) = (rec.t, &rec.pvc);
         if o.reason != self.last_reason {
-            let joint = o
-                .limiting_joint
-                .map(|j| format!(", joint {}", j + 1))
-                .unwrap_or_default();
+            let joint = o.limiting_joint.map(|j| format!(", joint {}", j + 1)).unwrap_or_default();
             let text = format!("{} at σ = {:.4}{joint}", reason_name(o.reason), rec.sigma);
             let level = match o.reason {
                 Reason::Stalled | Reason::InvalidInput | Reason::BoundsInverted => Level::Warning,
                 _ => Level::Info,
             };
-            let important = matches!(
-                o.reason,
-                Reason::Stalled | Reason::InvalidInput | Reason::Stopped | Reason::Stopping
-            );
+            let important =
+                matches!(o.reason, Reason::Stalled | Reason::InvalidInput | Reason::Stopped | Reason::Stopping);
             if important || self.transitions < MAX_TRANSITION_EVENTS {
                 self.put(|log| log.event(t, level, &text));
             } else if self.transitions == MAX_TRANSITION_EVENTS {
                 self.put(|log| {
-                    log.event(
-                        t,
-                        Level::Info,
-                        "further reason changes are not logged (see /pvc/state.reason)",
-                    )
+                    log.event(t, Level::Info, "further reason changes are not logged (see /pvc/state.reason)")
                 });
             }
             self.transitions += 1;
@@ -436,10 +333,7 @@ impl Recorder<'_> {
         }
         if !self.scaling_logged && o.gamma < 1.0 - 1e-9 {
             self.scaling_logged = true;
-            let text = format!(
-                "scaling engaged: γ = {:.4} at σ = {:.4}",
-                o.gamma, rec.sigma
-            );
+            let text = format!("scaling engaged: γ = {:.4} at σ = {:.4}", o.gamma, rec.sigma);
             self.put(|log| log.event(t, Level::Info, &text));
         }
     }
@@ -492,13 +386,7 @@ pub struct Run {
 }
 
 /// `simulate`: the whole command. Returns the stdout text.
-pub fn run(
-    file: &Path,
-    o: &Overrides,
-    out: &SimOutputs,
-    quiet: bool,
-    json: bool,
-) -> Result<String, CliError> {
+pub fn run(file: &Path, o: &Overrides, out: &SimOutputs, quiet: bool, json: bool) -> Result<String, CliError> {
     let prep = prepare(file, o.intervals)?;
     let parts = loop_parts(&prep, o)?;
     for p in [&out.mcap, &out.json].into_iter().flatten() {
@@ -529,10 +417,7 @@ pub fn run(
         finish?;
     }
     if let Some(dir) = &out.plot {
-        std::fs::create_dir_all(dir).map_err(|e| CliError::Write {
-            file: dir.clone(),
-            message: e.to_string(),
-        })?;
+        std::fs::create_dir_all(dir).map_err(|e| CliError::Write { file: dir.clone(), message: e.to_string() })?;
         crate::plot::save(&run_figure(&result, &run), dir, "simulate")?;
     }
     if let Some(p) = &out.json {
@@ -548,10 +433,8 @@ pub fn run(
         return Err(CliError::Simulation(f.clone()));
     }
     if json {
-        return serde_json::to_string_pretty(&summary).map_err(|e| CliError::Write {
-            file: "stdout".into(),
-            message: e.to_string(),
-        });
+        return serde_json::to_string_pretty(&summary)
+            .map_err(|e| CliError::Write { file: "stdout".into(), message: e.to_string() });
     }
     Ok(summary_text(&prep, &run))
 }
@@ -565,37 +448,25 @@ fn simulate(
 ) -> Result<Run, CliError> {
     let n = prep.dof;
     let path: &CliPath = &prep.path.path;
-    let profile = Profile::new(&r.s, &r.v1, &r.v2)
-        .map_err(|e| CliError::Solve(format!("profile unusable: {e:?}")))?;
+    let profile = Profile::new(&r.s, &r.v1, &r.v2).map_err(|e| CliError::Solve(format!("profile unusable: {e:?}")))?;
     let setup = |e: String| CliError::Simulation(format!("setup: {e}"));
     let (s0, _) = profile.s_range();
     let (mut q0, mut dq, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     path.eval(s0, &mut q0, &mut dq, &mut ddq);
-    let controller = ThesisController::new(&parts.gain, &parts.time_constant, &parts.pid)
-        .map_err(|e| setup(e.to_string()))?;
+    let controller =
+        ThesisController::new(&parts.gain, &parts.time_constant, &parts.pid).map_err(|e| setup(e.to_string()))?;
     let mut plant = JointPlant::new(&parts.gain, &parts.time_constant, &q0)
         .and_then(|p| p.with_gain_factors(&parts.gain_factor))
         .and_then(|p| p.with_input_limits(&prep.input_min, &prep.input_max))
         .map_err(|e| setup(e.to_string()))?;
     if let Some((nq, nqd, seed)) = &parts.noise {
-        plant = plant
-            .with_noise(nq, nqd, *seed)
-            .map_err(|e| setup(e.to_string()))?;
+        plant = plant.with_noise(nq, nqd, *seed).map_err(|e| setup(e.to_string()))?;
     }
     let pvc = Pvc::new(parts.pvc, profile.s_range()).map_err(|e| setup(e.to_string()))?;
     // T*: the time-optimal traversal time (before smoothing), the thesis's reference.
-    let t_star = if r.time_optimal > 0.0 {
-        r.time_optimal
-    } else {
-        r.traversal_time
-    };
+    let t_star = if r.time_optimal > 0.0 { r.time_optimal } else { r.traversal_time };
     let t_max = parts.t_max.unwrap_or(10.0 * r.traversal_time + 1.0);
-    let settings = LoopSettings {
-        t_max,
-        settle_time: 0.0,
-        t_star: Some(t_star),
-        ..LoopSettings::default()
-    };
+    let settings = LoopSettings { t_max, settle_time: 0.0, t_star: Some(t_star), ..LoopSettings::default() };
     let mut cl = ClosedLoop::new(
         pvc,
         profile,
@@ -675,12 +546,5 @@ fn simulate(
     if let Some(e) = rec.error.take() {
         return Err(CliError::Log(e));
     }
-    Ok(Run {
-        metrics,
-        series: rec.series,
-        limiting: rec.limiting,
-        t_star,
-        failure,
-        nominal_time: r.traversal_time,
-    })
+    Ok(Run { metrics, series: rec.series, limiting: rec.limiting, t_star, failure, nominal_time: r.traversal_time })
 }

@@ -69,8 +69,7 @@ pub fn prepare(file: &Path, intervals: Option<usize>) -> Result<Prepared, CliErr
     let input_unit = match &p.model {
         ModelSpec::JointModels { .. } => {
             let (k, t) = build::joint_models(&p.model, n)?;
-            let m = JointModels::new(k, t, input_min.clone(), input_max.clone())
-                .map_err(|e| model_err("model", e))?;
+            let m = JointModels::new(k, t, input_min.clone(), input_max.clone()).map_err(|e| model_err("model", e))?;
             pb = pb.with(m);
             "rad/s"
         }
@@ -90,31 +89,14 @@ pub fn prepare(file: &Path, intervals: Option<usize>) -> Result<Prepared, CliErr
     }
     if let Some(a) = &p.limits.acceleration {
         problem::positive_limits("limits.acceleration", a, n)?;
-        pb = pb.with(
-            AccelerationLimits::symmetric(a.clone())
-                .map_err(|e| model_err("limits.acceleration", e))?,
-        );
+        pb = pb.with(AccelerationLimits::symmetric(a.clone()).map_err(|e| model_err("limits.acceleration", e))?);
     }
     let b = &p.boundary;
-    problem::check_scalar(
-        "boundary.start_speed",
-        b.start_speed,
-        |x| x >= 0.0,
-        "≥ 0 1/s",
-    )?;
+    problem::check_scalar("boundary.start_speed", b.start_speed, |x| x >= 0.0, "≥ 0 1/s")?;
     problem::check_scalar("boundary.end_speed", b.end_speed, |x| x >= 0.0, "≥ 0 1/s")?;
     pb = pb.boundary_speeds(b.start_speed, b.end_speed);
     let settings = settings(&loaded)?;
-    Ok(Prepared {
-        loaded,
-        path,
-        dof: n,
-        problem: pb,
-        settings,
-        input_min,
-        input_max,
-        input_unit: input_unit.into(),
-    })
+    Ok(Prepared { loaded, path, dof: n, problem: pb, settings, input_min, input_max, input_unit: input_unit.into() })
 }
 
 fn pvc_opt_matrix(v: &[f64], n: usize) -> nalgebra::DMatrix<f64> {
@@ -136,30 +118,21 @@ fn model_err(field: &str, e: pvc_opt::ModelError) -> CliError {
 fn settings(loaded: &Loaded) -> Result<SolveSettings, CliError> {
     let p = &loaded.problem;
     if p.grid.intervals < 2 {
-        return Err(CliError::invalid(
-            "grid.intervals",
-            format!("is {}; must be ≥ 2", p.grid.intervals),
-        ));
+        return Err(CliError::invalid("grid.intervals", format!("is {}; must be ≥ 2", p.grid.intervals)));
     }
     let backend = match p.grid.backend.as_deref() {
         None | Some("auto") => Backend::Auto,
         Some("socp") => Backend::Socp,
         Some("reachability") => Backend::Reachability,
         Some(o) => {
-            return Err(CliError::invalid(
-                "grid.backend",
-                format!("`{o}`: expected auto, socp or reachability"),
-            ))
+            return Err(CliError::invalid("grid.backend", format!("`{o}`: expected auto, socp or reachability")))
         }
     };
     let smoothing = match &p.smoothing {
         None => None,
         Some(s) => {
             problem::check_scalar("smoothing.time_slack", s.time_slack, |x| x > 0.0, "> 0")?;
-            let mut out = SmoothingSettings {
-                epsilon: s.time_slack,
-                ..SmoothingSettings::default()
-            };
+            let mut out = SmoothingSettings { epsilon: s.time_slack, ..SmoothingSettings::default() };
             if let Some(w) = s.weight_acceleration {
                 problem::check_scalar("smoothing.weight_acceleration", w, |x| x >= 0.0, "≥ 0")?;
                 out.weight_acceleration = w;
@@ -171,12 +144,7 @@ fn settings(loaded: &Loaded) -> Result<SolveSettings, CliError> {
             Some(out)
         }
     };
-    Ok(SolveSettings {
-        intervals: p.grid.intervals,
-        backend,
-        smoothing,
-        ..SolveSettings::default()
-    })
+    Ok(SolveSettings { intervals: p.grid.intervals, backend, smoothing, ..SolveSettings::default() })
 }
 
 /// Runs the solver (with a spinner after a second), mapping its errors to one message.
@@ -189,16 +157,8 @@ pub fn run_solver(prep: &Prepared, quiet: bool) -> Result<Solution, CliError> {
 
 fn solve_message(e: &SolveError) -> String {
     match e {
-        SolveError::Infeasible {
-            s,
-            index,
-            label,
-            reason,
-        } => {
-            let row = label
-                .as_ref()
-                .map(row_name)
-                .unwrap_or_else(|| "the constraints".into());
+        SolveError::Infeasible { s, index, label, reason } => {
+            let row = label.as_ref().map(row_name).unwrap_or_else(|| "the constraints".into());
             format!("infeasible at s = {s:.4} (grid point {index}): {row} cannot be met — {reason}")
         }
         other => other.to_string(),
@@ -218,12 +178,8 @@ pub fn run(file: &Path, out: &Outputs, quiet: bool, json: bool) -> Result<String
     let result = ResultFile::from_solution(&sol, &file.display().to_string(), &prep.input_unit);
     write_outputs(&prep, &result, out)?;
     if json {
-        return serde_json::to_string_pretty(&summary_json(&prep, &result)).map_err(|e| {
-            CliError::Write {
-                file: "stdout".into(),
-                message: e.to_string(),
-            }
-        });
+        return serde_json::to_string_pretty(&summary_json(&prep, &result))
+            .map_err(|e| CliError::Write { file: "stdout".into(), message: e.to_string() });
     }
     Ok(summary_text(&prep, &result) + &refinement_text(&sol))
 }
@@ -255,29 +211,20 @@ pub fn check_plot_dir(dir: &Path) -> Result<(), CliError> {
 
 fn write_outputs(prep: &Prepared, result: &ResultFile, out: &Outputs) -> Result<(), CliError> {
     if let Some(p) = &out.json {
-        let text = serde_json::to_string_pretty(result).map_err(|e| CliError::Write {
-            file: p.clone(),
-            message: e.to_string(),
-        })?;
+        let text = serde_json::to_string_pretty(result)
+            .map_err(|e| CliError::Write { file: p.clone(), message: e.to_string() })?;
         crate::output::write_atomic(p, text.as_bytes())?;
     }
     if let Some(p) = &out.csv {
         crate::output::write_atomic(p, result.csv().as_bytes())?;
     }
     if let Some(dir) = &out.plot {
-        std::fs::create_dir_all(dir).map_err(|e| CliError::Write {
-            file: dir.clone(),
-            message: e.to_string(),
-        })?;
+        std::fs::create_dir_all(dir).map_err(|e| CliError::Write { file: dir.clone(), message: e.to_string() })?;
         crate::plot::save(&profile_figure(result, &prep.input_unit), dir, "solve")?;
     }
     if let Some(p) = &out.mcap {
         let mut log = pvc_log::RunLog::create(p, &crate::simulate::run_info(prep, "solve"))?;
-        log.event(
-            0.0,
-            pvc_log::Level::Info,
-            &format!("solved: T = {:.4} s", result.traversal_time),
-        )?;
+        log.event(0.0, pvc_log::Level::Info, &format!("solved: T = {:.4} s", result.traversal_time))?;
         crate::simulate::log_nominal(&mut log, result)?;
         log.summary(summary_entries(result))?;
         log.finish()?;
@@ -288,10 +235,7 @@ fn write_outputs(prep: &Prepared, result: &ResultFile, out: &Outputs) -> Result<
 /// The solve's summary figures (MCAP `summary` metadata).
 pub fn summary_entries(r: &ResultFile) -> std::collections::BTreeMap<String, String> {
     let mut m = std::collections::BTreeMap::new();
-    m.insert(
-        "optimal_traversal_time".into(),
-        format!("{}", r.traversal_time),
-    );
+    m.insert("optimal_traversal_time".into(), format!("{}", r.traversal_time));
     m.insert("time_optimal".into(), format!("{}", r.time_optimal));
     m.insert("solve_status".into(), r.status.clone());
     m.insert("intervals".into(), r.intervals.to_string());

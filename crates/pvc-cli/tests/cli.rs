@@ -41,10 +41,8 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 
 /// Only the files the test itself created are in `dir`.
 fn assert_only(dir: &Path, names: &[&str]) {
-    let mut found: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
+    let mut found: Vec<String> =
+        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
     found.sort();
     let mut want: Vec<String> = names.iter().map(|s| s.to_string()).collect();
     want.sort();
@@ -68,11 +66,7 @@ fn solve_fails(dir: &Path, problem: &Path, code: i32, needles: &[&str]) {
         assert = assert.stderr(predicate::str::contains(*n));
     }
     let stderr = String::from_utf8(assert.get_output().stderr.clone()).unwrap();
-    assert_eq!(
-        stderr.trim().lines().count(),
-        1,
-        "one message expected, got:\n{stderr}"
-    );
+    assert_eq!(stderr.trim().lines().count(), 1, "one message expected, got:\n{stderr}");
     assert!(!dir.join("out.json").exists() && !dir.join("out.mcap").exists());
 }
 
@@ -92,32 +86,17 @@ fn thesis_2axis_time_matches_the_closed_form_phase_plane_solution() {
         .arg(&out)
         .assert()
         .success();
-    let r: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     let t = r["traversal_time"].as_f64().unwrap();
-    assert!(
-        (t - t_exact).abs() / t_exact < 0.02,
-        "T = {t} s, closed form {t_exact} s"
-    );
-    assert!(
-        t >= t_exact * (1.0 - 1e-6),
-        "a discrete profile cannot beat the continuous optimum: {t} < {t_exact}"
-    );
+    assert!((t - t_exact).abs() / t_exact < 0.02, "T = {t} s, closed form {t_exact} s");
+    assert!(t >= t_exact * (1.0 - 1e-6), "a discrete profile cannot beat the continuous optimum: {t} < {t_exact}");
     assert_eq!(r["status"], "solved");
     for key in ["s", "v1", "v2", "tau"] {
         assert_eq!(r[key].as_array().unwrap().len(), 101, "{key}");
     }
     // the peak speed is v*
-    let vmax = r["v1"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .fold(0.0, f64::max);
-    assert!(
-        (vmax - v).abs() / v < 0.02,
-        "peak v1 {vmax}, closed form {v}"
-    );
+    let vmax = r["v1"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).fold(0.0, f64::max);
+    assert!((vmax - v).abs() / v < 0.02, "peak v1 {vmax}, closed form {v}");
 }
 
 #[test]
@@ -145,10 +124,7 @@ fn thesis_2axis_simulation_follows_the_profile_and_writes_every_output() {
         .arg(d.join("run.mcap"))
         .assert()
         .success()
-        .stdout(
-            predicate::str::contains("/pvc/state")
-                .and(predicate::str::contains("/profile/nominal")),
-        );
+        .stdout(predicate::str::contains("/pvc/state").and(predicate::str::contains("/profile/nominal")));
 }
 
 #[test]
@@ -194,51 +170,29 @@ fn irb140_example_solves_and_simulates_from_its_result_file() {
 #[test]
 fn a_missing_problem_file_is_named() {
     let dir = tempfile::tempdir().unwrap();
-    solve_fails(
-        dir.path(),
-        &dir.path().join("nope.toml"),
-        2,
-        &["nope.toml", "cannot read problem file"],
-    );
+    solve_fails(dir.path(), &dir.path().join("nope.toml"), 2, &["nope.toml", "cannot read problem file"]);
     assert_only(dir.path(), &[]);
 }
 
 #[test]
 fn malformed_toml_gives_line_and_column() {
     let dir = tempfile::tempdir().unwrap();
-    let p = write(
-        dir.path(),
-        "bad.toml",
-        "[path]\nkind = \"line\"\nstart = [0.0, \n",
-    );
-    solve_fails(
-        dir.path(),
-        &p,
-        2,
-        &["bad.toml", "line 3, column 14", "unclosed array"],
-    );
+    let p = write(dir.path(), "bad.toml", "[path]\nkind = \"line\"\nstart = [0.0, \n");
+    solve_fails(dir.path(), &p, 2, &["bad.toml", "line 3, column 14", "unclosed array"]);
     assert_only(dir.path(), &["bad.toml"]);
 }
 
 #[test]
 fn an_unknown_field_is_an_error_not_ignored() {
     let dir = tempfile::tempdir().unwrap();
-    let p = write(
-        dir.path(),
-        "p.toml",
-        &TWO_AXIS.replace("intervals = 40", "intervals = 40\nintervalz = 3"),
-    );
+    let p = write(dir.path(), "p.toml", &TWO_AXIS.replace("intervals = 40", "intervals = 40\nintervalz = 3"));
     solve_fails(dir.path(), &p, 2, &["unknown field `intervalz`", "line "]);
 }
 
 #[test]
 fn a_missing_field_is_named() {
     let dir = tempfile::tempdir().unwrap();
-    let p = write(
-        dir.path(),
-        "p.toml",
-        &TWO_AXIS.replace("input_max = [1.0, 1.0]", "velocity = [1.0, 1.0]"),
-    );
+    let p = write(dir.path(), "p.toml", &TWO_AXIS.replace("input_max = [1.0, 1.0]", "velocity = [1.0, 1.0]"));
     solve_fails(dir.path(), &p, 2, &["missing field `input_max`"]);
 }
 
@@ -256,55 +210,24 @@ fn a_csv_with_a_bad_row_names_its_line() {
         "kind = \"csv\"\nfile = \"path.csv\"\ntolerance = 1e-3",
     );
     let p = write(dir.path(), "p.toml", &problem);
-    solve_fails(
-        dir.path(),
-        &p,
-        2,
-        &["path.csv", "line 12", "q2", "not a number"],
-    );
+    solve_fails(dir.path(), &p, 2, &["path.csv", "line 12", "q2", "not a number"]);
 }
 
 #[test]
 fn a_joint_count_mismatch_between_path_and_model_is_reported() {
     let dir = tempfile::tempdir().unwrap();
-    let p = write(
-        dir.path(),
-        "p.toml",
-        &TWO_AXIS.replace("end = [4.0, 1.0]", "end = [4.0, 1.0, 2.0]"),
-    );
+    let p = write(dir.path(), "p.toml", &TWO_AXIS.replace("end = [4.0, 1.0]", "end = [4.0, 1.0, 2.0]"));
     solve_fails(dir.path(), &p, 2, &["path.end", "3 entries", "2 joints"]);
-    let p = write(
-        dir.path(),
-        "q.toml",
-        &TWO_AXIS.replace("input_max = [1.0, 1.0]", "input_max = [1.0, 1.0, 1.0]"),
-    );
-    solve_fails(
-        dir.path(),
-        &p,
-        2,
-        &["limits.input_max", "3 entries", "2 joints"],
-    );
+    let p = write(dir.path(), "q.toml", &TWO_AXIS.replace("input_max = [1.0, 1.0]", "input_max = [1.0, 1.0, 1.0]"));
+    solve_fails(dir.path(), &p, 2, &["limits.input_max", "3 entries", "2 joints"]);
 }
 
 #[test]
 fn non_finite_numbers_are_refused() {
     let dir = tempfile::tempdir().unwrap();
-    let p = write(
-        dir.path(),
-        "p.toml",
-        &TWO_AXIS.replace("end = [4.0, 1.0]", "end = [nan, 1.0]"),
-    );
-    solve_fails(
-        dir.path(),
-        &p,
-        2,
-        &["path.end", "joint 1", "not a finite number"],
-    );
-    let p = write(
-        dir.path(),
-        "q.toml",
-        &TWO_AXIS.replace("input_max = [1.0, 1.0]", "input_max = [1.0, inf]"),
-    );
+    let p = write(dir.path(), "p.toml", &TWO_AXIS.replace("end = [4.0, 1.0]", "end = [nan, 1.0]"));
+    solve_fails(dir.path(), &p, 2, &["path.end", "joint 1", "not a finite number"]);
+    let p = write(dir.path(), "q.toml", &TWO_AXIS.replace("input_max = [1.0, 1.0]", "input_max = [1.0, inf]"));
     solve_fails(dir.path(), &p, 2, &["limits.input_max", "joint 2"]);
 }
 
@@ -314,28 +237,16 @@ fn a_lower_limit_not_below_the_upper_is_refused() {
     let p = write(
         dir.path(),
         "p.toml",
-        &TWO_AXIS.replace(
-            "input_max = [1.0, 1.0]",
-            "input_max = [1.0, 1.0]\ninput_min = [-1.0, 1.0]",
-        ),
+        &TWO_AXIS.replace("input_max = [1.0, 1.0]", "input_max = [1.0, 1.0]\ninput_min = [-1.0, 1.0]"),
     );
-    solve_fails(
-        dir.path(),
-        &p,
-        2,
-        &["joint 2", "lower limit 1 ≥ upper limit 1"],
-    );
+    solve_fails(dir.path(), &p, 2, &["joint 2", "lower limit 1 ≥ upper limit 1"]);
 }
 
 #[test]
 fn an_infeasible_problem_says_where_and_which_joint() {
     let dir = tempfile::tempdir().unwrap();
     // at ṡ = 10 the damping alone needs |τ1| = 4·0.5·10 = 20 > 1 at s = 0
-    let p = write(
-        dir.path(),
-        "p.toml",
-        &format!("{TWO_AXIS}\n[boundary]\nstart_speed = 10.0\n"),
-    );
+    let p = write(dir.path(), "p.toml", &format!("{TWO_AXIS}\n[boundary]\nstart_speed = 10.0\n"));
     solve_fails(dir.path(), &p, 3, &["infeasible", "s = 0.0000", "q"]);
 }
 
@@ -352,9 +263,7 @@ fn an_mcap_path_in_a_missing_directory_fails_before_any_work() {
         .assert()
         .failure()
         .code(2)
-        .stderr(
-            predicate::str::contains("no_such_dir").and(predicate::str::contains("does not exist")),
-        );
+        .stderr(predicate::str::contains("no_such_dir").and(predicate::str::contains("does not exist")));
     assert_only(dir.path(), &["p.toml"]);
 }
 
@@ -372,19 +281,11 @@ fn a_run_that_fails_half_way_leaves_a_finished_mcap_with_the_error() {
         .failure()
         .code(4)
         .stderr(predicate::str::contains("did not reach the end"));
-    let out = cli()
-        .arg("inspect")
-        .arg(&mcap)
-        .arg("--json")
-        .assert()
-        .success();
+    let out = cli().arg("inspect").arg(&mcap).arg("--json").assert().success();
     let info: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
     let last = info["events"].as_array().unwrap().last().unwrap().clone();
     assert_eq!(last["level"], 4);
-    assert!(last["message"]
-        .as_str()
-        .unwrap()
-        .contains("did not reach the end"));
+    assert!(last["message"].as_str().unwrap().contains("did not reach the end"));
     assert_eq!(info["metadata"]["summary"]["reached_end"], "false");
     assert_only(dir.path(), &["p.toml", "run.mcap"]);
 }
@@ -399,10 +300,7 @@ fn inspect_refuses_a_file_that_is_not_a_finished_mcap() {
         .assert()
         .failure()
         .code(2)
-        .stderr(
-            predicate::str::contains("x.mcap")
-                .and(predicate::str::contains("not a readable, finished MCAP")),
-        );
+        .stderr(predicate::str::contains("x.mcap").and(predicate::str::contains("not a readable, finished MCAP")));
 }
 
 #[test]

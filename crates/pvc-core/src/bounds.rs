@@ -43,13 +43,8 @@ pub struct AccelBounds {
 
 impl AccelBounds {
     /// No bound at all: `(−∞, +∞)`.
-    pub const UNBOUNDED: Self = Self {
-        lower: f64::NEG_INFINITY,
-        upper: f64::INFINITY,
-        lower_joint: None,
-        upper_joint: None,
-        issue: None,
-    };
+    pub const UNBOUNDED: Self =
+        Self { lower: f64::NEG_INFINITY, upper: f64::INFINITY, lower_joint: None, upper_joint: None, issue: None };
 
     /// `σ̈min > σ̈max`: no `σ̈` satisfies every joint's limits (thesis §4.7).
     pub fn inverted(&self) -> bool {
@@ -138,7 +133,13 @@ mod tests {
     fn overall_bounds_take_the_tightest_joint_each_side() {
         // joint 0: [−2, 2]; joint 1: β1 = 1, β2 = 0.5, τ ∈ [−1, 1] → [−1.5, 0.5];
         // joint 2: β1 = −0.5, β2 = 0, τ ∈ [−1, 2] → [−4, 2]; joint 3: β1 = 0 → unbounded
-        let b = acceleration_bounds(&[2.0, 1.0, -0.5, 0.0], &[1.0, 0.5, 0.0, 9.0], &[-3.0, -1.0, -1.0, -1.0], &[5.0, 1.0, 2.0, 1.0], 1e-9);
+        let b = acceleration_bounds(
+            &[2.0, 1.0, -0.5, 0.0],
+            &[1.0, 0.5, 0.0, 9.0],
+            &[-3.0, -1.0, -1.0, -1.0],
+            &[5.0, 1.0, 2.0, 1.0],
+            1e-9,
+        );
         assert_eq!((b.lower, b.upper), (-1.5, 0.5));
         assert_eq!((b.lower_joint, b.upper_joint), (Some(1), Some(1)));
         assert!(!b.inverted());

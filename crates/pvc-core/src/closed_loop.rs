@@ -431,7 +431,8 @@ where
         // 3. β1, β2
         self.controller.beta(&r, &rec.q_meas[..n], &qd_meas[..n], &mut rec.beta1[..n], &mut rec.beta2[..n]);
         // 4. PVC step: σ̈_k, state advanced by h
-        rec.pvc = self.pvc.step(&self.profile, &rec.beta1[..n], &rec.beta2[..n], &self.tau_min[..n], &self.tau_max[..n]);
+        rec.pvc =
+            self.pvc.step(&self.profile, &rec.beta1[..n], &rec.beta2[..n], &self.tau_min[..n], &self.tau_max[..n]);
         // 5.–7. input, plant, integrators
         self.controller.input(rec.pvc.sigma_ddot, &rec.beta1[..n], &rec.beta2[..n], &mut rec.tau[..n]);
         self.plant.step(&rec.tau[..n], self.h);

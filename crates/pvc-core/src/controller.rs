@@ -136,7 +136,9 @@ impl core::fmt::Display for ControllerError {
             Self::Dimension { expected, got } => {
                 write!(f, "controller: expected {expected} joints (1..={MAX_DOF}), got {got}")
             }
-            Self::Model { joint } => write!(f, "controller: joint {joint} needs a finite non-zero K and a finite T >= 0 s"),
+            Self::Model { joint } => {
+                write!(f, "controller: joint {joint} needs a finite non-zero K and a finite T >= 0 s")
+            }
             Self::Gain { joint } => write!(f, "controller: PID gains of joint {joint} must be finite"),
         }
     }

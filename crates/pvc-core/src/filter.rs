@@ -22,7 +22,12 @@ impl BetaFilter {
     /// Inputs are not checked here: [`PvcSettings::validate`](crate::pvc::PvcSettings::validate)
     /// does that.
     pub fn new(time_constant: f64, h: f64) -> Self {
-        Self { coefficient: 1.0 - libm::exp(-h / time_constant), beta1: [0.0; MAX_DOF], beta2: [0.0; MAX_DOF], primed: false }
+        Self {
+            coefficient: 1.0 - libm::exp(-h / time_constant),
+            beta1: [0.0; MAX_DOF],
+            beta2: [0.0; MAX_DOF],
+            primed: false,
+        }
     }
 
     /// The smoothing coefficient `c = 1 − exp(−h/T)` in `(0, 1]`.

@@ -65,7 +65,15 @@ pub struct Irb140Options {
 
 impl Default for Irb140Options {
     fn default() -> Self {
-        Self { gain: GAIN, time_constant: TIME_CONSTANT, gain_factors: [1.0; 6], noise_std: (0.0, 0.0), seed: 0, tcp_error: true, loop_settings: LoopSettings::default() }
+        Self {
+            gain: GAIN,
+            time_constant: TIME_CONSTANT,
+            gain_factors: [1.0; 6],
+            noise_std: (0.0, 0.0),
+            seed: 0,
+            tcp_error: true,
+            loop_settings: LoopSettings::default(),
+        }
     }
 }
 
@@ -116,7 +124,8 @@ pub fn standard_loop<'a, P: HintedPath>(
     path.eval(s0, &mut q0, &mut dq, &mut ddq);
     let hi = input_limit();
     let lo = hi.map(|x| -x);
-    let controller = ThesisController::new(&options.gain, &options.time_constant, &pid_gains()).map_err(SetupError::Controller)?;
+    let controller =
+        ThesisController::new(&options.gain, &options.time_constant, &pid_gains()).map_err(SetupError::Controller)?;
     let (sq, sqd) = options.noise_std;
     let plant = JointPlant::new(&options.gain, &options.time_constant, &q0)
         .and_then(|p| p.with_gain_factors(&options.gain_factors))

@@ -13,8 +13,8 @@
 // Joint-indexed loops over several parallel arrays read like the equations.
 #![allow(clippy::needless_range_loop)]
 
-use crate::rng::Rng;
 use crate::pvc::MAX_DOF;
+use crate::rng::Rng;
 
 /// A simulated process stepped at the control period.
 pub trait Plant {
@@ -48,9 +48,13 @@ pub enum PlantError {
 impl core::fmt::Display for PlantError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match *self {
-            Self::Dimension { expected, got } => write!(f, "plant: expected {expected} joints (1..={MAX_DOF}), got {got}"),
+            Self::Dimension { expected, got } => {
+                write!(f, "plant: expected {expected} joints (1..={MAX_DOF}), got {got}")
+            }
             Self::Gain { joint } => write!(f, "plant: gain K of joint {joint} must be finite and non-zero"),
-            Self::TimeConstant { joint } => write!(f, "plant: time constant T of joint {joint} must be finite and > 0 s"),
+            Self::TimeConstant { joint } => {
+                write!(f, "plant: time constant T of joint {joint} must be finite and > 0 s")
+            }
             Self::InputLimits { joint } => write!(f, "plant: input limits of joint {joint} need min <= max"),
             Self::Value { joint } => write!(f, "plant: non-finite state or invalid noise level at joint {joint}"),
         }
@@ -244,7 +248,8 @@ impl Plant for JointPlant {
         for j in 0..self.n.min(input.len()) {
             let ku = self.gain[j] * self.saturate(j, input[j]);
             let dw = self.qd[j] - ku;
-            let (q, w) = (self.q[j] + ku * h + dw * self.time_constant[j] * self.one_minus_decay[j], ku + dw * self.decay[j]);
+            let (q, w) =
+                (self.q[j] + ku * h + dw * self.time_constant[j] * self.one_minus_decay[j], ku + dw * self.decay[j]);
             // Saturated inputs keep the state finite; an infinite limit with an infinite
             // input could not, so such a step leaves the joint unchanged.
             if q.is_finite() && w.is_finite() {

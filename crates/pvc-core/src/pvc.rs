@@ -67,8 +67,8 @@
 
 use crate::bounds::{acceleration_bounds, AccelBounds};
 use crate::filter::BetaFilter;
-use crate::integrator::{advance, advance_gamma};
 pub use crate::integrator::Integrator;
+use crate::integrator::{advance, advance_gamma};
 use crate::profile::Profile;
 use core::fmt;
 
@@ -232,7 +232,9 @@ pub enum PvcError {
 impl fmt::Display for PvcError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::InvalidSetting { name, value, expected } => write!(f, "PVC setting `{name}` = {value}: expected {expected}"),
+            Self::InvalidSetting { name, value, expected } => {
+                write!(f, "PVC setting `{name}` = {value}: expected {expected}")
+            }
             Self::InvalidRange { s0, sf } => write!(f, "PVC path range [{s0}, {sf}]: expected finite s0 < sf"),
         }
     }
@@ -263,7 +265,12 @@ impl PvcSettings {
         }
         check("stall_steps", f64::from(self.stall_steps), self.stall_steps >= 1, "at least 1 step")?;
         check("stall_speed", self.stall_speed, finite_nonneg(self.stall_speed), "finite speed >= 0")?;
-        check("accel_limit", self.accel_limit, self.accel_limit.is_finite() && self.accel_limit > 0.0, "finite limit > 0")
+        check(
+            "accel_limit",
+            self.accel_limit,
+            self.accel_limit.is_finite() && self.accel_limit > 0.0,
+            "finite limit > 0",
+        )
     }
 }
 
@@ -524,7 +531,14 @@ impl Pvc {
     /// measurements; `tau_min`, `tau_max` are the input limits (`±∞` allowed on the open side).
     /// Returns `σ̈` for this period with the state it was computed at, and advances `σ, σ̇, γ`
     /// by `h`. Never panics; every output is finite.
-    pub fn step(&mut self, profile: &Profile<'_>, beta1: &[f64], beta2: &[f64], tau_min: &[f64], tau_max: &[f64]) -> PvcOutput {
+    pub fn step(
+        &mut self,
+        profile: &Profile<'_>,
+        beta1: &[f64],
+        beta2: &[f64],
+        tau_min: &[f64],
+        tau_max: &[f64],
+    ) -> PvcOutput {
         if !self.enabled {
             self.sigma_dot = 0.0;
             return self.rest_output(profile, Reason::Off);
@@ -553,7 +567,11 @@ impl Pvc {
     /// [`PvcSettings::terminal_landing`]); call after [`Self::profile_at`] at the current `σ`.
     fn landing_applies(&self, profile: &Profile<'_>) -> bool {
         let (s, v1, _) = profile.tables();
-        self.settings.terminal_landing && self.sigma_dot > 0.0 && self.segment == s.len() - 2 && v1[s.len() - 1] == 0.0 && self.sigma < self.sf
+        self.settings.terminal_landing
+            && self.sigma_dot > 0.0
+            && self.segment == s.len() - 2
+            && v1[s.len() - 1] == 0.0
+            && self.sigma < self.sf
     }
 
     /// The landing's command from eq. 3.14's `u`, with `l = −σ̇² / (2 (sf − σ))` the constant
@@ -596,7 +614,11 @@ impl Pvc {
         }
         let sd = if adv.sigma_dot >= 0.0 { adv.sigma_dot.min(SIGMA_DOT_LIMIT) } else { 0.0 };
         // (−0 from a stop at rest reads as 0)
-        let sdd_applied = if adv.sigma_ddot.is_finite() && adv.sigma_ddot != 0.0 { adv.sigma_ddot.clamp(-s.accel_limit, s.accel_limit) } else { 0.0 };
+        let sdd_applied = if adv.sigma_ddot.is_finite() && adv.sigma_ddot != 0.0 {
+            adv.sigma_ddot.clamp(-s.accel_limit, s.accel_limit)
+        } else {
+            0.0
+        };
         let still = sdd_applied <= 0.0 && (sigma == sigma0 || sd <= s.stall_speed);
         self.still_steps = if still && !stopping { self.still_steps.saturating_add(1) } else { 0 };
         self.sigma = sigma;

@@ -21,7 +21,18 @@ fn trapezoid(a: f64, n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>, f64) {
     let s: Vec<f64> = (0..=n).map(|i| i as f64 / n as f64).collect();
     let b = |x: f64| 2.0 * a * x.min(0.3).min(1.0 - x).max(0.0);
     let v1: Vec<f64> = s.iter().map(|&x| b(x).sqrt()).collect();
-    let v2: Vec<f64> = s.iter().map(|&x| if x < 0.3 { a } else if x < 0.7 { 0.0 } else { -a }).collect();
+    let v2: Vec<f64> = s
+        .iter()
+        .map(|&x| {
+            if x < 0.3 {
+                a
+            } else if x < 0.7 {
+                0.0
+            } else {
+                -a
+            }
+        })
+        .collect();
     let vc = (0.6 * a).sqrt();
     (s, v1, v2, 2.0 * vc / a + 0.4 / vc)
 }
@@ -70,7 +81,8 @@ fn saturation_follows_listing_d6() {
 fn inverted_step(policy: BoundsPolicy) -> PvcOutput {
     let (s, v1, v2) = flat();
     let p = Profile::new(&s, &v1, &v2).unwrap();
-    let mut pvc = Pvc::new(linear(PvcSettings { bounds_policy: policy, ..PvcSettings::default() }), (0.0, 10.0)).unwrap();
+    let mut pvc =
+        Pvc::new(linear(PvcSettings { bounds_policy: policy, ..PvcSettings::default() }), (0.0, 10.0)).unwrap();
     pvc.set_state(1.0, 1.0, 1.0);
     pvc.step(&p, &[0.01, 1.0], &[1.5, 0.0], &[-1.0, -2.0], &[1.0, 2.0])
 }
@@ -176,9 +188,19 @@ fn forward_euler_matches_the_hand_unrolled_thesis_recurrence_bit_for_bit() {
     for k in 0..400 {
         let (a, b) = p.lookup(&mut cursor, sigma);
         let u = b + 0.5 * alpha * (a * a - sd * sd); // γ = 1
-        let sdd = if u < -lim { -lim } else if u > lim { lim } else { u };
+        let sdd = if u < -lim {
+            -lim
+        } else if u > lim {
+            lim
+        } else {
+            u
+        };
         let o = double_integrator(&mut pvc, &p, lim);
-        assert_eq!((o.sigma.to_bits(), o.sigma_dot.to_bits(), o.sigma_ddot.to_bits()), (sigma.to_bits(), sd.to_bits(), sdd.to_bits()), "step {k}");
+        assert_eq!(
+            (o.sigma.to_bits(), o.sigma_dot.to_bits(), o.sigma_ddot.to_bits()),
+            (sigma.to_bits(), sd.to_bits(), sdd.to_bits()),
+            "step {k}"
+        );
         sigma += h * sd;
         sd += h * sdd;
     }
@@ -231,7 +253,9 @@ fn a_stall_short_of_sf_is_reported_and_held_at_rest() {
     pvc.set_state(0.5, 0.0, 1.0);
     let out: Vec<PvcOutput> = (0..12).map(|_| double_integrator(&mut pvc, &p, 10.0)).collect();
     assert!(out[..9].iter().all(|o| o.reason == Reason::Nominal));
-    assert!(out[9..].iter().all(|o| o.reason == Reason::Stalled && o.sigma == 0.5 && o.sigma_dot == 0.0 && o.sigma_ddot == 0.0));
+    assert!(out[9..]
+        .iter()
+        .all(|o| o.reason == Reason::Stalled && o.sigma == 0.5 && o.sigma_dot == 0.0 && o.sigma_ddot == 0.0));
     assert!(pvc.stalled() && !pvc.finished());
 }
 
@@ -382,7 +406,8 @@ fn landing_lets_a_slow_entry_reach_sf_where_eq_3_14_stops_short() {
     let p = Profile::new(&s, &v1, &v2).unwrap();
     let slow = 0.5 * 0.016f64.sqrt();
     for landing in [true, false] {
-        let mut pvc = Pvc::for_profile(PvcSettings { terminal_landing: landing, ..PvcSettings::default() }, &p).unwrap();
+        let mut pvc =
+            Pvc::for_profile(PvcSettings { terminal_landing: landing, ..PvcSettings::default() }, &p).unwrap();
         pvc.set_state(0.992, slow, 1.0);
         let (_, out) = run(&mut pvc, &p, 100.0, 5_000);
         if landing {
@@ -476,7 +501,11 @@ fn scheme_comparison_table() {
     for h in [0.004, 0.0005] {
         for (name, st) in rows {
             let (ratio, finished, _, sigma, sd) = open_loop(PvcSettings { h, ..st });
-            let end = if finished { std::format!("at sf, σ̇ = {sd:.1e}/s in the last period") } else { std::format!("stalled at σ = {sigma:.6}") };
+            let end = if finished {
+                std::format!("at sf, σ̇ = {sd:.1e}/s in the last period")
+            } else {
+                std::format!("stalled at σ = {sigma:.6}")
+            };
             std::println!("| {name} | {} | {ratio:.4} | {end} |", h * 1e3);
         }
     }
@@ -490,7 +519,8 @@ fn hardest_joint_ignores_a_joint_that_sigma_ddot_barely_moves() {
     let (s, v1, v2) = flat();
     let p = Profile::new(&s, &v1, &v2).unwrap();
     let step = |policy: BoundsPolicy| {
-        let mut pvc = Pvc::new(linear(PvcSettings { bounds_policy: policy, ..PvcSettings::default() }), (0.0, 10.0)).unwrap();
+        let mut pvc =
+            Pvc::new(linear(PvcSettings { bounds_policy: policy, ..PvcSettings::default() }), (0.0, 10.0)).unwrap();
         pvc.set_state(1.0, 1.0, 1.0);
         pvc.step(&p, &[1e-4, 1.0], &[0.2, 0.0], &[-0.1, -2.0], &[0.1, 2.0])
     };

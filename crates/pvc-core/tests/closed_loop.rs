@@ -17,7 +17,10 @@ use pvc_core::plant::{JointPlant, Plant};
 use pvc_core::pvc::{PvcSettings, Reason};
 
 fn options(t_star: f64) -> Irb140Options {
-    Irb140Options { loop_settings: LoopSettings { t_max: 30.0, t_star: Some(t_star), ..LoopSettings::default() }, ..Default::default() }
+    Irb140Options {
+        loop_settings: LoopSettings { t_max: 30.0, t_star: Some(t_star), ..LoopSettings::default() },
+        ..Default::default()
+    }
 }
 
 #[test]
@@ -42,7 +45,11 @@ fn feasible_profile_is_followed_in_the_profiles_own_time() {
         assert!(max_tau_ratio < 0.9, "α = {alpha}: inputs up to {max_tau_ratio} of their limits");
         assert_eq!(m.limits_active_share, 0.0, "α = {alpha}");
         // exact integration of the profile's own model: ends within 0.1 % of T*
-        assert!((m.traversal_time / t_star - 1.0).abs() < 1e-3, "α = {alpha}: T = {} vs T* = {t_star}", m.traversal_time);
+        assert!(
+            (m.traversal_time / t_star - 1.0).abs() < 1e-3,
+            "α = {alpha}: T = {} vs T* = {t_star}",
+            m.traversal_time
+        );
         // feed-forward through the exact model: sub-millimetre tracking
         let tcp = m.max_tcp_error_mm.unwrap();
         assert!(tcp < 0.5, "α = {alpha}: TCP error {tcp} mm");
@@ -94,7 +101,9 @@ impl BitHash {
 impl pvc_core::closed_loop::Sink for BitHash {
     fn record(&mut self, r: &StepRecord) {
         self.1 += 1;
-        for x in [r.t, r.sigma, r.sigma_dot, r.pvc.sigma_ddot, r.pvc.gamma, r.pvc.u, r.pvc.lower, r.pvc.upper, r.joint_error] {
+        for x in
+            [r.t, r.sigma, r.sigma_dot, r.pvc.sigma_ddot, r.pvc.gamma, r.pvc.u, r.pvc.lower, r.pvc.upper, r.joint_error]
+        {
             self.eat(x);
         }
         for j in 0..r.dof {
@@ -109,7 +118,12 @@ impl pvc_core::closed_loop::Sink for BitHash {
 fn noisy_run(seed: u64) -> (u64, u64, pvc_core::closed_loop::RunMetrics) {
     let fx = Fixture::new(40, 201, 3.0);
     let (path, profile) = (fx.path(), fx.profile());
-    let opts = Irb140Options { noise_std: (1e-4, 1e-3), seed, gain_factors: [0.8, 1.0, 1.0, 1.1, 1.0, 1.0], ..options(fx.t_star()) };
+    let opts = Irb140Options {
+        noise_std: (1e-4, 1e-3),
+        seed,
+        gain_factors: [0.8, 1.0, 1.0, 1.1, 1.0, 1.0],
+        ..options(fx.t_star())
+    };
     let settings = PvcSettings { alpha: 500.0, k: 50.0, ..PvcSettings::default() };
     let mut lp = irb140::standard_loop(&path, profile, settings, &opts).unwrap();
     let mut h = BitHash(0xcbf2_9ce4_8422_2325, 0);
@@ -133,7 +147,8 @@ fn two_runs_with_the_same_inputs_are_bit_identical() {
 fn time_limit_ends_a_run_that_cannot_finish() {
     let fx = Fixture::new(40, 201, 5.0);
     let (path, profile) = (fx.path(), fx.profile());
-    let opts = Irb140Options { loop_settings: LoopSettings { t_max: 1.0, ..LoopSettings::default() }, ..Default::default() };
+    let opts =
+        Irb140Options { loop_settings: LoopSettings { t_max: 1.0, ..LoopSettings::default() }, ..Default::default() };
     let mut lp = irb140::standard_loop(&path, profile, PvcSettings::default(), &opts).unwrap();
     let m = lp.run(&mut NullSink);
     assert_eq!(m.outcome, Some(Outcome::TimeLimit));
@@ -198,7 +213,17 @@ fn mismatched_parts_are_rejected() {
     let p = JointPlant::new(&irb140::GAIN, &irb140::TIME_CONSTANT, &[0.0; 6]).unwrap();
     let pvc = Pvc::new(PvcSettings::default(), (0.0, 1.0)).unwrap();
     let lim = input_limit();
-    let r = ClosedLoop::new(pvc.clone(), profile, &path, c, p.clone(), Some(Irb140::default()), &lim, &lim, LoopSettings::default());
+    let r = ClosedLoop::new(
+        pvc.clone(),
+        profile,
+        &path,
+        c,
+        p.clone(),
+        Some(Irb140::default()),
+        &lim,
+        &lim,
+        LoopSettings::default(),
+    );
     assert!(matches!(r, Err(LoopError::Dimension { expected: 6, got: 5 })));
     let c = ThesisController::new(&irb140::GAIN, &irb140::TIME_CONSTANT, &irb140::pid_gains()).unwrap();
     let mut bad = lim;

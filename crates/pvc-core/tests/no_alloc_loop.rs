@@ -23,20 +23,11 @@ fn closed_loop_runs_without_a_single_heap_allocation() {
         gain_factors: [0.8, 1.0, 1.0, 1.0, 1.0, 1.0],
         noise_std: (1e-5, 1e-4),
         seed: 3,
-        loop_settings: LoopSettings {
-            t_max: 20.0,
-            settle_time: 0.2,
-            t_star: Some(fx.t_star()),
-            stop_on_stall: true,
-        },
+        loop_settings: LoopSettings { t_max: 20.0, settle_time: 0.2, t_star: Some(fx.t_star()), stop_on_stall: true },
         ..Default::default()
     };
-    let settings = PvcSettings {
-        alpha: 500.0,
-        k: 50.0,
-        beta_filter_time_constant: Some(0.01),
-        ..PvcSettings::default()
-    };
+    let settings =
+        PvcSettings { alpha: 500.0, k: 50.0, beta_filter_time_constant: Some(0.01), ..PvcSettings::default() };
     let mut lp = irb140::standard_loop(&path, profile, settings, &opts).unwrap();
     let mut steps = 0u64;
     let mut sigma_sum = 0.0;

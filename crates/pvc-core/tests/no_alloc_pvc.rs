@@ -15,21 +15,14 @@ fn pvc_step_does_not_allocate() {
     let n = 200;
     let s: Vec<f64> = (0..=n).map(|i| i as f64 / n as f64).collect();
     let v1: Vec<f64> = s.iter().map(|&x| (std::f64::consts::PI * x).sin()).collect();
-    let v2: Vec<f64> = s
-        .iter()
-        .map(|&x| 0.5 * std::f64::consts::PI * (2.0 * std::f64::consts::PI * x).sin())
-        .collect();
+    let v2: Vec<f64> = s.iter().map(|&x| 0.5 * std::f64::consts::PI * (2.0 * std::f64::consts::PI * x).sin()).collect();
     let p = Profile::new(&s, &v1, &v2).unwrap();
     let beta1 = [0.3, -0.2, 0.1, 0.05, -0.02, 0.01];
     let beta2 = [0.1, 0.2, -0.1, 0.0, 0.05, -0.05];
     let (lo, hi) = ([-1.0; 6], [1.0; 6]);
     let hostile = [f64::NAN, f64::INFINITY, 1e300, -1e-300, 0.0, 1.0];
     let mut pvcs = Vec::new();
-    for policy in [
-        BoundsPolicy::PassThrough,
-        BoundsPolicy::Decelerate,
-        BoundsPolicy::HardestJoint,
-    ] {
+    for policy in [BoundsPolicy::PassThrough, BoundsPolicy::Decelerate, BoundsPolicy::HardestJoint] {
         for integrator in [Integrator::ForwardEuler, Integrator::ExactConstantAcceleration] {
             for interpolation in [Interpolation::Linear, Interpolation::SquaredSpeed] {
                 let settings = PvcSettings {

@@ -76,25 +76,43 @@ fn profile_strategy() -> impl Strategy<Value = (Vec<f64>, Vec<f64>, Vec<f64>)> {
 
 fn settings_strategy() -> impl Strategy<Value = PvcSettings> {
     (
-        (1e-4f64..0.05, prop_oneof![Just(0.0), 0.0f64..1000.0], prop_oneof![Just(0.0), 0.0f64..100.0], prop_oneof![Just(0.0), 0.0f64..1e-3]),
+        (
+            1e-4f64..0.05,
+            prop_oneof![Just(0.0), 0.0f64..1000.0],
+            prop_oneof![Just(0.0), 0.0f64..100.0],
+            prop_oneof![Just(0.0), 0.0f64..1e-3],
+        ),
         (0usize..3, any::<bool>(), any::<bool>(), any::<bool>()),
-        (prop::option::of(1e-3f64..1.0), 1u32..50, prop_oneof![Just(1e6), 1.0f64..1e3], 0.0f64..1e-3, prop_oneof![Just(1e-6), 0.0f64..1e-3]),
+        (
+            prop::option::of(1e-3f64..1.0),
+            1u32..50,
+            prop_oneof![Just(1e6), 1.0f64..1e3],
+            0.0f64..1e-3,
+            prop_oneof![Just(1e-6), 0.0f64..1e-3],
+        ),
     )
-        .prop_map(|((h, alpha, k, sfeps), (policy, euler, linear, landing), (filter, stall_steps, accel_limit, tol, stall_speed))| PvcSettings {
-            h,
-            alpha,
-            k,
-            sfeps,
-            beta1_tolerance: tol,
-            bounds_policy: [BoundsPolicy::PassThrough, BoundsPolicy::Decelerate, BoundsPolicy::HardestJoint][policy],
-            integrator: if euler { Integrator::ForwardEuler } else { Integrator::ExactConstantAcceleration },
-            interpolation: if linear { Interpolation::Linear } else { Interpolation::SquaredSpeed },
-            beta_filter_time_constant: filter,
-            stall_steps,
-            stall_speed,
-            accel_limit,
-            terminal_landing: landing,
-        })
+        .prop_map(
+            |(
+                (h, alpha, k, sfeps),
+                (policy, euler, linear, landing),
+                (filter, stall_steps, accel_limit, tol, stall_speed),
+            )| PvcSettings {
+                h,
+                alpha,
+                k,
+                sfeps,
+                beta1_tolerance: tol,
+                bounds_policy: [BoundsPolicy::PassThrough, BoundsPolicy::Decelerate, BoundsPolicy::HardestJoint]
+                    [policy],
+                integrator: if euler { Integrator::ForwardEuler } else { Integrator::ExactConstantAcceleration },
+                interpolation: if linear { Interpolation::Linear } else { Interpolation::SquaredSpeed },
+                beta_filter_time_constant: filter,
+                stall_steps,
+                stall_speed,
+                accel_limit,
+                terminal_landing: landing,
+            },
+        )
 }
 
 fn case_strategy() -> impl Strategy<Value = Case> {
@@ -129,8 +147,11 @@ fn hostile_run(case: &Case, seed: u64, steps: usize) -> Result<Vec<[u64; 10]>, T
     for k in 0..steps {
         let n = (rng.next() % 8) as usize;
         let lens = if rng.next() % 20 < 1 { [n, n + 1, n, n] } else { [n; 4] };
-        let fill = |len: usize, rng: &mut Rng| -> Vec<f64> { (0..len).map(|_| if finite_only { rng.extreme() } else { rng.hostile() }).collect() };
-        let (b1, b2, lo, hi) = (fill(lens[0], &mut rng), fill(lens[1], &mut rng), fill(lens[2], &mut rng), fill(lens[3], &mut rng));
+        let fill = |len: usize, rng: &mut Rng| -> Vec<f64> {
+            (0..len).map(|_| if finite_only { rng.extreme() } else { rng.hostile() }).collect()
+        };
+        let (b1, b2, lo, hi) =
+            (fill(lens[0], &mut rng), fill(lens[1], &mut rng), fill(lens[2], &mut rng), fill(lens[3], &mut rng));
         if rng.next() % 50 < 1 {
             pvc.set_enabled(!pvc.enabled());
         }
@@ -140,7 +161,11 @@ fn hostile_run(case: &Case, seed: u64, steps: usize) -> Result<Vec<[u64; 10]>, T
         prop_assert!(o.sigma >= last_sigma && o.sigma <= sf, "step {k}: σ = {} after {last_sigma}", o.sigma);
         prop_assert!(pvc.sigma() >= o.sigma && pvc.sigma() <= sf, "step {k}: next σ = {}", pvc.sigma());
         prop_assert!(o.sigma_dot >= 0.0 && pvc.sigma_dot() >= 0.0, "step {k}: σ̇ < 0, {o:?}");
-        prop_assert!((0.0..=1.0).contains(&o.gamma) && (0.0..=1.0).contains(&pvc.gamma()), "step {k}: γ = {}", pvc.gamma());
+        prop_assert!(
+            (0.0..=1.0).contains(&o.gamma) && (0.0..=1.0).contains(&pvc.gamma()),
+            "step {k}: γ = {}",
+            pvc.gamma()
+        );
         prop_assert!(o.sigma_ddot.abs() <= case.settings.accel_limit);
         last_sigma = o.sigma;
         log.push(bits(&o));

@@ -32,8 +32,7 @@ mod writer;
 pub use read::{inspect, EventInfo, LogInfo, TopicInfo};
 pub use record::{joints_message, normalize, reason_name, state_message, tcp_message};
 pub use topics::{
-    foxglove_log_schema, layout, units, Joints, Level, LogMessage, NominalPoint, PvcState, RunInfo,
-    RunLog, TcpError, Timestamp, TOPIC_JOINTS, TOPIC_LOG, TOPIC_NOMINAL, TOPIC_STATE,
-    TOPIC_TCP_ERROR,
+    foxglove_log_schema, layout, units, Joints, Level, LogMessage, NominalPoint, PvcState, RunInfo, RunLog, TcpError,
+    Timestamp, TOPIC_JOINTS, TOPIC_LOG, TOPIC_NOMINAL, TOPIC_STATE, TOPIC_TCP_ERROR,
 };
 pub use writer::{seconds_to_ns, Channel, LogError, McapLog, MESSAGE_ENCODING, SCHEMA_ENCODING};

@@ -59,14 +59,8 @@ fn ns_to_s(ns: u64) -> f64 {
 
 /// Reads the log at `path`.
 pub fn inspect(path: &Path) -> Result<LogInfo, LogError> {
-    let buf = std::fs::read(path).map_err(|source| LogError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let bad = |e: mcap::McapError| LogError::NotMcap {
-        path: path.to_path_buf(),
-        reason: e.to_string(),
-    };
+    let buf = std::fs::read(path).map_err(|source| LogError::Io { path: path.to_path_buf(), source })?;
+    let bad = |e: mcap::McapError| LogError::NotMcap { path: path.to_path_buf(), reason: e.to_string() };
     let summary = mcap::Summary::read(&buf).map_err(bad)?;
     let Some(summary) = summary else {
         return Err(LogError::NotMcap {
@@ -81,11 +75,8 @@ pub fn inspect(path: &Path) -> Result<LogInfo, LogError> {
     }
     let mut topics: BTreeMap<u16, TopicInfo> = BTreeMap::new();
     for (id, ch) in &summary.channels {
-        let (schema_name, schema_encoding) = ch
-            .schema
-            .as_ref()
-            .map(|s| (s.name.clone(), s.encoding.clone()))
-            .unwrap_or_default();
+        let (schema_name, schema_encoding) =
+            ch.schema.as_ref().map(|s| (s.name.clone(), s.encoding.clone())).unwrap_or_default();
         let info = TopicInfo {
             topic: ch.topic.clone(),
             schema_name,
@@ -115,22 +106,12 @@ pub fn inspect(path: &Path) -> Result<LogInfo, LogError> {
         }
         if message.channel.topic == TOPIC_LOG {
             if let Ok(log) = serde_json::from_slice::<LogMessage>(&message.data) {
-                events.push(EventInfo {
-                    time: t,
-                    level: log.level,
-                    message: log.message,
-                });
+                events.push(EventInfo { time: t, level: log.level, message: log.message });
             }
         }
     }
     let mut topics: Vec<TopicInfo> = topics.into_values().collect();
     topics.sort_by(|a, b| a.topic.cmp(&b.topic));
     let time_span = span.map(|(a, b)| (ns_to_s(a), ns_to_s(b)));
-    Ok(LogInfo {
-        topics,
-        messages: total,
-        time_span,
-        metadata,
-        events,
-    })
+    Ok(LogInfo { topics, messages: total, time_span, metadata, events })
 }

@@ -62,14 +62,7 @@ pub fn joints_message(r: &StepRecord, lo: &[f64], hi: &[f64]) -> Joints {
 pub fn tcp_message(r: &StepRecord) -> Option<TcpError> {
     r.tcp_error_mm.map(|e| {
         let [x, y, z] = e.map(|v| v * 1e-3);
-        TcpError {
-            t: r.t,
-            sigma: r.sigma,
-            x,
-            y,
-            z,
-            norm: (x * x + y * y + z * z).sqrt(),
-        }
+        TcpError { t: r.t, sigma: r.sigma, x, y, z, norm: (x * x + y * y + z * z).sqrt() }
     })
 }
 

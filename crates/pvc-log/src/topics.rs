@@ -176,39 +176,14 @@ fn state_fields() -> Vec<Field> {
         ("sigma", Num, "1", "path parameter σ"),
         ("sigma_dot", Num, "1/s", "σ̇"),
         ("sigma_ddot", Num, "1/s^2", "σ̈ applied (eq. 3.14 saturated)"),
-        (
-            "gamma",
-            Num,
-            "1",
-            "velocity profile scaling γ (appendix D.7)",
-        ),
-        (
-            "u",
-            Num,
-            "1/s^2",
-            "unsaturated path acceleration u (eq. 3.14)",
-        ),
+        ("gamma", Num, "1", "velocity profile scaling γ (appendix D.7)"),
+        ("u", Num, "1/s^2", "unsaturated path acceleration u (eq. 3.14)"),
         ("sigma_ddot_min", Num, "1/s^2", "lower bound σ̈min (eq. 3.5)"),
         ("sigma_ddot_max", Num, "1/s^2", "upper bound σ̈max (eq. 3.5)"),
         ("v1_nominal", Num, "1/s", "nominal velocity profile v1(σ)"),
-        (
-            "v2_nominal",
-            Num,
-            "1/s^2",
-            "nominal acceleration profile v2(σ)",
-        ),
-        (
-            "limits_active",
-            Bool,
-            "",
-            "σ̈ saturated at a bound (appendix D.6)",
-        ),
-        (
-            "reason",
-            Str,
-            "",
-            "why the PVC left the nominal profile this period",
-        ),
+        ("v2_nominal", Num, "1/s^2", "nominal acceleration profile v2(σ)"),
+        ("limits_active", Bool, "", "σ̈ saturated at a bound (appendix D.6)"),
+        ("reason", Str, "", "why the PVC left the nominal profile this period"),
     ]
 }
 
@@ -222,12 +197,7 @@ fn joints_fields() -> Vec<Field> {
         ("dq_ref", Nums, "rad/s", "reference velocities f'(σ)σ̇"),
         ("dq", Nums, "rad/s", "measured velocities"),
         ("error", Nums, "rad", "position error q_ref − q"),
-        (
-            "input",
-            Nums,
-            "input",
-            "actuator input (rad/s for velocity-reference joint models, N·m for torque)",
-        ),
+        ("input", Nums, "input", "actuator input (rad/s for velocity-reference joint models, N·m for torque)"),
         ("input_min", Nums, "input", "lower input limits"),
         ("input_max", Nums, "input", "upper input limits"),
         ("input_normalized", Nums, "1", "input relative to its limit"),
@@ -239,12 +209,7 @@ fn tcp_fields() -> Vec<Field> {
     vec![
         ("t", Num, "s", "simulated time"),
         ("sigma", Num, "1", "path parameter σ"),
-        (
-            "x",
-            Num,
-            "m",
-            "TCP error along base x (reference − measured)",
-        ),
+        ("x", Num, "m", "TCP error along base x (reference − measured)"),
         ("y", Num, "m", "TCP error along base y"),
         ("z", Num, "m", "TCP error along base z"),
         ("norm", Num, "m", "Euclidean norm of the TCP error"),
@@ -254,33 +219,19 @@ fn tcp_fields() -> Vec<Field> {
 fn nominal_fields() -> Vec<Field> {
     use Kind::*;
     vec![
-        (
-            "t",
-            Num,
-            "s",
-            "nominal time at which the optimal profile reaches s",
-        ),
+        ("t", Num, "s", "nominal time at which the optimal profile reaches s"),
         ("s", Num, "1", "grid point s_k"),
         ("v1", Num, "1/s", "optimal velocity profile v1 = ṡ"),
         ("v2", Num, "1/s^2", "optimal acceleration profile v2 = s̈"),
         ("tau", Nums, "input", "inputs τ_i"),
-        (
-            "tau_normalized",
-            Nums,
-            "1",
-            "inputs relative to their limits",
-        ),
+        ("tau_normalized", Nums, "1", "inputs relative to their limits"),
     ]
 }
 
 fn object_schema(title: &str, description: &str, fields: &[Field]) -> Value {
     let mut props = serde_json::Map::new();
     for (name, kind, unit, desc) in fields {
-        let text = if unit.is_empty() {
-            desc.to_string()
-        } else {
-            format!("{desc} [{unit}]")
-        };
+        let text = if unit.is_empty() { desc.to_string() } else { format!("{desc} [{unit}]") };
         let v = match kind {
             Kind::Num => json!({"type": "number", "description": text}),
             Kind::Bool => json!({"type": "boolean", "description": text}),
@@ -323,38 +274,22 @@ pub fn layout() -> Vec<(&'static str, &'static str, Value)> {
         (
             TOPIC_STATE,
             "pvc.PvcState",
-            object_schema(
-                "pvc.PvcState",
-                "PVC state after one control period",
-                &state_fields(),
-            ),
+            object_schema("pvc.PvcState", "PVC state after one control period", &state_fields()),
         ),
         (
             TOPIC_JOINTS,
             "pvc.Joints",
-            object_schema(
-                "pvc.Joints",
-                "Joint references, measurements and inputs",
-                &joints_fields(),
-            ),
+            object_schema("pvc.Joints", "Joint references, measurements and inputs", &joints_fields()),
         ),
         (
             TOPIC_TCP_ERROR,
             "pvc.TcpError",
-            object_schema(
-                "pvc.TcpError",
-                "Tool centre point error in the base frame",
-                &tcp_fields(),
-            ),
+            object_schema("pvc.TcpError", "Tool centre point error in the base frame", &tcp_fields()),
         ),
         (
             TOPIC_NOMINAL,
             "pvc.NominalPoint",
-            object_schema(
-                "pvc.NominalPoint",
-                "One grid point of the optimal profile",
-                &nominal_fields(),
-            ),
+            object_schema("pvc.NominalPoint", "One grid point of the optimal profile", &nominal_fields()),
         ),
         (TOPIC_LOG, "foxglove.Log", foxglove_log_schema()),
     ]
@@ -416,19 +351,11 @@ impl RunLog {
         meta.insert("problem".into(), info.problem_text.clone());
         meta.insert("joints".into(), info.joints.to_string());
         meta.insert("input_unit".into(), info.input_unit.clone());
-        meta.insert(
-            "time_base".into(),
-            "simulated time, s from the start of the run".into(),
-        );
+        meta.insert("time_base".into(), "simulated time, s from the start of the run".into());
         meta.insert("pvc_version".into(), env!("CARGO_PKG_VERSION").into());
         meta.extend(info.extra.clone());
         log.metadata("pvc", meta)?;
-        Ok(Self {
-            log,
-            channels: BTreeMap::new(),
-            last_time: 0.0,
-            errors: 0,
-        })
+        Ok(Self { log, channels: BTreeMap::new(), last_time: 0.0, errors: 0 })
     }
 
     /// The path the finished log will have.
@@ -440,13 +367,8 @@ impl RunLog {
         if let Some(c) = self.channels.get(topic) {
             return Ok(*c);
         }
-        let (_, name, schema) = layout()
-            .into_iter()
-            .find(|(t, _, _)| *t == topic)
-            .unwrap_or((topic, "", Value::Null));
-        let c = self
-            .log
-            .add_channel(topic, name, &schema, &BTreeMap::new())?;
+        let (_, name, schema) = layout().into_iter().find(|(t, _, _)| *t == topic).unwrap_or((topic, "", Value::Null));
+        let c = self.log.add_channel(topic, name, &schema, &BTreeMap::new())?;
         self.channels.insert(topic, c);
         Ok(c)
     }
@@ -483,10 +405,7 @@ impl RunLog {
     /// Logs an event (`foxglove.Log` on `/log`) at time `t` (s).
     pub fn event(&mut self, t: f64, level: Level, message: &str) -> Result<(), LogError> {
         let ns = crate::writer::seconds_to_ns(t).unwrap_or(0);
-        let timestamp = Timestamp {
-            sec: ns / 1_000_000_000,
-            nsec: (ns % 1_000_000_000) as u32,
-        };
+        let timestamp = Timestamp { sec: ns / 1_000_000_000, nsec: (ns % 1_000_000_000) as u32 };
         let msg = LogMessage {
             timestamp,
             level: level as u8,

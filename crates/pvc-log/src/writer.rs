@@ -109,39 +109,18 @@ impl McapLog {
             _ => PathBuf::from("."),
         };
         if !dir.is_dir() {
-            return Err(LogError::MissingDirectory {
-                path: path.to_path_buf(),
-                dir,
-            });
+            return Err(LogError::MissingDirectory { path: path.to_path_buf(), dir });
         }
-        let name = path
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let io_err = |source| LogError::Io {
-            path: path.to_path_buf(),
-            source,
-        };
-        let temp = tempfile::Builder::new()
-            .prefix(&format!(".{name}."))
-            .suffix(".part")
-            .tempfile_in(&dir)
-            .map_err(io_err)?;
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let io_err = |source| LogError::Io { path: path.to_path_buf(), source };
+        let temp =
+            tempfile::Builder::new().prefix(&format!(".{name}.")).suffix(".part").tempfile_in(&dir).map_err(io_err)?;
         let (file, temp) = temp.into_parts();
-        let options =
-            mcap::WriteOptions::new().library(concat!("pvc-log ", env!("CARGO_PKG_VERSION")));
+        let options = mcap::WriteOptions::new().library(concat!("pvc-log ", env!("CARGO_PKG_VERSION")));
         let writer = options
             .create(BufWriter::new(file))
-            .map_err(|source| LogError::Mcap {
-                path: path.to_path_buf(),
-                source,
-            })?;
-        Ok(Self {
-            writer: Some(writer),
-            temp: Some(temp),
-            dest: path.to_path_buf(),
-            topics: BTreeMap::new(),
-        })
+            .map_err(|source| LogError::Mcap { path: path.to_path_buf(), source })?;
+        Ok(Self { writer: Some(writer), temp: Some(temp), dest: path.to_path_buf(), topics: BTreeMap::new() })
     }
 
     /// The path the finished log will have.
@@ -150,10 +129,7 @@ impl McapLog {
     }
 
     fn mcap_err(&self, source: mcap::McapError) -> LogError {
-        LogError::Mcap {
-            path: self.dest.clone(),
-            source,
-        }
+        LogError::Mcap { path: self.dest.clone(), source }
     }
 
     fn writer(&mut self) -> &mut mcap::Writer<BufWriter<File>> {
@@ -174,40 +150,25 @@ impl McapLog {
         let w = self.writer();
         let schema_id = w.add_schema(schema_name, SCHEMA_ENCODING, data.as_bytes());
         let schema_id = schema_id.map_err(|e| self.mcap_err(e))?;
-        let id = self
-            .writer()
-            .add_channel(schema_id, topic, MESSAGE_ENCODING, metadata);
+        let id = self.writer().add_channel(schema_id, topic, MESSAGE_ENCODING, metadata);
         let id = id.map_err(|e| self.mcap_err(e))?;
         self.topics.insert(id, (topic.to_string(), 0));
         Ok(Channel { id })
     }
 
     /// Writes `message` as JSON on `channel` at log (and publish) time `time` seconds.
-    pub fn write<T: Serialize + ?Sized>(
-        &mut self,
-        channel: Channel,
-        time: f64,
-        message: &T,
-    ) -> Result<(), LogError> {
+    pub fn write<T: Serialize + ?Sized>(&mut self, channel: Channel, time: f64, message: &T) -> Result<(), LogError> {
         let (topic, seq) = self.topics.get(&channel.id).cloned().unwrap_or_default();
         let Some(ns) = seconds_to_ns(time) else {
-            return Err(LogError::BadTime {
-                path: self.dest.clone(),
-                topic,
-                time,
-            });
+            return Err(LogError::BadTime { path: self.dest.clone(), topic, time });
         };
         let data = serde_json::to_vec(message).map_err(|source| LogError::Json {
             path: self.dest.clone(),
             topic: topic.clone(),
             source,
         })?;
-        let header = mcap::records::MessageHeader {
-            channel_id: channel.id,
-            sequence: seq,
-            log_time: ns,
-            publish_time: ns,
-        };
+        let header =
+            mcap::records::MessageHeader { channel_id: channel.id, sequence: seq, log_time: ns, publish_time: ns };
         let r = self.writer().write_to_known_channel(&header, &data);
         r.map_err(|e| self.mcap_err(e))?;
         if let Some(entry) = self.topics.get_mut(&channel.id) {
@@ -217,15 +178,8 @@ impl McapLog {
     }
 
     /// Writes a metadata record `name` with string entries.
-    pub fn metadata(
-        &mut self,
-        name: &str,
-        entries: BTreeMap<String, String>,
-    ) -> Result<(), LogError> {
-        let record = mcap::records::Metadata {
-            name: name.to_string(),
-            metadata: entries,
-        };
+    pub fn metadata(&mut self, name: &str, entries: BTreeMap<String, String>) -> Result<(), LogError> {
+        let record = mcap::records::Metadata { name: name.to_string(), metadata: entries };
         let r = self.writer().write_metadata(&record);
         r.map_err(|e| self.mcap_err(e))
     }
@@ -238,15 +192,9 @@ impl McapLog {
 
     fn finish_inner(&mut self) -> Result<PathBuf, LogError> {
         let dest = self.dest.clone();
-        let io_err = |source| LogError::Io {
-            path: dest.clone(),
-            source,
-        };
+        let io_err = |source| LogError::Io { path: dest.clone(), source };
         if let Some(mut writer) = self.writer.take() {
-            writer.finish().map_err(|source| LogError::Mcap {
-                path: dest.clone(),
-                source,
-            })?;
+            writer.finish().map_err(|source| LogError::Mcap { path: dest.clone(), source })?;
             let mut buf = writer.into_inner();
             buf.flush().map_err(io_err)?;
             let file = buf.into_inner().map_err(|e| io_err(e.into_error()))?;

@@ -2,9 +2,7 @@
 
 use std::collections::BTreeMap;
 
-use pvc_log::{
-    inspect, Joints, Level, LogError, McapLog, NominalPoint, PvcState, RunInfo, RunLog, TcpError,
-};
+use pvc_log::{inspect, Joints, Level, LogError, McapLog, NominalPoint, PvcState, RunInfo, RunLog, TcpError};
 
 fn run_info() -> RunInfo {
     RunInfo {
@@ -25,54 +23,21 @@ fn messages_counts_and_time_span_read_back() {
     log.event(0.0, Level::Info, "started").unwrap();
     for k in 0..10 {
         let t = 0.004 * k as f64;
-        log.state(&PvcState {
-            t,
-            sigma: 0.01 * k as f64,
-            ..PvcState::default()
-        })
-        .unwrap();
-        log.joints(&Joints {
-            t,
-            q: vec![1.0, 2.0],
-            ..Joints::default()
-        })
-        .unwrap();
-        log.tcp_error(&TcpError {
-            t,
-            ..TcpError::default()
-        })
-        .unwrap();
+        log.state(&PvcState { t, sigma: 0.01 * k as f64, ..PvcState::default() }).unwrap();
+        log.joints(&Joints { t, q: vec![1.0, 2.0], ..Joints::default() }).unwrap();
+        log.tcp_error(&TcpError { t, ..TcpError::default() }).unwrap();
     }
-    log.nominal(&NominalPoint {
-        t: 0.5,
-        s: 1.0,
-        ..NominalPoint::default()
-    })
-    .unwrap();
+    log.nominal(&NominalPoint { t: 0.5, s: 1.0, ..NominalPoint::default() }).unwrap();
     log.event(0.036, Level::Error, "stopped").unwrap();
-    log.summary(BTreeMap::from([(
-        "traversal_time".to_string(),
-        "0.036".to_string(),
-    )]))
-    .unwrap();
+    log.summary(BTreeMap::from([("traversal_time".to_string(), "0.036".to_string())])).unwrap();
     assert_eq!(log.finish().unwrap(), path);
 
     let info = inspect(&path).unwrap();
     assert_eq!(info.messages, 33); // 3 × 10 per period + 1 nominal + 2 events
-    let counts: BTreeMap<_, _> = info
-        .topics
-        .iter()
-        .map(|t| (t.topic.as_str(), t.messages))
-        .collect();
+    let counts: BTreeMap<_, _> = info.topics.iter().map(|t| (t.topic.as_str(), t.messages)).collect();
     assert_eq!(
         counts,
-        BTreeMap::from([
-            ("/joints", 10),
-            ("/log", 2),
-            ("/profile/nominal", 1),
-            ("/pvc/state", 10),
-            ("/tcp_error", 10)
-        ])
+        BTreeMap::from([("/joints", 10), ("/log", 2), ("/profile/nominal", 1), ("/pvc/state", 10), ("/tcp_error", 10)])
     );
     for t in &info.topics {
         assert_eq!(t.schema_encoding, "jsonschema");
@@ -95,11 +60,7 @@ fn a_log_dropped_unfinished_is_still_a_valid_file() {
     let path = dir.path().join("failed.mcap");
     {
         let mut log = RunLog::create(&path, &run_info()).unwrap();
-        log.state(&PvcState {
-            t: 0.1,
-            ..PvcState::default()
-        })
-        .unwrap();
+        log.state(&PvcState { t: 0.1, ..PvcState::default() }).unwrap();
         log.event(0.1, Level::Error, "failed half way").unwrap();
         // dropped here without finish()
     }
@@ -116,10 +77,7 @@ fn nothing_is_visible_at_the_destination_before_finish() {
     assert!(!path.exists());
     log.finish().unwrap();
     assert!(path.exists());
-    let names: Vec<_> = std::fs::read_dir(dir.path())
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
+    let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(names.len(), 1, "temporary file left behind: {names:?}");
 }
 
@@ -136,17 +94,7 @@ fn a_missing_directory_is_named_and_nothing_is_created() {
 fn negative_or_non_finite_times_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let mut log = RunLog::create(&dir.path().join("r.mcap"), &run_info()).unwrap();
-    let err = log
-        .state(&PvcState {
-            t: f64::NAN,
-            ..PvcState::default()
-        })
-        .unwrap_err();
+    let err = log.state(&PvcState { t: f64::NAN, ..PvcState::default() }).unwrap_err();
     assert!(matches!(err, LogError::BadTime { .. }));
-    assert!(log
-        .state(&PvcState {
-            t: -1.0,
-            ..PvcState::default()
-        })
-        .is_err());
+    assert!(log.state(&PvcState { t: -1.0, ..PvcState::default() }).is_err());
 }

@@ -32,7 +32,11 @@ fn main() {
         t0.elapsed().as_secs_f64()
     );
     section("Thesis PVC (forward Euler, pass-through, linear tables)", &setup, &sims::thesis_cases(sims::thesis_pvc));
-    section("Our defaults (exact integration, Decelerate, squared-speed tables)", &setup, &sims::thesis_cases(sims::our_pvc));
+    section(
+        "Our defaults (exact integration, Decelerate, squared-speed tables)",
+        &setup,
+        &sims::thesis_cases(sims::our_pvc),
+    );
     section("Integrator alone", &setup, &sims::integrator_cases());
     section("Bounds policy alone, with measurement noise", &setup, &sims::policy_cases());
 }

@@ -44,7 +44,14 @@ fn usage() -> String {
 }
 
 fn parse_args() -> Result<Args, String> {
-    let mut args = Args { fixture: Fixture::Limits, intervals: 1000, backend: Backend::Socp, repeat: 1, export: None, solver_tolerance: None };
+    let mut args = Args {
+        fixture: Fixture::Limits,
+        intervals: 1000,
+        backend: Backend::Socp,
+        repeat: 1,
+        export: None,
+        solver_tolerance: None,
+    };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
         let mut value = || it.next().ok_or_else(|| format!("{flag} needs a value\n{}", usage()));
@@ -67,7 +74,8 @@ fn parse_args() -> Result<Args, String> {
             "--solver-tolerance" => {
                 let v = value()?;
                 let tol = v.parse::<f64>().ok().filter(|t| t.is_finite() && *t > 0.0);
-                args.solver_tolerance = Some(tol.ok_or_else(|| format!("--solver-tolerance wants a number > 0, got {v:?}"))?);
+                args.solver_tolerance =
+                    Some(tol.ok_or_else(|| format!("--solver-tolerance wants a number > 0, got {v:?}"))?);
             }
             "-h" | "--help" => return Err(usage()),
             other => return Err(format!("unknown argument {other:?}\n{}", usage())),
@@ -132,7 +140,9 @@ fn export(args: &Args, grid: &[f64], result: &Value) -> Value {
     let models = pvc_opt::models::JointModels::irb140();
     let constraints = match args.fixture {
         Fixture::Limits => json!({"qd_max": qd.qd_max, "qdd_min": qdd.qdd_min, "qdd_max": qdd.qdd_max}),
-        Fixture::ThesisModels => json!({"joint_models": {"k": models.k, "t": models.t, "u_min": models.u_min, "u_max": models.u_max}}),
+        Fixture::ThesisModels => {
+            json!({"joint_models": {"k": models.k, "t": models.t, "u_min": models.u_min, "u_max": models.u_max}})
+        }
     };
     json!({
         "units": "s, rad, rad/s, rad/s^2; s in [0, 1]; b = sdot^2 in 1/s^2",
@@ -163,8 +173,12 @@ fn write_export(file: &str, doc: &Value) -> Result<(), String> {
 fn run(args: &Args) -> Result<(), String> {
     let problem = args.fixture.problem();
     // one solve on the uniform grid the peers use too: no refinement rounds
-    let mut settings =
-        SolveSettings { intervals: args.intervals, backend: args.backend, refinement: None, ..SolveSettings::default() };
+    let mut settings = SolveSettings {
+        intervals: args.intervals,
+        backend: args.backend,
+        refinement: None,
+        ..SolveSettings::default()
+    };
     if let Some(tol) = args.solver_tolerance {
         settings.solver_tolerance = tol;
     }

@@ -24,7 +24,13 @@ pub(crate) fn collocation(rows: &GridRows, b: &[f64], a: &[f64]) -> (f64, usize,
 
 /// Largest violation on `factor` sub-intervals per interval (the interior points; the nodes
 /// are the collocation check's): `b` linear in `s`, `a = a_k`, rows from the path at each `s`.
-pub(crate) fn dense(problem: &Problem, s: &[f64], b: &[f64], a: &[f64], factor: usize) -> (f64, Option<(f64, RowLabel)>) {
+pub(crate) fn dense(
+    problem: &Problem,
+    s: &[f64],
+    b: &[f64],
+    a: &[f64],
+    factor: usize,
+) -> (f64, Option<(f64, RowLabel)>) {
     dense_by_interval(problem, s, b, a, factor).into_iter().fold((0.0, None), |w, v| if v.0 > w.0 { v } else { w })
 }
 
@@ -69,7 +75,13 @@ pub(crate) fn dense_by_interval(
 }
 
 /// Both checks as reported in a solution.
-pub(crate) fn check(problem: &Problem, rows: &GridRows, b: &[f64], a: &[f64], factor: usize) -> (ConstraintCheck, (f64, usize, Option<RowLabel>)) {
+pub(crate) fn check(
+    problem: &Problem,
+    rows: &GridRows,
+    b: &[f64],
+    a: &[f64],
+    factor: usize,
+) -> (ConstraintCheck, (f64, usize, Option<RowLabel>)) {
     let col = collocation(rows, b, a);
     let (dense_max, worst) = if factor >= 2 { dense(problem, &rows.s, b, a, factor) } else { (0.0, None) };
     let worst = match (worst, col.2) {

@@ -42,7 +42,7 @@ pub mod solve;
 pub mod trajectory;
 
 pub use error::{ModelError, SolveError};
+pub use grid::{RefinementOutcome, RefinementReport, RefinementSettings};
 pub use problem::Problem;
 pub use solution::{BackendUsed, ConstraintCheck, Solution, SolveStatus, SolverIterations};
-pub use grid::{RefinementOutcome, RefinementReport, RefinementSettings};
 pub use solve::{solve, solve_on_grid, Backend, SmoothingSettings, SolveSettings};

@@ -328,7 +328,15 @@ impl Constraint for VelocityLimits {
             let dq = p.dq.get(j).copied().unwrap_or(f64::NAN);
             // non-positive limits are caught by the solver's row check (hi ≤ lo)
             let hi = if v > 0.0 { v * v } else { v };
-            out.push(Row { m: 0.0, c: dq * dq, d: 0.0, g: 0.0, lo: f64::NEG_INFINITY, hi, label: label(RowKind::Velocity, j) });
+            out.push(Row {
+                m: 0.0,
+                c: dq * dq,
+                d: 0.0,
+                g: 0.0,
+                lo: f64::NEG_INFINITY,
+                hi,
+                label: label(RowKind::Velocity, j),
+            });
         }
     }
 

@@ -159,7 +159,8 @@ impl GridRows {
             rows_at(sk, &mut rows);
         }
         // the interval's end samples are its nodes: take their caps from the rows just built
-        let cap_of = |rows: &[Row], cap: f64| rows.iter().filter(|r| r.is_b_only()).fold(cap, |cap, r| cap.min(b_upper(r)));
+        let cap_of =
+            |rows: &[Row], cap: f64| rows.iter().filter(|r| r.is_b_only()).fold(cap, |cap, r| cap.min(b_upper(r)));
         let node_cap: Vec<f64> = rows.chunks(rows_per_node.max(1)).map(|node| cap_of(node, f64::INFINITY)).collect();
         let cap_at = |k: usize| node_cap.get(k).copied().unwrap_or(f64::INFINITY);
         let mut b_cap = Vec::with_capacity(s.len().saturating_sub(1));

@@ -108,6 +108,14 @@ pub(crate) fn next_point(b: &[f64], fallback: &[f64]) -> Vec<f64> {
     let floor = 1e-8 * bmax;
     b.iter()
         .zip(fallback)
-        .map(|(&bk, &f)| if bk > floor { bk } else if floor > 0.0 { floor } else { f })
+        .map(|(&bk, &f)| {
+            if bk > floor {
+                bk
+            } else if floor > 0.0 {
+                floor
+            } else {
+                f
+            }
+        })
         .collect()
 }

@@ -112,7 +112,8 @@ pub(crate) fn objective(rows: &GridRows, lin: &[f64], b_opt: &[f64], w_a: f64, w
         quad.terms
             .iter()
             .map(|&(first, l, l0, _)| {
-                let v: f64 = l.iter().enumerate().map(|(o, &c)| if first + o <= n { c * b_opt[first + o] } else { 0.0 }).sum();
+                let v: f64 =
+                    l.iter().enumerate().map(|(o, &c)| if first + o <= n { c * b_opt[first + o] } else { 0.0 }).sum();
                 (v + l0).powi(2)
             })
             .sum()

@@ -144,7 +144,12 @@ impl Clipper {
             return Err(None);
         }
         self.poly.clear();
-        self.poly.extend_from_slice(&[([x[0], y[0]], BOX), ([x[1], y[0]], BOX + 1), ([x[1], y[1]], BOX + 2), ([x[0], y[1]], BOX + 3)]);
+        self.poly.extend_from_slice(&[
+            ([x[0], y[0]], BOX),
+            ([x[1], y[0]], BOX + 1),
+            ([x[1], y[1]], BOX + 2),
+            ([x[0], y[1]], BOX + 3),
+        ]);
         let (sx, sy) = (x[1].abs().max(x[0].abs()), y[1].abs().max(y[0].abs()));
         for (i, q) in ineqs.iter().enumerate() {
             if !q.is_linear() {
@@ -200,7 +205,8 @@ impl Clipper {
                 needed[i] = self.poly.iter().any(|v| {
                     let [x, y] = v.0;
                     let val = q.cx * x + q.cy * y + q.gx * x.max(0.0).sqrt() + q.gy * y.max(0.0).sqrt() - q.h;
-                    let tol = 1e-9 * (q.cx.abs() * sx + q.cy.abs() * sy + (q.gx.abs() + q.gy.abs()) * scale.sqrt() + q.h.abs());
+                    let tol = 1e-9
+                        * (q.cx.abs() * sx + q.cy.abs() * sy + (q.gx.abs() + q.gy.abs()) * scale.sqrt() + q.h.abs());
                     val > -tol
                 });
             }
@@ -224,7 +230,8 @@ impl Clipper {
             let binds = self.poly.iter().any(|v| {
                 let [x, y] = v.0;
                 let val = q.cx * x + q.cy * y + q.gx * x.max(0.0).sqrt() + q.gy * y.max(0.0).sqrt() - q.h;
-                let tol = 1e-9 * (q.cx.abs() * sx + q.cy.abs() * sy + (q.gx.abs() + q.gy.abs()) * scale.sqrt() + q.h.abs());
+                let tol =
+                    1e-9 * (q.cx.abs() * sx + q.cy.abs() * sy + (q.gx.abs() + q.gy.abs()) * scale.sqrt() + q.h.abs());
                 val > -tol
             });
             if binds {
@@ -364,9 +371,8 @@ pub(crate) fn solve(prep: &Prepared, ds: &[f64], stage: &Stage, opt: ClarabelOpt
     }
     // per-node scale σ_k = U_k (b_k = σ_k β_k, β ∈ [0, 1]), floored for nodes forced to rest
     let umax = u.iter().copied().fold(0.0, f64::max);
-    let sigma: Vec<f64> = (0..=n)
-        .map(|k| if k == 0 || k == n { u[k] } else { u[k].max(1e-12 * umax).max(f64::MIN_POSITIVE) })
-        .collect();
+    let sigma: Vec<f64> =
+        (0..=n).map(|k| if k == 0 || k == n { u[k] } else { u[k].max(1e-12 * umax).max(f64::MIN_POSITIVE) }).collect();
     let root: Vec<f64> = sigma.iter().map(|s| s.sqrt()).collect();
     let nv = 3 * n - 2;
     let beta = |k: usize| k - 1;
@@ -736,7 +742,8 @@ mod tests {
         let full = Prepared { upper: prep.upper.clone(), box_needed: vec![true; n + 1], kept: iv.clone() };
         let ds = vec![1.0 / n as f64; n];
         let opt = ClarabelOptions { max_iter: 200, tolerance: 1e-10 };
-        let (a, b) = (solve(&prep, &ds, &Stage::default(), opt).unwrap(), solve(&full, &ds, &Stage::default(), opt).unwrap());
+        let (a, b) =
+            (solve(&prep, &ds, &Stage::default(), opt).unwrap(), solve(&full, &ds, &Stage::default(), opt).unwrap());
         let t = |b: &[f64]| crate::solve::traversal_time(&s, b);
         assert!((t(&a.b) - t(&b.b)).abs() < 1e-8 * t(&b.b), "pruned {} vs full {}", t(&a.b), t(&b.b));
         // and the pruned solution satisfies every inequality of the full set

@@ -167,11 +167,26 @@ pub fn solve_on_grid(problem: &Problem, s: &[f64], settings: &SolveSettings) -> 
 }
 
 /// The solve on `s`, then the refinement loop of [`crate::grid`].
-fn solve_refined(problem: &Problem, s: Vec<f64>, settings: &SolveSettings, start: Instant) -> Result<Solution, SolveError> {
+fn solve_refined(
+    problem: &Problem,
+    s: Vec<f64>,
+    settings: &SolveSettings,
+    start: Instant,
+) -> Result<Solution, SolveError> {
     let mut sol = solve_fixed(problem, &s, settings, start)?;
     let Some(rf) = settings.refinement else { return Ok(sol) };
-    let round = |sol: &Solution| RefinementRound { intervals: sol.intervals(), dense_max: sol.check.dense_max, traversal_time: sol.traversal_time, worst_s: sol.check.worst.map(|w| w.0) };
-    let mut report = RefinementReport { target: rf.target, rounds: 0, history: vec![round(&sol)], outcome: RefinementOutcome::TargetMet };
+    let round = |sol: &Solution| RefinementRound {
+        intervals: sol.intervals(),
+        dense_max: sol.check.dense_max,
+        traversal_time: sol.traversal_time,
+        worst_s: sol.check.worst.map(|w| w.0),
+    };
+    let mut report = RefinementReport {
+        target: rf.target,
+        rounds: 0,
+        history: vec![round(&sol)],
+        outcome: RefinementOutcome::TargetMet,
+    };
     report.outcome = loop {
         if sol.check.dense_max <= rf.target {
             break RefinementOutcome::TargetMet;
@@ -183,7 +198,9 @@ fn solve_refined(problem: &Problem, s: Vec<f64>, settings: &SolveSettings, start
             break RefinementOutcome::MaxRounds;
         }
         let v = grid::interval_violations(problem, &sol.s, &sol.b, &sol.a, settings.dense_factor);
-        let Some(finer) = grid::refine(&sol.s, &v, rf.target, rf.max_intervals) else { break RefinementOutcome::MaxIntervals };
+        let Some(finer) = grid::refine(&sol.s, &v, rf.target, rf.max_intervals) else {
+            break RefinementOutcome::MaxIntervals;
+        };
         match solve_fixed(problem, &finer, settings, start) {
             Ok(next) => sol = next,
             Err(e) => break RefinementOutcome::SolveFailed { error: e.to_string() },
@@ -204,7 +221,10 @@ fn solve_fixed(problem: &Problem, s: &[f64], settings: &SolveSettings, start: In
     precheck(&rows, b0, bn)?;
     let n = rows.intervals();
     if n == 1 && b0 + bn == 0.0 {
-        return Err(SolveError::InvalidSettings { name: "intervals", reason: "rest to rest needs at least 2 intervals".into() });
+        return Err(SolveError::InvalidSettings {
+            name: "intervals",
+            reason: "rest to rest needs at least 2 intervals".into(),
+        });
     }
     let mut it = SolverIterations { scp_converged: true, ..Default::default() };
     let (mut b, status, backend) = time_optimal(&rows, b0, bn, settings, &mut it)?;
@@ -231,7 +251,11 @@ fn validate_settings(st: &SolveSettings) -> Result<(), SolveError> {
     if st.dense_factor < 1 {
         return bad("dense_factor", "must be ≥ 1");
     }
-    for (name, v) in [("scp_tolerance", st.scp_tolerance), ("solver_tolerance", st.solver_tolerance), ("feasibility_tolerance", st.feasibility_tolerance)] {
+    for (name, v) in [
+        ("scp_tolerance", st.scp_tolerance),
+        ("solver_tolerance", st.solver_tolerance),
+        ("feasibility_tolerance", st.feasibility_tolerance),
+    ] {
         if !(v.is_finite() && v > 0.0) {
             return bad(name, "must be finite and > 0");
         }
@@ -342,7 +366,12 @@ fn validate_rows(rows: &GridRows) -> Result<(), SolveError> {
         }
     }
     if let Some(k) = rows.b_cap.iter().position(|c| c.is_nan()) {
-        return Err(SolveError::Infeasible { s: rows.s[k], index: k, label: None, reason: "velocity cap is NaN".into() });
+        return Err(SolveError::Infeasible {
+            s: rows.s[k],
+            index: k,
+            label: None,
+            reason: "velocity cap is NaN".into(),
+        });
     }
     Ok(())
 }
@@ -359,12 +388,22 @@ fn precheck(rows: &GridRows, b0: f64, bn: f64) -> Result<(), SolveError> {
             if r.m == 0.0 && r.d == 0.0 && r.c != 0.0 {
                 let (lo, hi) = b_range(r.c, r.g, r.lo, r.hi);
                 if hi < 0.0 || lo > hi {
-                    return Err(SolveError::Infeasible { s: sk, index: k, label: Some(r.label), reason: "no speed satisfies this limit".into() });
+                    return Err(SolveError::Infeasible {
+                        s: sk,
+                        index: k,
+                        label: Some(r.label),
+                        reason: "no speed satisfies this limit".into(),
+                    });
                 }
             }
         }
         if rows.b_cap.get(k.min(n.saturating_sub(1))).is_some_and(|&c| c < 0.0) {
-            return Err(SolveError::Infeasible { s: sk, index: k, label: None, reason: "the velocity limits admit no speed".into() });
+            return Err(SolveError::Infeasible {
+                s: sk,
+                index: k,
+                label: None,
+                reason: "the velocity limits admit no speed".into(),
+            });
         }
     }
     for (k, bk, name) in [(0, b0, "start"), (n, bn, "end")] {
@@ -388,7 +427,8 @@ fn b_range(c: f64, g: f64, lo: f64, hi: f64) -> (f64, f64) {
 fn end_node_check(rows: &GridRows, k: usize, bk: f64, name: &str) -> Result<(), SolveError> {
     let sk = rows.s[k];
     let interval = if k == 0 { 0 } else { k - 1 };
-    let infeasible = |label: Option<RowLabel>, reason: String| Err(SolveError::Infeasible { s: sk, index: k, label, reason });
+    let infeasible =
+        |label: Option<RowLabel>, reason: String| Err(SolveError::Infeasible { s: sk, index: k, label, reason });
     let (mut alo, mut ahi) = (f64::NEG_INFINITY, f64::INFINITY);
     let (mut lo_row, mut hi_row) = (None, None);
     for r in rows.node(k) {
@@ -396,8 +436,15 @@ fn end_node_check(rows: &GridRows, k: usize, bk: f64, name: &str) -> Result<(), 
         if r.m == 0.0 {
             let slack = 1e-12 * v.abs().max(1.0);
             if v < r.lo - slack || v > r.hi + slack {
-                let what = if r.is_b_only() { "the boundary speed breaks this limit" } else { "no acceleration satisfies this row at the boundary speed" };
-                return infeasible(Some(r.label), format!("{what} at the {name} (value {v}, bounds [{}, {}])", r.lo, r.hi));
+                let what = if r.is_b_only() {
+                    "the boundary speed breaks this limit"
+                } else {
+                    "no acceleration satisfies this row at the boundary speed"
+                };
+                return infeasible(
+                    Some(r.label),
+                    format!("{what} at the {name} (value {v}, bounds [{}, {}])", r.lo, r.hi),
+                );
             }
             continue;
         }
@@ -418,7 +465,14 @@ fn end_node_check(rows: &GridRows, k: usize, bk: f64, name: &str) -> Result<(), 
     let cap = rows.b_cap[interval];
     if bk > cap * (1.0 + 1e-12) {
         let label = rows.node(k).iter().find(|r| r.is_b_only() && crate::rows::b_upper(r) < bk).map(|r| r.label);
-        return infeasible(label, format!("the {name} speed ṡ = {} 1/s is above the velocity limit ({} 1/s) next to s = {sk}", bk.sqrt(), cap.sqrt()));
+        return infeasible(
+            label,
+            format!(
+                "the {name} speed ṡ = {} 1/s is above the velocity limit ({} 1/s) next to s = {sk}",
+                bk.sqrt(),
+                cap.sqrt()
+            ),
+        );
     }
     Ok(())
 }
@@ -477,11 +531,19 @@ struct Run<'a> {
 }
 
 /// One convex solve of a stage at the linearisation point `lin`.
-fn convex(run: &Run<'_>, lin: &[f64], stage: &Stage, iteration: usize, iv: &mut Intervals, name: &'static str) -> Result<(Vec<f64>, SolveStatus, u32), SolveError> {
+fn convex(
+    run: &Run<'_>,
+    lin: &[f64],
+    stage: &Stage,
+    iteration: usize,
+    iv: &mut Intervals,
+    name: &'static str,
+) -> Result<(Vec<f64>, SolveStatus, u32), SolveError> {
     let Run { rows, b0, bn, st } = *run;
     let ds: Vec<f64> = rows.s.windows(2).map(|w| w[1] - w[0]).collect();
     scp::lower(rows, lin, b0, bn, iv);
-    let prep = socp::prepare(iv, &rows.b_cap, b0, bn).map_err(|e| located(rows, e, iteration, rows.has_sqrt_terms()))?;
+    let prep =
+        socp::prepare(iv, &rows.b_cap, b0, bn).map_err(|e| located(rows, e, iteration, rows.has_sqrt_terms()))?;
     let res = socp::solve(&prep, &ds, stage, options(st)).map_err(SolveError::SolverSetup)?;
     let ok = res.status == SolveStatus::Solved || (res.status == SolveStatus::AlmostSolved && st.accept_almost_solved);
     if !ok {
@@ -498,7 +560,13 @@ fn convex(run: &Run<'_>, lin: &[f64], stage: &Stage, iteration: usize, iv: &mut 
 }
 
 /// The time-optimal stage: reachability, one SOCP, or SCP.
-fn time_optimal(rows: &GridRows, b0: f64, bn: f64, st: &SolveSettings, it: &mut SolverIterations) -> Result<(Vec<f64>, SolveStatus, BackendUsed), SolveError> {
+fn time_optimal(
+    rows: &GridRows,
+    b0: f64,
+    bn: f64,
+    st: &SolveSettings,
+    it: &mut SolverIterations,
+) -> Result<(Vec<f64>, SolveStatus, BackendUsed), SolveError> {
     let has_d = rows.has_sqrt_terms();
     let try_reach = match st.backend {
         Backend::Reachability => true,
@@ -523,7 +591,11 @@ fn time_optimal(rows: &GridRows, b0: f64, bn: f64, st: &SolveSettings, it: &mut 
     let mut last = None;
     it.scp_converged = false;
     for i in 1..=st.scp_max_iterations {
-        let (b, status, k) = if i == 1 && has_d { first_restriction(&run, &mut lin, &mut iv)? } else { convex(&run, &lin, &Stage::default(), i, &mut iv, "time-optimal")? };
+        let (b, status, k) = if i == 1 && has_d {
+            first_restriction(&run, &mut lin, &mut iv)?
+        } else {
+            convex(&run, &lin, &Stage::default(), i, &mut iv, "time-optimal")?
+        };
         it.scp = i;
         it.clarabel_total += k;
         let t = traversal_time(&rows.s, &b);
@@ -536,7 +608,8 @@ fn time_optimal(rows: &GridRows, b0: f64, bn: f64, st: &SolveSettings, it: &mut 
             break;
         }
     }
-    let (b, status) = last.ok_or(SolveError::InvalidSettings { name: "scp_max_iterations", reason: "must be ≥ 1".into() })?;
+    let (b, status) =
+        last.ok_or(SolveError::InvalidSettings { name: "scp_max_iterations", reason: "must be ≥ 1".into() })?;
     Ok((b, status, if has_d { BackendUsed::Scp } else { BackendUsed::Socp }))
 }
 
@@ -564,7 +637,11 @@ fn reach_infeasible(e: reach::ReachError) -> SolveError {
 /// The first convex restriction of SCP. The tangent at the first point adds `d·√b̄/2` to a
 /// row at rest; where that leaves no room (the restriction is infeasible though the exact
 /// problem may not be), the point is lowered 100× and the solve retried, up to 3 times.
-fn first_restriction(run: &Run<'_>, lin: &mut [f64], iv: &mut Intervals) -> Result<(Vec<f64>, SolveStatus, u32), SolveError> {
+fn first_restriction(
+    run: &Run<'_>,
+    lin: &mut [f64],
+    iv: &mut Intervals,
+) -> Result<(Vec<f64>, SolveStatus, u32), SolveError> {
     let mut attempt = 0;
     loop {
         match convex(run, lin, &Stage::default(), 1, iv, "time-optimal") {
@@ -580,13 +657,22 @@ fn first_restriction(run: &Run<'_>, lin: &mut [f64], iv: &mut Intervals) -> Resu
 fn is_infeasibility(e: &SolveError) -> bool {
     match e {
         SolveError::Infeasible { .. } => true,
-        SolveError::Solver { status, .. } => matches!(status, SolveStatus::PrimalInfeasible | SolveStatus::AlmostPrimalInfeasible),
+        SolveError::Solver { status, .. } => {
+            matches!(status, SolveStatus::PrimalInfeasible | SolveStatus::AlmostPrimalInfeasible)
+        }
         _ => false,
     }
 }
 
 /// The smoothing stage from the time-optimal `b_opt` with `T ≤ (1+ε)·T*`.
-fn smoothing(rows: &GridRows, b_opt: &[f64], t_opt: f64, sm: &SmoothingSettings, st: &SolveSettings, it: &mut SolverIterations) -> Result<(Vec<f64>, SolveStatus), SolveError> {
+fn smoothing(
+    rows: &GridRows,
+    b_opt: &[f64],
+    t_opt: f64,
+    sm: &SmoothingSettings,
+    st: &SolveSettings,
+    it: &mut SolverIterations,
+) -> Result<(Vec<f64>, SolveStatus), SolveError> {
     let n = rows.intervals();
     let (b0, bn) = (b_opt[0], b_opt[n]);
     let has_d = rows.has_sqrt_terms();

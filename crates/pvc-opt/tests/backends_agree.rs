@@ -36,7 +36,12 @@ fn agree(problem: &Problem, n: usize, rel: f64) -> f64 {
     let sweep = solve(problem, &settings(n, Backend::Reachability)).expect("reachability solves");
     assert_eq!(sweep.backend, BackendUsed::Reachability);
     for sol in [&socp, &sweep] {
-        assert!(sol.check.collocation_max <= 1e-6, "{:?}: collocation violation {}", sol.backend, sol.check.collocation_max);
+        assert!(
+            sol.check.collocation_max <= 1e-6,
+            "{:?}: collocation violation {}",
+            sol.backend,
+            sol.check.collocation_max
+        );
     }
     let direct = reach::solve(&problem.grid_rows(&grid(n)), sol_b0(problem), sol_bn(problem)).expect("sweep");
     assert!((direct.time - sweep.traversal_time).abs() <= 1e-12 * direct.time);
@@ -78,10 +83,20 @@ fn torque_limited_arm_agrees() {
     // a coupled constant inertia (symmetric, diagonally dominant), no damping, torque bounds
     // that bind on the large axes, velocity limits on the wrist
     let d: [f64; 6] = [2.0, 1.6, 0.8, 0.05, 0.04, 0.02];
-    let mass = nalgebra::DMatrix::from_fn(6, 6, |i, j| if i == j { d[i] } else { 0.1 * (d[i] * d[j]).sqrt() / (1.0 + (i as f64 - j as f64).abs()) });
+    let mass = nalgebra::DMatrix::from_fn(6, 6, |i, j| {
+        if i == j {
+            d[i]
+        } else {
+            0.1 * (d[i] * d[j]).sqrt() / (1.0 + (i as f64 - j as f64).abs())
+        }
+    });
     let tau = vec![9.0, 7.0, 4.0, 0.6, 0.5, 0.3];
-    let model = LinearDynamics::new(mass, nalgebra::DMatrix::zeros(6, 6), tau.iter().map(|t| -t).collect(), tau).unwrap();
-    let problem = Problem::new(Arc::new(fixtures::waypoint_spline())).with(model).with(fixtures::velocity_limits()).boundary_speeds(0.0, 0.0);
+    let model =
+        LinearDynamics::new(mass, nalgebra::DMatrix::zeros(6, 6), tau.iter().map(|t| -t).collect(), tau).unwrap();
+    let problem = Problem::new(Arc::new(fixtures::waypoint_spline()))
+        .with(model)
+        .with(fixtures::velocity_limits())
+        .boundary_speeds(0.0, 0.0);
     for n in [100, 1000] {
         agree(&problem, n, 1e-6);
     }
@@ -125,7 +140,12 @@ fn random_problems_agree_or_are_both_infeasible() {
             (Ok(s), Ok(r)) => {
                 feasible += 1;
                 let gap = r.optimality_gap_bound.unwrap_or(0.0);
-                assert!((s.traversal_time - r.time).abs() <= 1e-6 * r.time + gap, "case {case}: SOCP {} vs {} (gap {gap})", s.traversal_time, r.time);
+                assert!(
+                    (s.traversal_time - r.time).abs() <= 1e-6 * r.time + gap,
+                    "case {case}: SOCP {} vs {} (gap {gap})",
+                    s.traversal_time,
+                    r.time
+                );
             }
             (Err(SolveError::Infeasible { index: i_socp, .. }), Err(reach::ReachError::Infeasible { index, .. })) => {
                 infeasible += 1;
@@ -148,7 +168,9 @@ fn thesis_joint_models_are_left_to_the_socp() {
     let rows = fixtures::thesis_problem().grid_rows(&grid(10));
     assert!(rows.has_sqrt_terms());
     match reach::solve(&rows, 0.0, 0.0) {
-        Err(reach::ReachError::SqrtTerm { index: 0, label, .. }) => assert_eq!(label.kind, pvc_opt::rows::RowKind::Input),
+        Err(reach::ReachError::SqrtTerm { index: 0, label, .. }) => {
+            assert_eq!(label.kind, pvc_opt::rows::RowKind::Input)
+        }
         other => panic!("{other:?}"),
     }
 }

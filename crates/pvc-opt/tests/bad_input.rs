@@ -42,7 +42,10 @@ fn lower_bound_not_below_upper_names_the_joint() {
 
 #[test]
 fn non_positive_velocity_limit_names_the_joint() {
-    assert_eq!(VelocityLimits::new(vec![1.0, 0.0]).unwrap_err(), ModelError::NotPositive { what: "qd_max", joint: 1, value: 0.0 });
+    assert_eq!(
+        VelocityLimits::new(vec![1.0, 0.0]).unwrap_err(),
+        ModelError::NotPositive { what: "qd_max", joint: 1, value: 0.0 }
+    );
     let p = Problem::new(line(&[1.0, 1.0])).with(two_axis()).with(VelocityLimits { qd_max: vec![-2.0, 1.0] });
     let e = solve(&p, &settings(10)).unwrap_err();
     assert!(matches!(e, SolveError::Model { source: ModelError::NotPositive { joint: 0, .. }, .. }), "{e:?}");
@@ -70,7 +73,10 @@ fn non_finite_inputs_are_rejected() {
     let e = solve(&Problem::new(Arc::new(bad)).with(m), &settings(10)).unwrap_err();
     assert_eq!(e, SolveError::PathNonFinite { s: 0.6 });
     let st = SolveSettings { solver_tolerance: f64::NAN, ..settings(10) };
-    assert!(matches!(solve(&Problem::new(line(&[1.0, 1.0])).with(two_axis()), &st).unwrap_err(), SolveError::InvalidSettings { name: "solver_tolerance", .. }));
+    assert!(matches!(
+        solve(&Problem::new(line(&[1.0, 1.0])).with(two_axis()), &st).unwrap_err(),
+        SolveError::InvalidSettings { name: "solver_tolerance", .. }
+    ));
 }
 
 #[test]
@@ -119,7 +125,8 @@ fn gravity_beyond_the_torque_bound_is_located_at_s_and_joint() {
 #[test]
 fn boundary_speed_above_the_velocity_limit_is_located() {
     // f' = [1, 2] and |q̇| ≤ 1: ṡ ≤ 1/2 everywhere, the start asks for ṡ = 1
-    let p = Problem::new(line(&[1.0, 2.0])).with(VelocityLimits::new(vec![1.0, 1.0]).unwrap()).boundary_speeds(1.0, 0.0);
+    let p =
+        Problem::new(line(&[1.0, 2.0])).with(VelocityLimits::new(vec![1.0, 1.0]).unwrap()).boundary_speeds(1.0, 0.0);
     match solve(&p, &settings(10)).unwrap_err() {
         SolveError::Infeasible { s, index, label, .. } => {
             assert_eq!((s, index), (0.0, 0));
@@ -132,7 +139,8 @@ fn boundary_speed_above_the_velocity_limit_is_located() {
 #[test]
 fn start_too_fast_to_brake_within_the_path_is_infeasible_with_the_row() {
     // |q̈| ≤ 0.01 on a unit line: from ṡ = 0.4 braking needs 0.4²/(2·0.01) = 8 > 1 of path
-    let p = Problem::new(line(&[1.0])).with(AccelerationLimits::symmetric(vec![0.01]).unwrap()).boundary_speeds(0.4, 0.0);
+    let p =
+        Problem::new(line(&[1.0])).with(AccelerationLimits::symmetric(vec![0.01]).unwrap()).boundary_speeds(0.4, 0.0);
     match solve(&p, &settings(50)).unwrap_err() {
         SolveError::Infeasible { label, reason, .. } => {
             assert_eq!(label, Some(RowLabel { kind: RowKind::Acceleration, joint: 0 }));

@@ -104,7 +104,10 @@ fn velocity_and_acceleration_limits_solve_at_every_n() {
         assert_eq!(sol.status, SolveStatus::Solved, "N = {n}");
         assert_eq!(sol.backend, BackendUsed::Socp);
         assert!(sol.check.collocation_max <= 1e-6, "N = {n}: {:?}", sol.check);
-        println!("N = {n}: T = {:.5} s, Clarabel {} it., dense {:.2e}", sol.traversal_time, sol.iterations.clarabel_total, sol.check.dense_max);
+        println!(
+            "N = {n}: T = {:.5} s, Clarabel {} it., dense {:.2e}",
+            sol.traversal_time, sol.iterations.clarabel_total, sol.check.dense_max
+        );
         if n >= 1000 {
             assert!(sol.check.dense_max <= 1e-3, "N = {n}: {:?}", sol.check);
         }
@@ -167,7 +170,11 @@ fn socp_and_reachability_agree_on_the_same_discrete_problem() {
     // the same uniform grid for both (no refinement); the sweep forced (Auto would finish
     // with the SOCP where the sweep's gap bound exceeds 1e-6·T)
     let socp_sol = solve(&p, &SolveSettings { refinement: None, ..socp(300) }).unwrap();
-    let auto = solve(&p, &SolveSettings { intervals: 300, backend: Backend::Reachability, refinement: None, ..Default::default() }).unwrap();
+    let auto = solve(
+        &p,
+        &SolveSettings { intervals: 300, backend: Backend::Reachability, refinement: None, ..Default::default() },
+    )
+    .unwrap();
     assert_eq!(auto.backend, BackendUsed::Reachability);
     let (ts, tr) = (socp_sol.traversal_time, auto.traversal_time);
     // the SOCP is the global optimum; reachability is greedy (optimal where stages are

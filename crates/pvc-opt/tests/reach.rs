@@ -6,7 +6,10 @@
 //! tests depend on nothing but `rows` and `reach`.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SecondOrderConeT, SolverStatus, SupportedConeT, ZeroConeT};
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SecondOrderConeT, SolverStatus, SupportedConeT,
+    ZeroConeT,
+};
 use pvc_core::path::PathEval;
 use pvc_opt::reach::{self, Binding, Bound, ReachError, ReachSolution, FEAS_TOL};
 use pvc_opt::rows::{Constraint, GridRows, PathPoint, Row, RowKind, RowLabel};
@@ -90,7 +93,15 @@ impl Constraint for Torque {
         for j in 0..self.mass.len() {
             let label = RowLabel { kind: RowKind::Input, joint: j };
             let m = self.mass[j];
-            out.push(Row { m: m * p.dq[j], c: m * p.ddq[j], d: 0.0, g: self.load[j], lo: -self.tau[j], hi: self.tau[j], label });
+            out.push(Row {
+                m: m * p.dq[j],
+                c: m * p.ddq[j],
+                d: 0.0,
+                g: self.load[j],
+                lo: -self.tau[j],
+                hi: self.tau[j],
+                label,
+            });
         }
     }
 }
@@ -180,7 +191,13 @@ fn lp_model(g: &GridRows, b0: f64, bn: f64) -> (Vec<Vec<f64>>, Vec<f64>, usize) 
 }
 
 fn settings() -> clarabel::solver::DefaultSettings<f64> {
-    DefaultSettingsBuilder::default().verbose(false).tol_gap_abs(1e-11).tol_gap_rel(1e-11).tol_feas(1e-11).build().unwrap()
+    DefaultSettingsBuilder::default()
+        .verbose(false)
+        .tol_gap_abs(1e-11)
+        .tol_gap_rel(1e-11)
+        .tol_feas(1e-11)
+        .build()
+        .unwrap()
 }
 
 /// `max b_j` over the discrete problem, by Clarabel: the envelope no feasible profile exceeds.
@@ -204,10 +221,13 @@ fn socp_time(g: &GridRows, b0: f64, bn: f64) -> f64 {
     let (lin, h_lin, eq) = lp_model(g, b0, bn);
     let nv = (n + 1) + (n + 1) + n;
     let (ci, ei) = (|k: usize| n + 1 + k, |k: usize| 2 * (n + 1) + k);
-    let mut a: Vec<Vec<f64>> = lin.into_iter().map(|mut r| {
-        r.resize(nv, 0.0);
-        r
-    }).collect();
+    let mut a: Vec<Vec<f64>> = lin
+        .into_iter()
+        .map(|mut r| {
+            r.resize(nv, 0.0);
+            r
+        })
+        .collect();
     let mut h = h_lin;
     let mut cones: Vec<SupportedConeT<f64>> = vec![ZeroConeT(eq), NonnegativeConeT(a.len() - eq)];
     // c_k² ≤ b_k  ⇔  ‖(b_k − 1, 2 c_k)‖ ≤ b_k + 1; cone rows s = h − A x
@@ -427,7 +447,10 @@ fn a_load_beyond_the_torque_limit_is_located_by_node_and_joint() {
             assert_eq!(index, 6, "{causes:?}");
             assert!((s - 0.6).abs() < 1e-12);
             let joint1 = RowLabel { kind: RowKind::Input, joint: 1 };
-            assert!(causes.iter().any(|c| matches!(c, Binding::Row { label, bound: Bound::Upper, .. } if *label == joint1)), "{causes:?}");
+            assert!(
+                causes.iter().any(|c| matches!(c, Binding::Row { label, bound: Bound::Upper, .. } if *label == joint1)),
+                "{causes:?}"
+            );
         }
         other => panic!("{other:?}"),
     }
@@ -456,7 +479,10 @@ fn a_start_speed_above_the_velocity_limit_is_located_at_node_zero() {
     let g = rows(&line(&[1.0]), &[&Vel(vec![1.0]), &Acc(vec![1.0])], 10);
     match reach::solve(&g, 4.0, 0.0) {
         Err(ReachError::Infeasible { index: 0, causes, .. }) => {
-            assert!(causes.iter().any(|c| matches!(c, Binding::Row { label, .. } if label.kind == RowKind::Velocity)), "{causes:?}");
+            assert!(
+                causes.iter().any(|c| matches!(c, Binding::Row { label, .. } if label.kind == RowKind::Velocity)),
+                "{causes:?}"
+            );
         }
         other => panic!("{other:?}"),
     }
@@ -466,7 +492,10 @@ fn a_start_speed_above_the_velocity_limit_is_located_at_node_zero() {
 fn incompatible_boundary_speeds_are_reported() {
     // |s̈| ≤ 1 over s ∈ [0, 1] cannot take b from 0 to 9 (needs b ≤ 2)
     let g = rows(&line(&[1.0]), &[&Acc(vec![1.0])], 10);
-    assert!(matches!(reach::solve(&g, 0.0, 9.0), Err(ReachError::Infeasible { .. } | ReachError::StartNotControllable { .. })));
+    assert!(matches!(
+        reach::solve(&g, 0.0, 9.0),
+        Err(ReachError::Infeasible { .. } | ReachError::StartNotControllable { .. })
+    ));
     let sol = solve_ok(&g, 0.0, 2.0); // exactly reachable: full acceleration all the way
     assert!((sol.time - 2f64.sqrt()).abs() < 1e-12);
 }
@@ -493,7 +522,11 @@ fn velocity_linear_terms_and_bad_input_are_refused() {
 fn unlimited_speed_is_reported_as_unbounded() {
     // an acceleration limit on joint 0 only, joint 0 not moving: nothing limits s
     let g = rows(&line(&[0.0, 1.0]), &[&Acc(vec![1.0])], 4);
-    assert!(matches!(reach::solve(&g, 0.0, 0.0), Err(ReachError::Unbounded { .. })), "{:?}", reach::solve(&g, 0.0, 0.0));
+    assert!(
+        matches!(reach::solve(&g, 0.0, 0.0), Err(ReachError::Unbounded { .. })),
+        "{:?}",
+        reach::solve(&g, 0.0, 0.0)
+    );
 }
 
 #[test]

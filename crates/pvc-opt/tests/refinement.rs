@@ -53,7 +53,10 @@ fn refined(problem: &Problem, n: usize) -> Solution {
     assert!(sol.check.dense_max <= 1e-3, "N = {n}: dense violation {:e}", sol.check.dense_max);
     assert!(sol.check.collocation_max <= 1e-6);
     let last = rep.history.last().expect("history");
-    assert_eq!((last.intervals, last.dense_max, last.traversal_time), (sol.intervals(), sol.check.dense_max, sol.traversal_time));
+    assert_eq!(
+        (last.intervals, last.dense_max, last.traversal_time),
+        (sol.intervals(), sol.check.dense_max, sol.traversal_time)
+    );
     assert_eq!(rep.history.len(), rep.rounds + 1);
     assert!(sol.s.windows(2).all(|w| w[0] < w[1]));
     sol
@@ -75,9 +78,20 @@ fn uniform_then_refined(n: usize) -> f64 {
     // local: far fewer intervals than a uniform grid as fine as the finest interval
     let finest = sol.s.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
     assert!((sol.intervals() as f64) < 0.25 / finest, "N = {n}: {} intervals, finest {finest:e}", sol.intervals());
-    println!("N = {n}: uniform dense {:.2e} T {:.6}; refined to {} intervals in {} rounds, dense {:.2e} T {:.6}", uniform.check.dense_max, uniform.traversal_time, sol.intervals(), rep.rounds, sol.check.dense_max, sol.traversal_time);
+    println!(
+        "N = {n}: uniform dense {:.2e} T {:.6}; refined to {} intervals in {} rounds, dense {:.2e} T {:.6}",
+        uniform.check.dense_max,
+        uniform.traversal_time,
+        sol.intervals(),
+        rep.rounds,
+        sol.check.dense_max,
+        sol.traversal_time
+    );
     for r in &rep.history {
-        println!("  {} intervals: dense {:.2e} at {:?}, T {:.6}", r.intervals, r.dense_max, r.worst_s, r.traversal_time);
+        println!(
+            "  {} intervals: dense {:.2e} at {:?}, T {:.6}",
+            r.intervals, r.dense_max, r.worst_s, r.traversal_time
+        );
     }
     sol.traversal_time
 }
@@ -139,7 +153,12 @@ fn refined_time_is_nearer_a_much_finer_uniform_grid() {
             sol.check.dense_max,
             sol.solve_time
         );
-        assert!(rel.abs() < rel_u.abs(), "N = {n}: refined T {} vs uniform {} vs reference {t_ref}", sol.traversal_time, uniform.traversal_time);
+        assert!(
+            rel.abs() < rel_u.abs(),
+            "N = {n}: refined T {} vs uniform {} vs reference {t_ref}",
+            sol.traversal_time,
+            uniform.traversal_time
+        );
     }
 }
 
@@ -177,7 +196,8 @@ fn non_uniform_grids_give_the_same_time_trend_on_the_thesis_line() {
         let on_graded = solve_on_grid(&problem, &graded(n), &st).expect("graded grid");
         let on_uniform = solve(&problem, &st).expect("uniform grid");
         assert_eq!(on_graded.backend, BackendUsed::Scp);
-        let (eg, eu) = ((on_graded.traversal_time - t_ref).abs() / t_ref, (on_uniform.traversal_time - t_ref).abs() / t_ref);
+        let (eg, eu) =
+            ((on_graded.traversal_time - t_ref).abs() / t_ref, (on_uniform.traversal_time - t_ref).abs() / t_ref);
         println!("N = {n}: graded error {eg:e}, uniform {eu:e}");
         assert!(eg < prev, "N = {n}: error {eg:e} did not shrink from {prev:e}");
         assert!(eg <= 10.0 * eu.max(1e-7), "N = {n}: graded error {eg:e} vs uniform {eu:e}");
@@ -193,11 +213,18 @@ fn both_backends_agree_on_a_non_uniform_grid() {
     // discrete problem; T is the bang-bang 4 s when s = 0.5 is a node (N even)
     let problem = two_axis([0.0, 0.0]);
     let s = graded(100);
-    let reach_sol = solve_on_grid(&problem, &s, &SolveSettings { backend: Backend::Reachability, ..settings(1, None) }).expect("sweep");
-    let socp_sol = solve_on_grid(&problem, &s, &SolveSettings { backend: Backend::Socp, ..settings(1, None) }).expect("SOCP");
+    let reach_sol = solve_on_grid(&problem, &s, &SolveSettings { backend: Backend::Reachability, ..settings(1, None) })
+        .expect("sweep");
+    let socp_sol =
+        solve_on_grid(&problem, &s, &SolveSettings { backend: Backend::Socp, ..settings(1, None) }).expect("SOCP");
     assert_eq!(reach_sol.backend, BackendUsed::Reachability);
     assert!((reach_sol.traversal_time - 4.0).abs() <= 1e-9, "T {}", reach_sol.traversal_time);
-    assert!((socp_sol.traversal_time - reach_sol.traversal_time).abs() <= 1e-6 * 4.0, "SOCP {} vs sweep {}", socp_sol.traversal_time, reach_sol.traversal_time);
+    assert!(
+        (socp_sol.traversal_time - reach_sol.traversal_time).abs() <= 1e-6 * 4.0,
+        "SOCP {} vs sweep {}",
+        socp_sol.traversal_time,
+        reach_sol.traversal_time
+    );
     assert_eq!(reach_sol.s, s);
 }
 
@@ -227,7 +254,10 @@ fn auto_finishes_with_the_socp_where_the_sweep_reports_a_gap() {
     assert_eq!(auto.backend, BackendUsed::Socp, "N = {n}: gap {gap:e} of T {}", sweep.time);
     assert_eq!(auto.traversal_time, socp.traversal_time);
     // the optimum lies within the sweep's certified bracket, below the greedy profile
-    assert!(auto.traversal_time <= sweep.time * (1.0 + 1e-9) && auto.traversal_time >= sweep.time_lower_bound * (1.0 - 1e-9));
+    assert!(
+        auto.traversal_time <= sweep.time * (1.0 + 1e-9)
+            && auto.traversal_time >= sweep.time_lower_bound * (1.0 - 1e-9)
+    );
 }
 
 /// The first N in a coarse range at which the sweep's gap bound exceeds `AUTO_GAP`·T.
@@ -267,7 +297,8 @@ fn auto_reports_the_sweeps_located_infeasibility() {
     let s = pvc_opt::grid::uniform(0.0, 1.0, n);
     let cap = base.grid_rows(&s).b_cap[90..110].iter().fold(0.0f64, |m, &c| m.max(c));
     let problem = base.with(MinSpeed { from: 0.45, to: 0.55, b_min: 2.0 * cap });
-    let Err(reach::ReachError::Infeasible { index, s: s_at, causes }) = reach::solve(&problem.grid_rows(&s), 0.0, 0.0) else {
+    let Err(reach::ReachError::Infeasible { index, s: s_at, causes }) = reach::solve(&problem.grid_rows(&s), 0.0, 0.0)
+    else {
         panic!("the sweep finds the minimum speed infeasible")
     };
     assert_eq!(index, 90, "{causes:?}");
@@ -294,7 +325,10 @@ fn print_uniform_convergence() {
     let problem = irb140_problem();
     for n in [200, 400, 1000, 2000, 4000] {
         let sol = solve(&problem, &settings(n, None)).expect("uniform");
-        println!("uniform N = {n}: T {:.6} dense {:.2e} at {:?} ({:?})", sol.traversal_time, sol.check.dense_max, sol.check.worst, sol.solve_time);
+        println!(
+            "uniform N = {n}: T {:.6} dense {:.2e} at {:?} ({:?})",
+            sol.traversal_time, sol.check.dense_max, sol.check.worst, sol.solve_time
+        );
     }
 }
 

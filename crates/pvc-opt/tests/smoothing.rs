@@ -17,7 +17,12 @@ fn both(p: &Problem, n: usize, epsilon: f64) -> (Solution, Solution) {
     let sm = SmoothingSettings { epsilon, ..Default::default() };
     let smooth = solve(p, &settings(n, Some(sm))).unwrap();
     assert!((smooth.time_optimal - opt.traversal_time).abs() <= 1e-9 * opt.traversal_time);
-    assert!(smooth.traversal_time <= (1.0 + epsilon) * opt.traversal_time * (1.0 + 1e-9), "{} > (1+ε)·{}", smooth.traversal_time, opt.traversal_time);
+    assert!(
+        smooth.traversal_time <= (1.0 + epsilon) * opt.traversal_time * (1.0 + 1e-9),
+        "{} > (1+ε)·{}",
+        smooth.traversal_time,
+        opt.traversal_time
+    );
     assert!(smooth.traversal_time >= opt.traversal_time * (1.0 - 1e-9), "cannot beat the optimum");
     assert!(smooth.check.collocation_max <= 1e-6, "{:?}", smooth.check);
     assert!(smooth.iterations.smoothing >= 1);
@@ -35,7 +40,10 @@ fn smoothing_keeps_the_time_budget_and_lowers_roughness_on_the_thesis_example() 
     let model = LinearDynamics::diagonal(&[1.0, 1.5], &[0.5, 0.3], vec![-1.0; 2], vec![1.0; 2]).unwrap();
     let (opt, smooth) = both(&Problem::new(Arc::new(line)).with(model), 200, 0.02);
     let ((ra0, rt0), (ra1, rt1)) = (opt.roughness(), smooth.roughness());
-    println!("T* {} → {}; roughness a {ra0:e} → {ra1:e}, τ {rt0:e} → {rt1:e}", opt.traversal_time, smooth.traversal_time);
+    println!(
+        "T* {} → {}; roughness a {ra0:e} → {ra1:e}, τ {rt0:e} → {rt1:e}",
+        opt.traversal_time, smooth.traversal_time
+    );
     assert!(ra1 < ra0 && rt1 < rt0, "a {ra0:e} → {ra1:e}, τ {rt0:e} → {rt1:e}");
 }
 
@@ -50,13 +58,24 @@ fn smoothing_without_damping_is_one_convex_solve_and_smoother() {
 
 #[test]
 fn smoothing_the_irb140_thesis_models_lowers_roughness() {
-    let wp: Vec<f64> = [[0.0, 0.0, 0.0, 0.0, 0.0, 0.0], [0.3, 0.2, -0.1, 0.4, 0.3, -0.5], [0.7, 0.45, -0.3, 0.2, 0.6, -0.2], [1.0, 0.3, -0.5, -0.3, 0.9, 0.4]]
-        .iter()
-        .flatten()
-        .copied()
-        .collect();
+    let wp: Vec<f64> = [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.3, 0.2, -0.1, 0.4, 0.3, -0.5],
+        [0.7, 0.45, -0.3, 0.2, 0.6, -0.2],
+        [1.0, 0.3, -0.5, -0.3, 0.9, 0.4],
+    ]
+    .iter()
+    .flatten()
+    .copied()
+    .collect();
     let spline = CubicSpline::through_waypoints(&wp, 6, &SplineOptions::default()).unwrap();
     let (opt, smooth) = both(&Problem::new(Arc::new(spline)).with(JointModels::irb140()), 200, 0.02);
-    println!("T* {} → {}; roughness {:e} → {:e}", opt.traversal_time, smooth.traversal_time, measure(&opt), measure(&smooth));
+    println!(
+        "T* {} → {}; roughness {:e} → {:e}",
+        opt.traversal_time,
+        smooth.traversal_time,
+        measure(&opt),
+        measure(&smooth)
+    );
     assert!(measure(&smooth) < measure(&opt));
 }

@@ -60,7 +60,10 @@ fn traversal_time_converges_to_the_phase_plane_optimum() {
         // is feasible for the continuous problem: it cannot beat the phase-plane optimum
         assert!(sol.traversal_time >= t_ref * (1.0 - 1e-9), "N = {n}: {} < {t_ref}", sol.traversal_time);
         errors.push((sol.traversal_time - t_ref) / t_ref);
-        println!("N = {n}: T = {} (ref {t_ref}), SCP {} it., dense {:e}", sol.traversal_time, sol.iterations.scp, sol.check.dense_max);
+        println!(
+            "N = {n}: T = {} (ref {t_ref}), SCP {} it., dense {:e}",
+            sol.traversal_time, sol.iterations.scp, sol.check.dense_max
+        );
     }
     // a_k is constant per interval and the rows hold at both its ends: a first-order
     // scheme, so 10× the intervals should cut the error about 10×

@@ -85,13 +85,19 @@ fn exact_integration_follows_the_profile_and_arrives_at_rest_where_forward_euler
     assert!(share(&exact) < 0.5 * share(&euler), "limits active: exact {} vs Euler {}", share(&exact), share(&euler));
     assert!((ratio(&exact) - 1.0).abs() < 0.01, "exact T/T* = {}", ratio(&exact));
     // ... and arrives at sf closer to rest (the profile ends at rest)
-    assert!(exact.sigma_dot_at_stop < euler.sigma_dot_at_stop, "σ̇ at sf: exact {} vs Euler {}", exact.sigma_dot_at_stop, euler.sigma_dot_at_stop);
+    assert!(
+        exact.sigma_dot_at_stop < euler.sigma_dot_at_stop,
+        "σ̇ at sf: exact {} vs Euler {}",
+        exact.sigma_dot_at_stop,
+        euler.sigma_dot_at_stop
+    );
 }
 
 #[test]
 fn every_bounds_policy_finishes_under_heavy_noise_with_inputs_near_their_limits() {
     let setup = setup();
-    let rows: Vec<Row> = sims::policy_cases().iter().filter(|c| !c.name.contains("β filter")).map(|c| run(setup, c)).collect();
+    let rows: Vec<Row> =
+        sims::policy_cases().iter().filter(|c| !c.name.contains("β filter")).map(|c| run(setup, c)).collect();
     println!("{}", sims::table(&rows));
     for r in &rows {
         assert!(r.metrics.reached_end(), "{}", r.name);
@@ -100,6 +106,11 @@ fn every_bounds_policy_finishes_under_heavy_noise_with_inputs_near_their_limits(
     // without the filter, τ leaves its limits only in periods with inverted bounds
     for r in &rows {
         let inverted = r.metrics.count(pvc_core::pvc::Reason::BoundsInverted);
-        assert!(inverted > 0 || r.max_input_ratio <= 1.0 + 1e-9, "{}: τ/τmax {} with no inversion", r.name, r.max_input_ratio);
+        assert!(
+            inverted > 0 || r.max_input_ratio <= 1.0 + 1e-9,
+            "{}: τ/τmax {} with no inversion",
+            r.name,
+            r.max_input_ratio
+        );
     }
 }

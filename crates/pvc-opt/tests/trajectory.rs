@@ -180,7 +180,11 @@ fn joint_velocity_matches_finite_differences_of_position() {
     for i in 1..traj.len() - 2 {
         for j in 0..dof {
             let fd = (traj.q[(i + 1) * dof + j] - traj.q[(i - 1) * dof + j]) / (2.0 * dt);
-            assert!((fd - traj.qd[i * dof + j]).abs() < 1e-5, "sample {i} joint {j}: fd {fd} vs {}", traj.qd[i * dof + j]);
+            assert!(
+                (fd - traj.qd[i * dof + j]).abs() < 1e-5,
+                "sample {i} joint {j}: fd {fd} vs {}",
+                traj.qd[i * dof + j]
+            );
             checked += 1;
         }
     }

@@ -35,9 +35,7 @@ fn as_f64_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py,
     let kind: String = arr.getattr(intern!(py, "dtype"))?.getattr(intern!(py, "kind"))?.extract()?;
     if !matches!(kind.as_str(), "f" | "i" | "u") {
         let dtype = arr.getattr(intern!(py, "dtype"))?.str()?.to_string();
-        return Err(input_err(format!(
-            "{name}: expected real numbers (a float or integer array), got dtype {dtype}"
-        )));
+        return Err(input_err(format!("{name}: expected real numbers (a float or integer array), got dtype {dtype}")));
     }
     // not ascontiguousarray: it turns a 0-d array into 1-d
     let kwargs = pyo3::types::PyDict::new(py);
@@ -69,10 +67,7 @@ fn shape_str(shape: &[usize]) -> String {
 pub fn vector(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<f64>> {
     let arr = as_f64_array(obj, name)?;
     if arr.ndim() != 1 {
-        return Err(input_err(format!(
-            "{name}: expected a 1-D array, got shape {}",
-            shape_str(arr.shape())
-        )));
+        return Err(input_err(format!("{name}: expected a 1-D array, got shape {}", shape_str(arr.shape()))));
     }
     Ok(arr.readonly().as_slice()?.to_vec())
 }
@@ -108,10 +103,7 @@ pub fn vector_or_scalar(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<(Vec<f64
 pub fn matrix(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Matrix> {
     let arr = as_f64_array(obj, name)?;
     if arr.ndim() != 2 {
-        return Err(input_err(format!(
-            "{name}: expected a 2-D array, got shape {}",
-            shape_str(arr.shape())
-        )));
+        return Err(input_err(format!("{name}: expected a 2-D array, got shape {}", shape_str(arr.shape()))));
     }
     let (rows, cols) = (arr.shape()[0], arr.shape()[1]);
     Ok(Matrix { data: arr.readonly().as_slice()?.to_vec(), rows, cols })
@@ -121,10 +113,7 @@ pub fn matrix(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Matrix> {
 pub fn matrix_shape(obj: &Bound<'_, PyAny>, name: &str, rows: usize, cols: usize, what: &str) -> PyResult<Matrix> {
     let m = matrix(obj, name)?;
     if m.rows != rows || m.cols != cols {
-        return Err(input_err(format!(
-            "{name}: expected shape ({rows}, {cols}) {what}, got ({}, {})",
-            m.rows, m.cols
-        )));
+        return Err(input_err(format!("{name}: expected shape ({rows}, {cols}) {what}, got ({}, {})", m.rows, m.cols)));
     }
     Ok(m)
 }

@@ -66,11 +66,13 @@ impl Events {
                 Reason::Stalled | Reason::InvalidInput | Reason::BoundsInverted => Level::Warning,
                 _ => Level::Info,
             };
-            let important = matches!(o.reason, Reason::Stalled | Reason::InvalidInput | Reason::Stopped | Reason::Stopping);
+            let important =
+                matches!(o.reason, Reason::Stalled | Reason::InvalidInput | Reason::Stopped | Reason::Stopping);
             if important || self.transitions < MAX_TRANSITION_EVENTS {
                 log.event(r.t, level, &text).map_err(log_err)?;
             } else if self.transitions == MAX_TRANSITION_EVENTS {
-                log.event(r.t, Level::Info, "further reason changes are not logged (see /pvc/state.reason)").map_err(log_err)?;
+                log.event(r.t, Level::Info, "further reason changes are not logged (see /pvc/state.reason)")
+                    .map_err(log_err)?;
             }
             self.transitions += 1;
             self.last_reason = o.reason;
@@ -95,7 +97,10 @@ fn end_event(d: &RunData<'_>, t_end: f64) -> (Level, String) {
         ),
         Some(Outcome::Stalled) => (
             Level::Error,
-            format!("stalled at σ = {:.4} of {sf:.4} after {t_end:.3} s: the PVC came to rest short of the end", m.final_sigma),
+            format!(
+                "stalled at σ = {:.4} of {sf:.4} after {t_end:.3} s: the PVC came to rest short of the end",
+                m.final_sigma
+            ),
         ),
         _ => (Level::Error, format!("did not reach the end of the path (σ = {:.4} of {sf:.4})", m.final_sigma)),
     }
@@ -123,7 +128,8 @@ pub fn write(path: &Path, d: &RunData<'_>) -> PyResult<PathBuf> {
     let mut extra = BTreeMap::new();
     extra.insert("source".into(), "python".into());
     let p = d.pvc;
-    let info = RunInfo { command: d.command.to_string(), joints: n, input_unit: "rad/s".into(), extra, ..RunInfo::default() };
+    let info =
+        RunInfo { command: d.command.to_string(), joints: n, input_unit: "rad/s".into(), extra, ..RunInfo::default() };
     let mut log = RunLog::create(path, &info).map_err(log_err)?;
     let text = format!(
         "started: nominal T = {:.4} s (T* = {:.4} s), h = {} s, α = {}, k = {}",

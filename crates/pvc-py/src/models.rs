@@ -12,7 +12,9 @@ use std::sync::Arc;
 
 use numpy::PyArray1;
 use pvc_opt::error::ModelError as RustModelError;
-use pvc_opt::models::{AccelerationLimits as RAcc, JointModels as RJoint, LinearDynamics as RLin, VelocityLimits as RVel};
+use pvc_opt::models::{
+    AccelerationLimits as RAcc, JointModels as RJoint, LinearDynamics as RLin, VelocityLimits as RVel,
+};
 use pvc_opt::rows::{Constraint as RConstraint, PathPoint, Row, RowKind, RowLabel};
 use pyo3::prelude::*;
 
@@ -71,7 +73,12 @@ impl JointModels {
     #[new]
     #[pyo3(signature = (K, T, u_min, u_max))]
     #[allow(non_snake_case)]
-    fn new(K: &Bound<'_, PyAny>, T: &Bound<'_, PyAny>, u_min: &Bound<'_, PyAny>, u_max: &Bound<'_, PyAny>) -> PyResult<PyClassInitializer<Self>> {
+    fn new(
+        K: &Bound<'_, PyAny>,
+        T: &Bound<'_, PyAny>,
+        u_min: &Bound<'_, PyAny>,
+        u_max: &Bound<'_, PyAny>,
+    ) -> PyResult<PyClassInitializer<Self>> {
         let k = vector(K, "K")?;
         let n = k.len();
         let t = scalar_or_vector_n(T, "T", n)?;
@@ -111,7 +118,6 @@ impl JointModels {
     }
 }
 
-
 /// Reads `M` or `D`: an `(n, n)` matrix, or a 1-D array of its diagonal.
 fn square(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Matrix> {
     if ndim(obj, name)? == 1 {
@@ -136,7 +142,12 @@ impl LinearDynamics {
     #[new]
     #[pyo3(signature = (M, D, tau_min, tau_max))]
     #[allow(non_snake_case)]
-    fn new(M: &Bound<'_, PyAny>, D: &Bound<'_, PyAny>, tau_min: &Bound<'_, PyAny>, tau_max: &Bound<'_, PyAny>) -> PyResult<PyClassInitializer<Self>> {
+    fn new(
+        M: &Bound<'_, PyAny>,
+        D: &Bound<'_, PyAny>,
+        tau_min: &Bound<'_, PyAny>,
+        tau_max: &Bound<'_, PyAny>,
+    ) -> PyResult<PyClassInitializer<Self>> {
         let (m, d) = (square(M, "M")?, square(D, "D")?);
         let n = m.rows;
         let lo = scalar_or_vector_n(tau_min, "tau_min", n)?;
@@ -245,9 +256,9 @@ fn kind_from(name: &str) -> PyResult<RowKind> {
         "velocity" => Ok(RowKind::Velocity),
         "acceleration" => Ok(RowKind::Acceleration),
         "other" => Ok(RowKind::Other),
-        other => Err(input_err(format!(
-            "kind: expected 'input', 'velocity', 'acceleration' or 'other', got {other:?}"
-        ))),
+        other => {
+            Err(input_err(format!("kind: expected 'input', 'velocity', 'acceleration' or 'other', got {other:?}")))
+        }
     }
 }
 
@@ -288,7 +299,10 @@ impl GridConstraint {
         let mm = matrix(m, "m")?;
         let n = mm.cols;
         if mm.rows != points || n == 0 {
-            return Err(input_err(format!("m: expected shape ({points}, n) for {points} grid points, got ({}, {n})", mm.rows)));
+            return Err(input_err(format!(
+                "m: expected shape ({points}, n) for {points} grid points, got ({}, {n})",
+                mm.rows
+            )));
         }
         let mut tables = vec![mm.data];
         for (obj, name) in [(c, "c"), (d, "d"), (g, "g")] {
@@ -297,7 +311,10 @@ impl GridConstraint {
         for (t, name) in tables.iter().zip(["m", "c", "d", "g"]) {
             if let Some(i) = t.iter().position(|x| !x.is_finite()) {
                 return Err(ModelError::new_err(format!(
-                    "{name}: non-finite value {} at grid index {}, joint {}", t[i], i / n, i % n
+                    "{name}: non-finite value {} at grid index {}, joint {}",
+                    t[i],
+                    i / n,
+                    i % n
                 )));
             }
         }
@@ -305,11 +322,16 @@ impl GridConstraint {
         for i in 0..points * n {
             if lo[i].is_nan() || hi[i].is_nan() || lo[i] >= hi[i] {
                 return Err(ModelError::new_err(format!(
-                    "grid index {}, joint {}: lower bound {} is not below upper bound {}", i / n, i % n, lo[i], hi[i]
+                    "grid index {}, joint {}: lower bound {} is not below upper bound {}",
+                    i / n,
+                    i % n,
+                    lo[i],
+                    hi[i]
                 )));
             }
         }
-        let coeffs = (0..points * n).map(|i| [tables[0][i], tables[1][i], tables[2][i], tables[3][i], lo[i], hi[i]]).collect();
+        let coeffs =
+            (0..points * n).map(|i| [tables[0][i], tables[1][i], tables[2][i], tables[3][i], lo[i], hi[i]]).collect();
         let table = GridRowsTable { s: s.clone(), n, coeffs, kind: kind_from(kind)? };
         Ok(Constraint::init(table).add_subclass(GridConstraint { s }))
     }

@@ -118,9 +118,7 @@ fn parametrisation(name: &str) -> PyResult<Parametrisation> {
     match name {
         "chord_length" => Ok(Parametrisation::ChordLength),
         "uniform" => Ok(Parametrisation::Uniform),
-        other => Err(input_err(format!(
-            "parametrisation: expected 'chord_length' or 'uniform', got {other:?}"
-        ))),
+        other => Err(input_err(format!("parametrisation: expected 'chord_length' or 'uniform', got {other:?}"))),
     }
 }
 
@@ -143,9 +141,7 @@ fn boundary(
         "not_a_knot" => Ok(Boundary::NotAKnot),
         "natural" => Ok(Boundary::Natural),
         "clamped" => Ok(Boundary::Clamped { start: slopes(start, "start_slope")?, end: slopes(end, "end_slope")? }),
-        other => Err(input_err(format!(
-            "boundary: expected 'not_a_knot', 'natural' or 'clamped', got {other:?}"
-        ))),
+        other => Err(input_err(format!("boundary: expected 'not_a_knot', 'natural' or 'clamped', got {other:?}"))),
     }
 }
 
@@ -213,7 +209,11 @@ impl Spline {
     /// (shape `(m, n, 4)`: `c0 + c1 t + c2 t² + c3 t³`, `t = s − breaks[i]`). No continuity
     /// is checked or implied.
     #[staticmethod]
-    fn from_coefficients(py: Python<'_>, breaks: &Bound<'_, PyAny>, coefficients: &Bound<'_, PyAny>) -> PyResult<Py<Spline>> {
+    fn from_coefficients(
+        py: Python<'_>,
+        breaks: &Bound<'_, PyAny>,
+        coefficients: &Bound<'_, PyAny>,
+    ) -> PyResult<Py<Spline>> {
         let breaks = vector(breaks, "breaks")?;
         let (coeffs, dof) = coefficient_array(coefficients, breaks.len())?;
         let spline = guarded("building a spline", || CubicSpline::from_parts(breaks, coeffs, dof).map_err(path_err))?;

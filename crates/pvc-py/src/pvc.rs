@@ -24,7 +24,9 @@ fn policy(name: &str) -> PyResult<BoundsPolicy> {
         "decelerate" => Ok(BoundsPolicy::Decelerate),
         "pass_through" => Ok(BoundsPolicy::PassThrough),
         "hardest_joint" => Ok(BoundsPolicy::HardestJoint),
-        o => Err(input_err(format!("bounds_policy: expected 'decelerate', 'pass_through' or 'hardest_joint', got {o:?}"))),
+        o => Err(input_err(format!(
+            "bounds_policy: expected 'decelerate', 'pass_through' or 'hardest_joint', got {o:?}"
+        ))),
     }
 }
 
@@ -46,8 +48,20 @@ fn interpolation(name: &str) -> PyResult<Interpolation> {
 
 /// Keyword names accepted as PVC settings (`PvcSettings` fields, plus `preset`).
 pub const SETTING_NAMES: [&str; 14] = [
-    "preset", "h", "alpha", "k", "sfeps", "beta1_tolerance", "bounds_policy", "integrator", "interpolation",
-    "beta_filter_time_constant", "stall_steps", "stall_speed", "accel_limit", "terminal_landing",
+    "preset",
+    "h",
+    "alpha",
+    "k",
+    "sfeps",
+    "beta1_tolerance",
+    "bounds_policy",
+    "integrator",
+    "interpolation",
+    "beta_filter_time_constant",
+    "stall_steps",
+    "stall_speed",
+    "accel_limit",
+    "terminal_landing",
 ];
 
 /// `PvcSettings` from keyword arguments, starting from the defaults (or, with
@@ -60,7 +74,8 @@ pub fn settings_from(kwargs: Option<&Bound<'_, PyDict>>, skip: &[&str]) -> PyRes
             let key: String = key.extract()?;
             if !SETTING_NAMES.contains(&key.as_str()) && !skip.contains(&key.as_str()) {
                 return Err(input_err(format!(
-                    "unknown setting {key:?}; PVC settings are: {}", SETTING_NAMES.join(", ")
+                    "unknown setting {key:?}; PVC settings are: {}",
+                    SETTING_NAMES.join(", ")
                 )));
             }
         }
@@ -197,7 +212,17 @@ impl PyOutput {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         let o = &self.0;
-        for (k, v) in [("sigma", o.sigma), ("sigma_dot", o.sigma_dot), ("sigma_ddot", o.sigma_ddot), ("gamma", o.gamma), ("u", o.u), ("lower", o.lower), ("upper", o.upper), ("v1", o.v1), ("v2", o.v2)] {
+        for (k, v) in [
+            ("sigma", o.sigma),
+            ("sigma_dot", o.sigma_dot),
+            ("sigma_ddot", o.sigma_ddot),
+            ("gamma", o.gamma),
+            ("u", o.u),
+            ("lower", o.lower),
+            ("upper", o.upper),
+            ("v1", o.v1),
+            ("v2", o.v2),
+        ] {
             d.set_item(k, v)?;
         }
         d.set_item("limits_active", o.limits_active)?;
@@ -209,7 +234,11 @@ impl PyOutput {
         let o = &self.0;
         format!(
             "PvcOutput(sigma={}, sigma_dot={}, sigma_ddot={}, gamma={}, reason={:?})",
-            o.sigma, o.sigma_dot, o.sigma_ddot, o.gamma, reason_name(o.reason)
+            o.sigma,
+            o.sigma_dot,
+            o.sigma_ddot,
+            o.gamma,
+            reason_name(o.reason)
         )
     }
 }
@@ -287,7 +316,12 @@ impl PyPvc {
     /// (1/s²), all of shape `(N+1,)`; settings as for `Pvc(result, ...)`.
     #[staticmethod]
     #[pyo3(signature = (s, v1, v2, **settings))]
-    fn from_profile(s: &Bound<'_, PyAny>, v1: &Bound<'_, PyAny>, v2: &Bound<'_, PyAny>, settings: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+    fn from_profile(
+        s: &Bound<'_, PyAny>,
+        v1: &Bound<'_, PyAny>,
+        v2: &Bound<'_, PyAny>,
+        settings: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
         let st = settings_from(settings, &[])?;
         let tables = Tables { s: vector(s, "s")?, v1: vector(v1, "v1")?, v2: vector(v2, "v2")? };
         Self::build(tables, st, None)
@@ -306,7 +340,9 @@ impl PyPvc {
         let dof = self.dof;
         let check = |v: &[f64], name: &str| -> PyResult<()> {
             match dof {
-                Some(n) if v.len() != n => Err(input_err(format!("{name}: expected {n} values (one per joint), got {}", v.len()))),
+                Some(n) if v.len() != n => {
+                    Err(input_err(format!("{name}: expected {n} values (one per joint), got {}", v.len())))
+                }
                 _ => Ok(()),
             }
         };

@@ -87,7 +87,12 @@ fn run_loop(path: &PathKind, sol: &Solution, pvc: PvcSettings, st: &Setup) -> Py
 }
 
 /// Thesis PID gains (§4.5): `K^P = 20`, `K^I = 1`, `K^V = 0.5` on joints 1–3 and 0.3 after.
-fn pid_gains(n: usize, kp: Option<&Bound<'_, PyAny>>, ki: Option<&Bound<'_, PyAny>>, kv: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<PidGains>> {
+fn pid_gains(
+    n: usize,
+    kp: Option<&Bound<'_, PyAny>>,
+    ki: Option<&Bound<'_, PyAny>>,
+    kv: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Vec<PidGains>> {
     let read = |o: Option<&Bound<'_, PyAny>>, name: &str, default: &dyn Fn(usize) -> f64| -> PyResult<Vec<f64>> {
         match o {
             Some(o) if !o.is_none() => scalar_or_vector_n(o, name, n),
@@ -176,12 +181,7 @@ pub fn simulate(
         noise: (sq != 0.0 || sqd != 0.0).then_some((sq, sqd, seed)),
         pid: pid_gains(n, kp, ki, kv)?,
         irb140,
-        loop_settings: LoopSettings {
-            t_max: t_limit,
-            settle_time,
-            t_star: Some(t_star),
-            ..LoopSettings::default()
-        },
+        loop_settings: LoopSettings { t_max: t_limit, settle_time, t_star: Some(t_star), ..LoopSettings::default() },
         record,
     };
     let (path, sol) = (result.path.clone(), result.solution.clone());

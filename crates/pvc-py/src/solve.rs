@@ -11,8 +11,8 @@ use pvc_opt::rows::{Constraint as RConstraint, RowKind, RowLabel};
 use pvc_opt::solution::{BackendUsed, Solution};
 use pvc_opt::trajectory::{sample_profile, Trajectory as RTrajectory};
 use pvc_opt::{
-    Backend, Problem, RefinementOutcome, RefinementSettings, SmoothingSettings, SolveError as RSolveError, SolveSettings,
-    SolveStatus,
+    Backend, Problem, RefinementOutcome, RefinementSettings, SmoothingSettings, SolveError as RSolveError,
+    SolveSettings, SolveStatus,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -20,8 +20,8 @@ use pyo3::types::PyTuple;
 use crate::arrays::{count, require_finite, to_py1, to_py2, vector};
 use crate::errors::{guarded, input_err, InfeasibleError, ModelError, SolveError};
 use crate::models::{Constraint, GridConstraint, JointModels};
-use pvc_opt::models::JointModels as RJoint;
 use crate::paths::{Path, PathKind};
+use pvc_opt::models::JointModels as RJoint;
 
 /// Maps a solver error to the Python class that says what went wrong, with its message.
 pub fn solve_err(e: RSolveError) -> PyErr {
@@ -135,7 +135,9 @@ fn refinement_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<RefinementS
         return Ok(b.is_true().then(RefinementSettings::default));
     }
     let Ok(d) = obj.cast::<pyo3::types::PyDict>() else {
-        return Err(input_err("refinement: expected None/True (on), False (off) or a dict (target, max_rounds, max_intervals)"));
+        return Err(input_err(
+            "refinement: expected None/True (on), False (off) or a dict (target, max_rounds, max_intervals)",
+        ));
     };
     let mut rf = RefinementSettings::default();
     for (k, v) in d.iter() {
@@ -143,9 +145,12 @@ fn refinement_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<RefinementS
         let bad = |what: &str| input_err(format!("refinement[{key:?}]: expected {what}"));
         match key.as_str() {
             "target" => rf.target = v.extract().map_err(|_| bad("a number"))?,
-            "max_rounds" => rf.max_rounds = count("refinement max_rounds", v.extract().map_err(|_| bad("an integer"))?, 0)?,
+            "max_rounds" => {
+                rf.max_rounds = count("refinement max_rounds", v.extract().map_err(|_| bad("an integer"))?, 0)?
+            }
             "max_intervals" => {
-                rf.max_intervals = capped("refinement max_intervals", v.extract().map_err(|_| bad("an integer"))?, MAX_INTERVALS)?
+                rf.max_intervals =
+                    capped("refinement max_intervals", v.extract().map_err(|_| bad("an integer"))?, MAX_INTERVALS)?
             }
             _ => return Err(input_err(format!("refinement: unknown key {key:?} (target, max_rounds, max_intervals)"))),
         }
@@ -350,11 +355,18 @@ struct ResultArrays {
 }
 
 impl SolveResult {
-    pub fn new(py: Python<'_>, sol: Solution, path: Arc<PathKind>, constraints: Vec<Arc<dyn RConstraint>>) -> PyResult<Self> {
+    pub fn new(
+        py: Python<'_>,
+        sol: Solution,
+        path: Arc<PathKind>,
+        constraints: Vec<Arc<dyn RConstraint>>,
+    ) -> PyResult<Self> {
         let nj = sol.tau_joints.len();
         let matrix = |v: &[f64]| -> PyResult<Py<PyArray2<f64>>> {
             if nj == 0 {
-                return Ok(to_py2(py, Vec::new(), 1)?.reshape_with_order([sol.s.len(), 0], numpy::npyffi::NPY_ORDER::NPY_CORDER)?.unbind());
+                return Ok(to_py2(py, Vec::new(), 1)?
+                    .reshape_with_order([sol.s.len(), 0], numpy::npyffi::NPY_ORDER::NPY_CORDER)?
+                    .unbind());
             }
             Ok(to_py2(py, v.to_vec(), nj)?.unbind())
         };
@@ -519,7 +531,8 @@ impl SolveResult {
         };
         d.set_item("outcome", outcome)?;
         d.set_item("error", error)?;
-        let history: Vec<(usize, f64, f64)> = rf.history.iter().map(|r| (r.intervals, r.dense_max, r.traversal_time)).collect();
+        let history: Vec<(usize, f64, f64)> =
+            rf.history.iter().map(|r| (r.intervals, r.dense_max, r.traversal_time)).collect();
         d.set_item("history", history)?;
         Ok(Some(d))
     }

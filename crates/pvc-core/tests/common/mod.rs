@@ -13,11 +13,7 @@ pub const AMPLITUDE: [f64; 6] = [0.09, 0.07, 0.07, 0.08, 0.07, 0.08];
 pub fn joint(j: usize, s: f64) -> (f64, f64, f64) {
     let (a, w, p) = (AMPLITUDE[j], 1.0 + 0.3 * j as f64, 0.2 * j as f64);
     let x = std::f64::consts::PI * w;
-    (
-        a * (x * s + p).sin(),
-        a * x * (x * s + p).cos(),
-        -a * x * x * (x * s + p).sin(),
-    )
+    (a * (x * s + p).sin(), a * x * (x * s + p).cos(), -a * x * x * (x * s + p).sin())
 }
 
 pub struct Fixture {
@@ -47,13 +43,7 @@ impl Fixture {
         let s: Vec<f64> = (0..points).map(|i| i as f64 / (points - 1) as f64).collect();
         let v1 = s.iter().map(|&x| pi / t * (x * (1.0 - x)).max(0.0).sqrt()).collect();
         let v2 = s.iter().map(|&x| pi * pi / (2.0 * t * t) * (1.0 - 2.0 * x)).collect();
-        Self {
-            breaks,
-            coeffs,
-            s,
-            v1,
-            v2,
-        }
+        Self { breaks, coeffs, s, v1, v2 }
     }
 
     pub fn path(&self) -> CubicSplineRef<'_> {
@@ -67,8 +57,6 @@ impl Fixture {
     /// Traversal time of the tabulated profile with `v1²` linear on each interval (the
     /// optimiser's model): `Σ 2Δs / (v1_k + v1_{k+1})`.
     pub fn t_star(&self) -> f64 {
-        (0..self.s.len() - 1)
-            .map(|k| 2.0 * (self.s[k + 1] - self.s[k]) / (self.v1[k] + self.v1[k + 1]))
-            .sum()
+        (0..self.s.len() - 1).map(|k| 2.0 * (self.s[k + 1] - self.s[k]) / (self.v1[k] + self.v1[k + 1])).sum()
     }
 }

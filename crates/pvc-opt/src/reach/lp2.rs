@@ -66,7 +66,8 @@ pub enum Lp {
 
 /// Maximises `c·p` over `bx` and the half-planes `hps[order[i]]`, visited in `order`.
 pub fn maximize(c: [f64; 2], hps: &[HalfPlane], order: &[u16], bx: &Box2) -> Lp {
-    let pick = |i: usize| if c[i] >= 0.0 { (bx.hi[i], [BOX_X_HI, BOX_Y_HI][i]) } else { (bx.lo[i], [BOX_X_LO, BOX_Y_LO][i]) };
+    let pick =
+        |i: usize| if c[i] >= 0.0 { (bx.hi[i], [BOX_X_HI, BOX_Y_HI][i]) } else { (bx.lo[i], [BOX_X_LO, BOX_Y_LO][i]) };
     let ((x, sx), (y, sy)) = (pick(0), pick(1));
     let mut p = [x, y];
     let mut active = [sx, sy];
@@ -89,7 +90,13 @@ pub fn maximize(c: [f64; 2], hps: &[HalfPlane], order: &[u16], bx: &Box2) -> Lp 
 
 /// The 1-D LP on the line of `h`: maximise `c·p` over the box and the earlier half-planes.
 /// Returns the point and the slot bounding it on the line, or the conflicting slots.
-fn on_line(c: [f64; 2], h: &HalfPlane, hps: &[HalfPlane], prior: &[u16], bx: &Box2) -> Result<([f64; 2], u32), [u32; 3]> {
+fn on_line(
+    c: [f64; 2],
+    h: &HalfPlane,
+    hps: &[HalfPlane],
+    prior: &[u16],
+    bx: &Box2,
+) -> Result<([f64; 2], u32), [u32; 3]> {
     let n2 = h.ax * h.ax + h.ay * h.ay;
     if n2 == 0.0 {
         return Err([h.slot, NONE, NONE]); // 0 ≤ r with r < 0
@@ -110,7 +117,8 @@ fn on_line(c: [f64; 2], h: &HalfPlane, hps: &[HalfPlane], prior: &[u16], bx: &Bo
             continue;
         }
         let (t1, t2) = ((bx.lo[i] - p0[i]) / d[i], (bx.hi[i] - p0[i]) / d[i]);
-        let ((ta, sa), (tb, sb)) = if d[i] > 0.0 { ((t1, slot_lo), (t2, slot_hi)) } else { ((t2, slot_hi), (t1, slot_lo)) };
+        let ((ta, sa), (tb, sb)) =
+            if d[i] > 0.0 { ((t1, slot_lo), (t2, slot_hi)) } else { ((t2, slot_hi), (t1, slot_lo)) };
         if ta > tlo {
             (tlo, slo) = (ta, sa);
         }
@@ -193,7 +201,10 @@ mod tests {
     #[test]
     fn box_limits_the_optimum_when_no_line_binds() {
         let hps = [hp(1.0, 1.0, 100.0, 0)];
-        assert_eq!(maximize([-1.0, 1.0], &hps, &[0], &UNIT), Lp::Optimal { p: [0.0, 10.0], active: [BOX_X_LO, BOX_Y_HI] });
+        assert_eq!(
+            maximize([-1.0, 1.0], &hps, &[0], &UNIT),
+            Lp::Optimal { p: [0.0, 10.0], active: [BOX_X_LO, BOX_Y_HI] }
+        );
     }
 
     #[test]
@@ -214,7 +225,9 @@ mod tests {
             let mut lines: Vec<(f64, f64, f64)> = hps.iter().map(|h| (h.ax, h.ay, h.r)).collect();
             lines.extend([(1.0, 0.0, 0.0), (1.0, 0.0, 10.0), (0.0, 1.0, 0.0), (0.0, 1.0, 10.0)]);
             let inside = |x: f64, y: f64| {
-                (-1e-9..=10.0 + 1e-9).contains(&x) && (-1e-9..=10.0 + 1e-9).contains(&y) && hps.iter().all(|h| h.ax * x + h.ay * y <= h.r + 1e-9)
+                (-1e-9..=10.0 + 1e-9).contains(&x)
+                    && (-1e-9..=10.0 + 1e-9).contains(&y)
+                    && hps.iter().all(|h| h.ax * x + h.ay * y <= h.r + 1e-9)
             };
             let mut best = f64::NEG_INFINITY;
             for (i, l1) in lines.iter().enumerate() {

@@ -139,7 +139,9 @@ pub enum ReachError {
     #[error("grid rows are inconsistent: {what} has {got} entries, expected {expected}")]
     Shape { what: &'static str, got: usize, expected: usize },
     /// A row with a velocity-linear term: use the SOCP backend.
-    #[error("row {label:?} at node {index} (s = {s}) has d = {d}; the reachability backend needs d = 0 (use the SOCP)")]
+    #[error(
+        "row {label:?} at node {index} (s = {s}) has d = {d}; the reachability backend needs d = 0 (use the SOCP)"
+    )]
     SqrtTerm { index: usize, s: f64, label: RowLabel, d: f64 },
     /// A row with a non-finite coefficient or `lo > hi`.
     #[error("row {label:?} at node {index} (s = {s}) has a non-finite coefficient or lo > hi")]

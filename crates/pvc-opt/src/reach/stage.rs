@@ -20,11 +20,23 @@ pub const BIG: f64 = 1e30;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Src {
     /// Row `row` of node `node`, its upper (`hi`) or lower (`lo`) bound.
-    Row { node: usize, row: usize, upper: bool },
-    NonNegative { node: usize },
-    SpeedCap { interval: usize },
-    Downstream { node: usize },
-    Upstream { node: usize },
+    Row {
+        node: usize,
+        row: usize,
+        upper: bool,
+    },
+    NonNegative {
+        node: usize,
+    },
+    SpeedCap {
+        interval: usize,
+    },
+    Downstream {
+        node: usize,
+    },
+    Upstream {
+        node: usize,
+    },
     /// The working bound [`BIG`] (nothing limits `b`).
     Big,
 }
@@ -33,7 +45,9 @@ impl Src {
     /// The node this source belongs to, if any (a speed cap: the interval's first node).
     pub fn node(self) -> Option<usize> {
         match self {
-            Src::Row { node, .. } | Src::NonNegative { node } | Src::Downstream { node } | Src::Upstream { node } => Some(node),
+            Src::Row { node, .. } | Src::NonNegative { node } | Src::Downstream { node } | Src::Upstream { node } => {
+                Some(node)
+            }
             Src::SpeedCap { interval } => Some(interval),
             Src::Big => None,
         }
@@ -68,13 +82,21 @@ impl Side {
     /// The tighter of two upper bounds.
     #[inline]
     pub fn min(self, v: f64, src: Src) -> Self {
-        if v < self.v { Side { v, src } } else { self }
+        if v < self.v {
+            Side { v, src }
+        } else {
+            self
+        }
     }
 
     /// The tighter of two lower bounds.
     #[inline]
     pub fn max(self, v: f64, src: Src) -> Self {
-        if v > self.v { Side { v, src } } else { self }
+        if v > self.v {
+            Side { v, src }
+        } else {
+            self
+        }
     }
 }
 

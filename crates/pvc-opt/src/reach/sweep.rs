@@ -70,7 +70,11 @@ pub fn run(rows: &GridRows, b0: f64, bn: f64) -> Result<ReachSolution, ReachErro
     let [lo, hi] = controllable[0];
     let slack = 4.0 * REL_TOL * hi.abs().max(lo.abs());
     if b0 < lo - slack || b0 > hi + slack {
-        return Err(locate_start(rows, &boxes, b0, &mut stage).unwrap_or(ReachError::StartNotControllable { b0, lo, hi }));
+        return Err(locate_start(rows, &boxes, b0, &mut stage).unwrap_or(ReachError::StartNotControllable {
+            b0,
+            lo,
+            hi,
+        }));
     }
     let (b, envelope, (max_violation, worst)) = forward(rows, &boxes, (&controllable, &partner), b0, bn, &mut stage);
     if let Some(k) = b.iter().position(|&v| v >= 0.5 * BIG) {
@@ -118,7 +122,11 @@ fn validate(rows: &GridRows, b0: f64, bn: f64) -> Result<(), ReachError> {
         return Err(ReachError::Shape { what: "b_cap", got: rows.b_cap.len(), expected: np - 1 });
     }
     if rows.rows_per_node * 4 > u16::MAX as usize {
-        return Err(ReachError::Shape { what: "rows per node", got: rows.rows_per_node, expected: u16::MAX as usize / 4 });
+        return Err(ReachError::Shape {
+            what: "rows per node",
+            got: rows.rows_per_node,
+            expected: u16::MAX as usize / 4,
+        });
     }
     if let Some(k) = rows.b_cap.iter().position(|c| c.is_nan()) {
         return Err(ReachError::BadGrid { index: k, s: rows.s[k] });
@@ -171,14 +179,12 @@ fn backward(rows: &GridRows, bn: f64, stage: &mut Stage) -> Result<Sets, ReachEr
         }
         stage.build(rows, k);
         let bx = sb.lp_box();
-        let extreme = |c: [f64; 2], hint: &mut [u32; 2], stage: &mut Stage| {
-            match stage.maximize(c, *hint, &bx) {
-                Lp::Optimal { p, active } => {
-                    *hint = active;
-                    Ok(p)
-                }
-                Lp::Infeasible { slots } => Err(lp_error(rows, k, &sb, stage, slots)),
+        let extreme = |c: [f64; 2], hint: &mut [u32; 2], stage: &mut Stage| match stage.maximize(c, *hint, &bx) {
+            Lp::Optimal { p, active } => {
+                *hint = active;
+                Ok(p)
             }
+            Lp::Infeasible { slots } => Err(lp_error(rows, k, &sb, stage, slots)),
         };
         let top = extreme([1.0, 0.0], &mut hint_max, stage)?;
         let hi = top[0].min(bx.hi[0]);
@@ -192,7 +198,14 @@ fn backward(rows: &GridRows, bn: f64, stage: &mut Stage) -> Result<Sets, ReachEr
 /// Greedy profile and envelope, forwards from `b_0 = b0`, and the largest relative violation
 /// of any row, cap or `b ≥ 0` with its node (each stage checked while its rows are at hand).
 type Forward = (Vec<f64>, Vec<f64>, (f64, usize));
-fn forward(rows: &GridRows, boxes: &[NodeBox], sets: (&[[f64; 2]], &[f64]), b0: f64, bn: f64, stage: &mut Stage) -> Forward {
+fn forward(
+    rows: &GridRows,
+    boxes: &[NodeBox],
+    sets: (&[[f64; 2]], &[f64]),
+    b0: f64,
+    bn: f64,
+    stage: &mut Stage,
+) -> Forward {
     let (ctrl, partner) = sets;
     let n = rows.intervals();
     let (mut b, mut env) = (vec![0.0; n + 1], vec![0.0; n + 1]);

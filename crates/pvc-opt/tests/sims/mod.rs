@@ -108,9 +108,15 @@ pub fn thesis_cases(pvc: fn(f64, f64, f64) -> PvcSettings) -> Vec<Case> {
 /// The integrator alone (everything else our defaults): Simulations 1, 2 and 5.
 pub fn integrator_cases() -> Vec<Case> {
     let mut out = Vec::new();
-    for (name, integrator) in [("forward Euler", Integrator::ForwardEuler), ("exact", Integrator::ExactConstantAcceleration)] {
+    for (name, integrator) in
+        [("forward Euler", Integrator::ForwardEuler), ("exact", Integrator::ExactConstantAcceleration)]
+    {
         for (sim, alpha, h) in [("Sim 1", 0.0, 0.004), ("Sim 2", 500.0, 0.004), ("Sim 5", 500.0, 0.0005)] {
-            out.push(Case::new(format!("{sim}, {name}"), PvcSettings { integrator, ..our_pvc(alpha, 0.0, h) }, [1.0; 6]));
+            out.push(Case::new(
+                format!("{sim}, {name}"),
+                PvcSettings { integrator, ..our_pvc(alpha, 0.0, h) },
+                [1.0; 6],
+            ));
         }
     }
     out
@@ -125,12 +131,24 @@ pub const NOISE: (f64, f64) = (5e-4, 0.08);
 /// Simulation 4's model error, and the same with the `β` filter (τ = 10 ms) of §4.7.
 pub fn policy_cases() -> Vec<Case> {
     let mut out = Vec::new();
-    for (name, policy) in [("PassThrough", BoundsPolicy::PassThrough), ("Decelerate", BoundsPolicy::Decelerate), ("HardestJoint", BoundsPolicy::HardestJoint)] {
+    for (name, policy) in [
+        ("PassThrough", BoundsPolicy::PassThrough),
+        ("Decelerate", BoundsPolicy::Decelerate),
+        ("HardestJoint", BoundsPolicy::HardestJoint),
+    ] {
         let plain = PvcSettings { bounds_policy: policy, ..our_pvc(500.0, 0.0, 0.004) };
         let filtered = PvcSettings { beta_filter_time_constant: Some(0.01), ..plain };
         out.push(Case { noise: NOISE, seed: 7, ..Case::new(format!("Sim 2 + noise, {name}"), plain, [1.0; 6]) });
-        out.push(Case { noise: NOISE, seed: 7, ..Case::new(format!("Sim 2 + noise, K1×0.8, {name}"), plain, SIM4_ERROR) });
-        out.push(Case { noise: NOISE, seed: 7, ..Case::new(format!("Sim 2 + noise, β filter, {name}"), filtered, [1.0; 6]) });
+        out.push(Case {
+            noise: NOISE,
+            seed: 7,
+            ..Case::new(format!("Sim 2 + noise, K1×0.8, {name}"), plain, SIM4_ERROR)
+        });
+        out.push(Case {
+            noise: NOISE,
+            seed: 7,
+            ..Case::new(format!("Sim 2 + noise, β filter, {name}"), filtered, [1.0; 6])
+        });
     }
     out
 }
@@ -184,13 +202,24 @@ pub fn run(setup: &Setup, case: &Case) -> Row {
         gain_factors: case.gain_factors,
         noise_std: case.noise,
         seed: case.seed,
-        loop_settings: LoopSettings { t_max: 4.0 * t_star, settle_time: 1.0, t_star: Some(t_star), stop_on_stall: true },
+        loop_settings: LoopSettings {
+            t_max: 4.0 * t_star,
+            settle_time: 1.0,
+            t_star: Some(t_star),
+            stop_on_stall: true,
+        },
         ..Irb140Options::default()
     };
     let mut lp = irb140::standard_loop(&path, profile, case.pvc, &opts).expect("loop setup");
     let mut watch = EndWatch { limits: irb140::input_limit(), ..EndWatch::default() };
     let metrics = lp.run(&mut watch);
-    Row { name: case.name.clone(), t_star, metrics, sigma_dot_at_stop: watch.sigma_dot_at_stop, max_input_ratio: watch.max_input_ratio }
+    Row {
+        name: case.name.clone(),
+        t_star,
+        metrics,
+        sigma_dot_at_stop: watch.sigma_dot_at_stop,
+        max_input_ratio: watch.max_input_ratio,
+    }
 }
 
 /// A Markdown table of rows.
@@ -206,8 +235,12 @@ pub fn table(rows: &[Row]) -> String {
             Some(Outcome::TimeLimit) => format!("time limit at σ={:.4}", m.final_sigma),
             None => "running".to_string(),
         };
-        let reasons: Vec<String> =
-            REASONS.iter().zip(m.reason_counts.iter()).filter(|(_, &c)| c > 0).map(|(r, c)| format!("{r:?} {c}")).collect();
+        let reasons: Vec<String> = REASONS
+            .iter()
+            .zip(m.reason_counts.iter())
+            .filter(|(_, &c)| c > 0)
+            .map(|(r, c)| format!("{r:?} {c}"))
+            .collect();
         s += &format!(
             "| {} | {:.3} | {:.4} | {:.3} | {:.3} | {:.1} % | {:.3} | {:.3} | {:.4} | {} | {} |\n",
             r.name,
