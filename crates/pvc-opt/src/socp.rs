@@ -809,8 +809,8 @@ mod tests {
         let (n, amax) = (40, 2.0);
         let ds = vec![1.0 / n as f64; n];
         let mut iv = Intervals { ineqs: vec![], offsets: vec![0] };
-        for k in 0..n {
-            let h = 2.0 * ds[k] * amax;
+        for dsk in &ds {
+            let h = 2.0 * dsk * amax;
             iv.ineqs.extend_from_slice(&[lin(-1.0, 1.0, h, 0), lin(1.0, -1.0, h, 2)]);
             iv.offsets.push(iv.ineqs.len());
         }

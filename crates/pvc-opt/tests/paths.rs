@@ -468,10 +468,10 @@ fn recording(sigma: f64, seed: u64) -> (Vec<f64>, Vec<f64>) {
         let q =
             [0.4 * (0.5 * u).sin(), 0.3 * (1.0 - (0.35 * u).cos()), -0.2 + 0.25 * (0.8 * u).sin() * (0.2 * u).cos()];
         let held = u >= 9.5;
-        for j in 0..3 {
-            clean.push(q[j]);
+        for qj in q {
+            clean.push(qj);
             // the held end is recorded without noise: exact repeats
-            noisy.push(if held { q[j] } else { q[j] + sigma * rng.normal() });
+            noisy.push(if held { qj } else { qj + sigma * rng.normal() });
         }
     }
     (noisy, clean)
