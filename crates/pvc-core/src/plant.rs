@@ -8,13 +8,17 @@
 //! integration scheme), with per-joint model-error factors on `K_i` (thesis Simulation 4),
 //! actuator saturation of the input and seeded Gaussian measurement noise.
 //!
-//! Not here: rigid-body dynamics (a user implements [`Plant`] for their own model).
+//! The other plants live in their own files: [`DoubleIntegratorPlant`](crate::plant_double_integrator)
+//! (joint limits only), [`LinearPlant`](crate::plant_linear) (`M q̈ + D q̇ = τ`),
+//! [`RigidBodyPlant`](crate::plant_rigid_body) (any forward dynamics, RK4); shared parts in
+//! [`plant_noise`](crate::plant_noise) and [`plant_saturation`](crate::plant_saturation).
 
 // Joint-indexed loops over several parallel arrays read like the equations.
 #![allow(clippy::needless_range_loop)]
 
 use crate::pvc::MAX_DOF;
-use crate::rng::Rng;
+use crate::plant_noise::MeasurementNoise;
+use crate::plant_saturation::Saturation;
 
 /// A simulated process stepped at the control period.
 pub trait Plant {
@@ -43,6 +47,11 @@ pub enum PlantError {
     InputLimits { joint: usize },
     /// A non-finite initial state or a negative/non-finite noise level, at this joint.
     Value { joint: usize },
+    /// A non-finite entry of a discretisation matrix (`Φ` or `Γ` of a linear plant), row and
+    /// column from 0.
+    Matrix { row: usize, col: usize },
+    /// A period `h` or sub-step not finite and > 0 s, or a sub-step count of 0.
+    Period,
 }
 
 impl core::fmt::Display for PlantError {
@@ -57,20 +66,14 @@ impl core::fmt::Display for PlantError {
             }
             Self::InputLimits { joint } => write!(f, "plant: input limits of joint {joint} need min <= max"),
             Self::Value { joint } => write!(f, "plant: non-finite state or invalid noise level at joint {joint}"),
+            Self::Matrix { row, col } => write!(f, "plant: discretisation matrix entry ({row}, {col}) is not finite"),
+            Self::Period => write!(f, "plant: the period and sub-steps must be finite and > 0 s"),
         }
     }
 }
 
 #[cfg(feature = "std")]
 impl std::error::Error for PlantError {}
-
-/// Gaussian measurement noise with standard deviations per joint, from a seeded [`Rng`].
-#[derive(Clone, Debug)]
-struct Noise {
-    std_q: [f64; MAX_DOF],
-    std_qd: [f64; MAX_DOF],
-    rng: Rng,
-}
 
 /// The thesis's joint models `K_i / ((T_i s + 1) s)` (eq. 4.5), exactly discretised.
 ///
@@ -89,18 +92,17 @@ pub struct JointPlant {
     n: usize,
     gain: [f64; MAX_DOF],
     time_constant: [f64; MAX_DOF],
-    input_min: [f64; MAX_DOF],
-    input_max: [f64; MAX_DOF],
+    saturation: Saturation,
     q: [f64; MAX_DOF],
     qd: [f64; MAX_DOF],
-    noise: Option<Noise>,
+    noise: Option<MeasurementNoise>,
     /// `h` the coefficients below were computed for (NaN: none yet).
     cached_h: f64,
     decay: [f64; MAX_DOF],
     one_minus_decay: [f64; MAX_DOF],
 }
 
-fn check_len(expected: usize, got: usize) -> Result<(), PlantError> {
+pub(crate) fn check_len(expected: usize, got: usize) -> Result<(), PlantError> {
     if got != expected || got == 0 || got > MAX_DOF {
         return Err(PlantError::Dimension { expected, got });
     }
@@ -119,8 +121,7 @@ impl JointPlant {
             n,
             gain: [0.0; MAX_DOF],
             time_constant: [1.0; MAX_DOF],
-            input_min: [f64::NEG_INFINITY; MAX_DOF],
-            input_max: [f64::INFINITY; MAX_DOF],
+            saturation: Saturation::NONE,
             q: [0.0; MAX_DOF],
             qd: [0.0; MAX_DOF],
             noise: None,
@@ -161,15 +162,7 @@ impl JointPlant {
 
     /// Saturates the input of joint `i` to `[min[i], max[i]]` (actuator limits).
     pub fn with_input_limits(mut self, min: &[f64], max: &[f64]) -> Result<Self, PlantError> {
-        check_len(self.n, min.len())?;
-        check_len(self.n, max.len())?;
-        for j in 0..self.n {
-            if min[j].is_nan() || max[j].is_nan() || min[j] > max[j] {
-                return Err(PlantError::InputLimits { joint: j });
-            }
-            self.input_min[j] = min[j];
-            self.input_max[j] = max[j];
-        }
+        self.saturation = Saturation::new(self.n, min, max)?;
         Ok(self)
     }
 
@@ -177,17 +170,7 @@ impl JointPlant {
     /// (rad/s) per joint, drawn from a generator seeded with `seed`.
     pub fn with_noise(mut self, std_q: &[f64], std_qd: &[f64], seed: u64) -> Result<Self, PlantError> {
         check_len(self.n, std_q.len())?;
-        check_len(self.n, std_qd.len())?;
-        let mut noise = Noise { std_q: [0.0; MAX_DOF], std_qd: [0.0; MAX_DOF], rng: Rng::seed(seed) };
-        for j in 0..self.n {
-            let ok = |x: f64| x.is_finite() && x >= 0.0;
-            if !(ok(std_q[j]) && ok(std_qd[j])) {
-                return Err(PlantError::Value { joint: j });
-            }
-            noise.std_q[j] = std_q[j];
-            noise.std_qd[j] = std_qd[j];
-        }
-        self.noise = Some(noise);
+        self.noise = Some(MeasurementNoise::new(std_q, std_qd, seed)?);
         Ok(self)
     }
 
@@ -198,10 +181,7 @@ impl JointPlant {
 
     /// The input actually applied for a commanded `u` at joint `j`: saturated, NaN → 0.
     pub fn saturate(&self, j: usize, u: f64) -> f64 {
-        if u.is_nan() {
-            return 0.0;
-        }
-        u.max(self.input_min[j]).min(self.input_max[j])
+        self.saturation.apply(j, u)
     }
 
     fn update_coefficients(&mut self, h: f64) {
@@ -227,10 +207,7 @@ impl Plant for JointPlant {
         q[..n].copy_from_slice(&self.q[..n]);
         qd[..n].copy_from_slice(&self.qd[..n]);
         if let Some(noise) = self.noise.as_mut() {
-            for j in 0..n {
-                q[j] += noise.std_q[j] * noise.rng.normal();
-                qd[j] += noise.std_qd[j] * noise.rng.normal();
-            }
+            noise.apply(&mut q[..n], &mut qd[..n]);
         }
     }
 

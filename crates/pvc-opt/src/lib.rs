@@ -35,6 +35,7 @@ pub mod problem;
 pub mod reach;
 pub mod rows;
 mod scp;
+pub mod sim_models;
 mod smooth;
 mod socp;
 pub mod solution;
