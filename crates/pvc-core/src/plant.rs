@@ -16,9 +16,9 @@
 // Joint-indexed loops over several parallel arrays read like the equations.
 #![allow(clippy::needless_range_loop)]
 
-use crate::pvc::MAX_DOF;
 use crate::plant_noise::MeasurementNoise;
 use crate::plant_saturation::Saturation;
+use crate::pvc::MAX_DOF;
 
 /// A simulated process stepped at the control period.
 pub trait Plant {

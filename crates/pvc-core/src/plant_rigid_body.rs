@@ -3,7 +3,7 @@
 //! with the classical fixed-step Runge–Kutta scheme (RK4) at a sub-step `h / substeps` of the
 //! control period, the input held over the period (zero-order hold).
 //!
-//! RK4's error per period is `O((h/substeps)⁵)`; `tests/plant_rigid_body.rs` measures it on a
+//! RK4's error per period is `O((h/substeps)⁵)`; `pvc-opt`'s `tests/sim_models_rigid_body.rs` measures it on a
 //! planar two-link arm against a 100 times finer step. Model errors (payload, friction, link
 //! masses) belong to the forward-dynamics model handed in: give the plant the "real" robot
 //! and the controller the planner's. The input is saturated at the torque limits;

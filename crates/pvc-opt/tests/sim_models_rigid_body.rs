@@ -1,0 +1,137 @@
+//! The rigid-body plant (RK4 over `ViaMassMatrix` forward dynamics) and the computed-torque
+//! controller on a planar two-link arm whose dynamics are written in closed form
+//! (`sim_models_two_link`): forward dynamics against the closed-form 2×2 inverse, RK4's error
+//! against a 100 times finer step and its fourth order, energy conservation of the unforced
+//! arm, and the β-form of the controller against its control law.
+
+mod sim_models_two_link;
+
+use pvc_core::controller::{Controller, PathPoint};
+use pvc_core::plant::Plant;
+use pvc_core::rng::Rng;
+use pvc_opt::sim_models::{ComputedTorque, ForwardDynamics, RigidBodyPlant, TrackingGains, ViaMassMatrix};
+use sim_models_two_link::TwoLink;
+
+const H: f64 = 0.004;
+
+fn friction_arm() -> TwoLink {
+    TwoLink { friction: [0.3, 0.1], ..TwoLink::nominal() }
+}
+
+#[test]
+fn forward_dynamics_match_the_closed_form_inverse_at_random_states() {
+    let arm = friction_arm().with_payload(0.7);
+    let fd = ViaMassMatrix(arm);
+    let mut rng = Rng::seed(11);
+    let mut u = |s: f64| s * (2.0 * rng.uniform() - 1.0);
+    for _ in 0..200 {
+        let (q, qd, tau) = ([u(3.0), u(3.0)], [u(2.0), u(2.0)], [u(50.0), u(20.0)]);
+        let mut qdd = [0.0; 2];
+        fd.forward_dynamics(&q, &qd, &tau, &mut qdd);
+        let expected = arm.accel(&q, &qd, &tau);
+        for j in 0..2 {
+            assert!(
+                (qdd[j] - expected[j]).abs() < 1e-10 * (1.0 + expected[j].abs()),
+                "q{}: {qdd:?} vs {expected:?}",
+                j + 1
+            );
+        }
+    }
+}
+
+/// 2 s of a swing from rest at q = (−π/2 + 0.3, 0.4) under gravity and a varying torque, with
+/// `substeps` RK4 sub-steps per 4 ms period; the final state.
+fn swing(substeps: u32) -> ([f64; 2], [f64; 2]) {
+    let mut plant = RigidBodyPlant::new(ViaMassMatrix(friction_arm()), &[-1.27, 0.4], &[0.0; 2])
+        .unwrap()
+        .with_substeps(substeps)
+        .unwrap();
+    for k in 0..500 {
+        let t = k as f64 * H;
+        plant.step(&[10.0 * (3.0 * t).sin(), 4.0 * (5.0 * t).cos()], H);
+    }
+    let (mut q, mut qd) = ([0.0; 2], [0.0; 2]);
+    plant.state(&mut q, &mut qd);
+    (q, qd)
+}
+
+fn distance(a: &([f64; 2], [f64; 2]), b: &([f64; 2], [f64; 2])) -> (f64, f64) {
+    let dq = (a.0[0] - b.0[0]).abs().max((a.0[1] - b.0[1]).abs());
+    let dqd = (a.1[0] - b.1[0]).abs().max((a.1[1] - b.1[1]).abs());
+    (dq, dqd)
+}
+
+/// [`swing`] at 400 sub-steps (10 µs), computed once for the tests of this file.
+fn reference() -> &'static ([f64; 2], [f64; 2]) {
+    static REFERENCE: std::sync::OnceLock<([f64; 2], [f64; 2])> = std::sync::OnceLock::new();
+    REFERENCE.get_or_init(|| swing(400))
+}
+
+#[test]
+fn rk4_at_the_default_sub_step_is_within_1e8_of_a_hundred_times_finer_step() {
+    let reference = reference();
+    let default = swing(pvc_opt::sim_models::DEFAULT_SUBSTEPS); // 1 ms
+    let (dq, dqd) = distance(&default, reference);
+    println!("RK4 at 1 ms vs 10 µs after 2 s: |Δq| = {dq:.2e} rad, |Δq̇| = {dqd:.2e} rad/s");
+    // measured 2.8e-10 rad, 1.2e-9 rad/s
+    assert!(dq < 1e-8 && dqd < 1e-8, "|Δq| = {dq:e}, |Δq̇| = {dqd:e}");
+}
+
+#[test]
+fn rk4_error_falls_at_least_with_the_fourth_power_of_the_sub_step() {
+    let reference = reference();
+    let e: Vec<f64> = [2, 4, 8].iter().map(|&n| distance(&swing(n), reference).0).collect();
+    println!("RK4 error at 2, 1, 0.5 ms: {:.2e}, {:.2e}, {:.2e} rad", e[0], e[1], e[2]);
+    // measured 7.5e-9, 2.8e-10, 1.2e-11 rad: observed orders 4.7 and 4.6 (a wrong stage
+    // weight would give order 1 or 2)
+    for w in e.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!(order > 3.8, "halving the sub-step divides the error by 2^{order:.2}");
+    }
+}
+
+#[test]
+fn the_unforced_frictionless_arm_conserves_its_energy() {
+    let arm = TwoLink::nominal();
+    let (q0, qd0) = ([0.2, 1.0], [0.0, 2.0]);
+    let mut plant = RigidBodyPlant::new(ViaMassMatrix(arm), &q0, &qd0).unwrap();
+    let e0 = arm.energy(&q0, &qd0);
+    let mut drift = 0.0f64;
+    for _ in 0..1250 {
+        plant.step(&[0.0, 0.0], H);
+        let (mut q, mut qd) = ([0.0; 2], [0.0; 2]);
+        plant.state(&mut q, &mut qd);
+        drift = drift.max((arm.energy(&q, &qd) - e0).abs());
+    }
+    println!("energy {e0:.4} J, largest drift over 5 s {drift:.2e} J");
+    // measured 3.3e-7 J on 16 J while the arm swings through tens of J of potential energy
+    assert!(drift < 1e-6, "energy drift {drift:e} J");
+}
+
+#[test]
+fn computed_torque_beta_form_equals_its_control_law_and_linearises_the_exact_arm() {
+    let arm = friction_arm();
+    let gains = TrackingGains::critically_damped(2, 20.0).unwrap();
+    let mut c = ComputedTorque::new(arm, gains).unwrap();
+    let mut rng = Rng::seed(5);
+    let mut u = |s: f64| s * (2.0 * rng.uniform() - 1.0);
+    for _ in 0..200 {
+        let mut r = PathPoint::zero(2);
+        r.sigma_dot = u(1.0).abs();
+        for j in 0..2 {
+            (r.f[j], r.df[j], r.ddf[j]) = (u(2.0), u(2.0), u(2.0));
+        }
+        let (q, qd, sdd) = ([u(2.0), u(2.0)], [u(2.0), u(2.0)], u(3.0));
+        let (mut b1, mut b2, mut tau, mut direct) = ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
+        c.beta(&r, &q, &qd, &mut b1, &mut b2);
+        c.input(sdd, &b1, &b2, &mut tau);
+        c.direct_input(&r, sdd, &q, &qd, &mut direct);
+        // applied to the exact arm, τ gives q̈ = q̈_ref + K_V ė + K_P e (closed-form inverse)
+        let qdd = arm.accel(&q, &qd, &tau);
+        for j in 0..2 {
+            assert!((tau[j] - direct[j]).abs() < 1e-10 * (1.0 + direct[j].abs()), "q{}", j + 1);
+            let want = r.qdd_ref(j, sdd) + 40.0 * (r.qd_ref(j) - qd[j]) + 400.0 * (r.q_ref(j) - q[j]);
+            assert!((qdd[j] - want).abs() < 1e-9 * (1.0 + want.abs()), "q{}: q̈ {} vs {want}", j + 1, qdd[j]);
+        }
+    }
+}
