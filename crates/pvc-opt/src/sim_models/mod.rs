@@ -14,14 +14,21 @@
 //! computed-torque controller over [`RigidBodyDynamics`](crate::models::RigidBodyDynamics)
 //! (the planner's own model trait, so the controller's model is the planner's by default).
 //!
+//! [`joint_limits_loop`], [`linear_loop`] and [`rigid_body_loop`] compose each pair with a
+//! PVC into a ready `ClosedLoop`.
+//!
 //! Units: SI and radians (`τ` in N·m, `M` in kg·m², `D` in N·m·s/rad, `h` in s).
 
 mod computed_torque;
 mod linear;
+mod loops;
 mod rigid_body;
 
 pub use computed_torque::ComputedTorque;
 pub use linear::{linear_controller, linear_plant, zero_order_hold};
+pub use loops::{
+    joint_limits_loop, linear_loop, rigid_body_loop, JointLimitsLoop, LinearLoop, NoiseSpec, RigidBodyLoop, SimOptions,
+};
 pub use pvc_core::controller_computed_torque::{LinearComputedTorque, TrackingGains, DEFAULT_BANDWIDTH};
 pub use pvc_core::plant_double_integrator::DoubleIntegratorPlant;
 pub use pvc_core::plant_linear::LinearPlant;
@@ -46,6 +53,12 @@ pub enum SimModelError {
     /// The controller rejected its parameters.
     #[error("{0}")]
     Controller(ControllerError),
+    /// The PVC rejected its settings or the profile's range.
+    #[error("{0}")]
+    Pvc(pvc_core::pvc::PvcError),
+    /// The closed loop rejected the composition (dof, input limits, loop settings).
+    #[error("{0}")]
+    Loop(pvc_core::closed_loop::LoopError),
 }
 
 impl From<PlantError> for SimModelError {

@@ -124,3 +124,18 @@ impl RigidBodyDynamics for TwoLink {
         out[..2].copy_from_slice(&self.friction);
     }
 }
+
+/// The tip of a [`TwoLink`] as a TCP (m, base frame, `z = 0`).
+#[derive(Clone, Copy, Debug)]
+pub struct Tip(pub TwoLink);
+
+impl pvc_core::kinematics::ForwardKinematics for Tip {
+    fn dof(&self) -> usize {
+        2
+    }
+
+    fn tcp_position(&self, q: &[f64]) -> [f64; 3] {
+        let p = self.0.tip(q);
+        [p[0], p[1], 0.0]
+    }
+}

@@ -1,0 +1,76 @@
+//! Every model's closed loop on a real solved profile (`sim_models_cases`): without model
+//! error each follows its profile in the optimiser's time (T/T* within 0.5 %) with the inputs
+//! within their limits whenever the PVC's bounds are consistent; with a plant 20 % heavier
+//! than planned the path is still followed and the run is slower. The table is printed by
+//! `cargo run --release -p pvc-opt --example simulate_models`.
+
+mod sim_models_cases;
+
+use pvc_core::closed_loop::Outcome;
+use pvc_core::pvc::Reason;
+use sim_models_cases::{run, Case, Model, Row, Setup};
+
+fn setup() -> &'static Setup {
+    static SETUP: std::sync::OnceLock<Setup> = std::sync::OnceLock::new();
+    SETUP.get_or_init(|| sim_models_cases::setup(300))
+}
+
+fn case(model: Model, k: f64) -> Row {
+    let name = format!("{model:?}, k={k}");
+    let row = run(setup(), &Case { name, model, pvc: sim_models_cases::pvc(500.0, k) });
+    println!("{}", sim_models_cases::table(std::slice::from_ref(&row)));
+    row
+}
+
+fn ratio(r: &Row) -> f64 {
+    r.metrics.time_ratio.unwrap_or(f64::INFINITY)
+}
+
+#[test]
+fn nominal_runs_follow_their_profiles_in_the_optimisers_time_with_inputs_within_limits() {
+    // measured T/T* 1.0003, 0.9995, 1.0022; joint errors 0.36, 0.72, 0.79 mrad
+    for model in [Model::JointLimits { heavier: 1.0 }, Model::Linear { heavier: 1.0 }, Model::TwoLink { heavier: 1.0 }]
+    {
+        let r = case(model, 0.0);
+        let m = &r.metrics;
+        assert_eq!(m.outcome, Some(Outcome::ReachedEnd), "{model:?}");
+        assert!((ratio(&r) - 1.0).abs() < 0.005, "{model:?}: T/T* = {}", ratio(&r));
+        assert!(r.max_input_ratio_consistent <= 1.0 + 1e-9, "{model:?}: τ/τmax {}", r.max_input_ratio_consistent);
+        assert!(m.max_joint_error < 1e-3, "{model:?}: joint error {} rad", m.max_joint_error);
+        // bounds invert only for a few periods, where a joint's f' crosses 0 with its
+        // acceleration on the limit (thesis §4.7): measured 4, 5, 0 of ~800
+        let inverted = m.count(Reason::BoundsInverted);
+        assert!(inverted * 100 <= m.steps, "{model:?}: {inverted} of {} periods inverted", m.steps);
+    }
+    let arm = case(Model::TwoLink { heavier: 1.0 }, 0.0);
+    assert!(arm.metrics.max_tcp_error_mm.unwrap() < 0.5, "tip error {:?} mm", arm.metrics.max_tcp_error_mm);
+}
+
+#[test]
+fn a_plant_20_percent_heavier_is_followed_more_slowly_instead_of_leaving_the_path() {
+    // measured (α = 500, k = 50): T/T* 1.099, 1.188, 1.249; joint errors 1.8, 27, 6.5 mrad
+    // (the linear run's error comes from one episode of inverted bounds at s ≈ 0.15 where
+    // the reference brakes faster than the heavier plant can); tip error 5.2 mm
+    for (model, max_error) in [
+        (Model::JointLimits { heavier: 1.2 }, 3e-3),
+        (Model::Linear { heavier: 1.2 }, 35e-3),
+        (Model::TwoLink { heavier: 1.2 }, 10e-3),
+    ] {
+        let r = case(model, 50.0);
+        let m = &r.metrics;
+        assert_eq!(m.outcome, Some(Outcome::ReachedEnd), "{model:?}");
+        assert!(ratio(&r) > 1.05, "{model:?}: T/T* = {} — not slower than planned", ratio(&r));
+        assert!(m.final_gamma < 0.95, "{model:?}: γ = {} — the profile was not scaled down", m.final_gamma);
+        assert!(m.max_joint_error < max_error, "{model:?}: joint error {} rad", m.max_joint_error);
+        assert!(r.max_input_ratio_consistent <= 1.0 + 1e-9, "{model:?}: τ/τmax {}", r.max_input_ratio_consistent);
+    }
+}
+
+#[test]
+fn without_profile_scaling_the_heavier_double_integrators_lag_far_behind() {
+    // k = 0 keeps asking for the planned acceleration: the joints lag (measured 52 mrad
+    // against 1.8 mrad with k = 50)
+    let (scaled, unscaled) =
+        (case(Model::JointLimits { heavier: 1.2 }, 50.0), case(Model::JointLimits { heavier: 1.2 }, 0.0));
+    assert!(unscaled.metrics.max_joint_error > 10.0 * scaled.metrics.max_joint_error);
+}
