@@ -74,3 +74,44 @@ fn without_profile_scaling_the_heavier_double_integrators_lag_far_behind() {
         (case(Model::JointLimits { heavier: 1.2 }, 50.0), case(Model::JointLimits { heavier: 1.2 }, 0.0));
     assert!(unscaled.metrics.max_joint_error > 10.0 * scaled.metrics.max_joint_error);
 }
+
+#[test]
+fn measurement_noise_is_seeded_and_the_noisy_run_still_follows_the_path() {
+    use pvc_core::closed_loop::{LoopSettings, NullSink};
+    use pvc_opt::models::AccelerationLimits;
+    use pvc_opt::sim_models::{joint_limits_loop, NoiseSpec, SimOptions};
+    let solved = &setup().joint_limits;
+    let limits = AccelerationLimits::symmetric(sim_models_cases::QDD_MAX.to_vec()).unwrap();
+    let t_star = solved.solution.traversal_time;
+    let noisy = |seed| {
+        let options = SimOptions {
+            noise: Some(NoiseSpec { std_q: vec![1e-4; 3], std_qd: vec![1e-3; 3], seed }),
+            loop_settings: LoopSettings { t_max: 10.0 * t_star, t_star: Some(t_star), ..LoopSettings::default() },
+            ..SimOptions::default()
+        };
+        let (path, profile) = (solved.path.as_ref(), solved.solution.profile().unwrap());
+        let none = None::<sim_models_cases::NoKinematics>;
+        let pvc = sim_models_cases::pvc(500.0, 50.0);
+        joint_limits_loop(&path, profile, pvc, &limits, &[1.0; 3], none, &options).unwrap().run(&mut NullSink)
+    };
+    let (a, b, c) = (noisy(1), noisy(1), noisy(2));
+    assert_eq!(a, b);
+    assert_ne!(a, c);
+    assert!(a.reached_end() && a.max_joint_error < 2e-3, "{a:?}");
+}
+
+#[test]
+fn a_model_of_the_wrong_size_is_refused_with_a_message() {
+    use pvc_opt::models::AccelerationLimits;
+    use pvc_opt::sim_models::{joint_limits_loop, SimModelError, SimOptions};
+    let solved = &setup().joint_limits;
+    let (path, profile) = (solved.path.as_ref(), solved.solution.profile().unwrap());
+    let limits = AccelerationLimits::symmetric(vec![1.0; 3]).unwrap();
+    let none = None::<sim_models_cases::NoKinematics>;
+    let pvc = sim_models_cases::pvc(0.0, 0.0);
+    let Err(e) = joint_limits_loop(&path, profile, pvc, &limits, &[1.0; 2], none, &SimOptions::default()) else {
+        panic!("two gain factors for three joints accepted");
+    };
+    assert!(matches!(e, SimModelError::Plant(_)), "{e:?}");
+    assert_eq!(e.to_string(), "plant: expected 3 joints (1..=12), got 2");
+}

@@ -59,6 +59,9 @@ impl<R: RigidBodyDynamics> ComputedTorque<R> {
     /// `σ̈`: the reference the β-form is tested against.
     pub fn direct_input(&self, r: &PathPoint, sigma_ddot: f64, q: &[f64], qd: &[f64], tau: &mut [f64]) {
         let n = self.n;
+        if q.len() < n || qd.len() < n || tau.len() < n {
+            return;
+        }
         let mut mass = [0.0; MAX_DOF * MAX_DOF];
         self.model.mass_matrix(q, &mut mass[..n * n]);
         let mut acc = [0.0; MAX_DOF];
