@@ -19,6 +19,7 @@ pub mod kinematics;
 pub mod path;
 pub mod plant;
 pub mod plant_double_integrator;
+pub mod plant_friction;
 pub mod plant_linear;
 pub mod plant_noise;
 pub mod plant_rigid_body;

@@ -10,7 +10,8 @@
 //!
 //! The other plants live in their own files: [`DoubleIntegratorPlant`](crate::plant_double_integrator)
 //! (joint limits only), [`LinearPlant`](crate::plant_linear) (`M q̈ + D q̇ = τ`),
-//! [`RigidBodyPlant`](crate::plant_rigid_body) (any forward dynamics, RK4); shared parts in
+//! [`RigidBodyPlant`](crate::plant_rigid_body) (any forward dynamics, RK4; unmodelled friction
+//! with [`plant_friction`](crate::plant_friction)); shared parts in
 //! [`plant_noise`](crate::plant_noise) and [`plant_saturation`](crate::plant_saturation).
 
 // Joint-indexed loops over several parallel arrays read like the equations.

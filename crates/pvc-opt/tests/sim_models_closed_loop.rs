@@ -29,8 +29,11 @@ fn ratio(r: &Row) -> f64 {
 #[test]
 fn nominal_runs_follow_their_profiles_in_the_optimisers_time_with_inputs_within_limits() {
     // measured T/T* 1.0003, 0.9995, 1.0022; joint errors 0.36, 0.72, 0.79 mrad
-    for model in [Model::JointLimits { heavier: 1.0 }, Model::Linear { heavier: 1.0 }, Model::TwoLink { heavier: 1.0 }]
-    {
+    for model in [
+        Model::JointLimits { heavier: 1.0 },
+        Model::Linear { heavier: 1.0 },
+        Model::TwoLink { heavier: 1.0, friction: false, noise: false },
+    ] {
         let r = case(model, 0.0);
         let m = &r.metrics;
         assert_eq!(m.outcome, Some(Outcome::ReachedEnd), "{model:?}");
@@ -42,7 +45,7 @@ fn nominal_runs_follow_their_profiles_in_the_optimisers_time_with_inputs_within_
         let inverted = m.count(Reason::BoundsInverted);
         assert!(inverted * 100 <= m.steps, "{model:?}: {inverted} of {} periods inverted", m.steps);
     }
-    let arm = case(Model::TwoLink { heavier: 1.0 }, 0.0);
+    let arm = case(Model::TwoLink { heavier: 1.0, friction: false, noise: false }, 0.0);
     assert!(arm.metrics.max_tcp_error_mm.unwrap() < 0.5, "tip error {:?} mm", arm.metrics.max_tcp_error_mm);
 }
 
@@ -54,7 +57,7 @@ fn a_plant_20_percent_heavier_is_followed_more_slowly_instead_of_leaving_the_pat
     for (model, max_error) in [
         (Model::JointLimits { heavier: 1.2 }, 3e-3),
         (Model::Linear { heavier: 1.2 }, 35e-3),
-        (Model::TwoLink { heavier: 1.2 }, 10e-3),
+        (Model::TwoLink { heavier: 1.2, friction: false, noise: false }, 10e-3),
     ] {
         let r = case(model, 50.0);
         let m = &r.metrics;
@@ -64,6 +67,21 @@ fn a_plant_20_percent_heavier_is_followed_more_slowly_instead_of_leaving_the_pat
         assert!(m.max_joint_error < max_error, "{model:?}: joint error {} rad", m.max_joint_error);
         assert!(r.max_input_ratio_consistent <= 1.0 + 1e-9, "{model:?}: τ/τmax {}", r.max_input_ratio_consistent);
     }
+}
+
+#[test]
+fn the_arm_with_unmodelled_friction_is_slower_and_the_noisy_arm_is_on_time() {
+    // friction the controller does not know takes torque the profile counted on: measured
+    // T/T* 1.070, joint error 16 mrad, tip error 5.7 mm (the PD's stiffness, ω = 20 rad/s,
+    // against M⁻¹ τ_friction); noise (0.1 mrad, 1 mrad/s): T/T* 1.0022, 0.77 mrad
+    let friction = case(Model::TwoLink { heavier: 1.0, friction: true, noise: false }, 50.0);
+    assert!(friction.metrics.reached_end() && ratio(&friction) > 1.02, "T/T* = {}", ratio(&friction));
+    assert!(friction.metrics.max_joint_error < 25e-3, "joint error {} rad", friction.metrics.max_joint_error);
+    assert!(friction.max_input_ratio_consistent <= 1.0 + 1e-9);
+    let noisy = case(Model::TwoLink { heavier: 1.0, friction: false, noise: true }, 0.0);
+    assert!(noisy.metrics.reached_end() && (ratio(&noisy) - 1.0).abs() < 0.005, "T/T* = {}", ratio(&noisy));
+    assert!(noisy.metrics.max_joint_error < 1.5e-3, "joint error {} rad", noisy.metrics.max_joint_error);
+    assert!(noisy.max_input_ratio_consistent <= 1.0 + 1e-9);
 }
 
 #[test]

@@ -9,7 +9,9 @@ mod sim_models_two_link;
 use pvc_core::controller::{Controller, PathPoint};
 use pvc_core::plant::Plant;
 use pvc_core::rng::Rng;
-use pvc_opt::sim_models::{ComputedTorque, ForwardDynamics, RigidBodyPlant, TrackingGains, ViaMassMatrix};
+use pvc_opt::sim_models::{
+    ComputedTorque, ForwardDynamics, RigidBodyPlant, TrackingGains, ViaMassMatrix, WithFriction,
+};
 use sim_models_two_link::TwoLink;
 
 const H: f64 = 0.004;
@@ -37,6 +39,30 @@ fn forward_dynamics_match_the_closed_form_inverse_at_random_states() {
             );
         }
     }
+}
+
+#[test]
+fn added_friction_takes_its_torque_off_the_input_before_the_dynamics() {
+    // viscous: the same as the closed form with D; Coulomb: the closed form with τ − F_c sign q̇
+    let plain = TwoLink::nominal();
+    let viscous = WithFriction::new(ViaMassMatrix(plain), &[0.3, 0.1], &[0.0; 2]).unwrap();
+    let coulomb = WithFriction::new(ViaMassMatrix(plain), &[0.0; 2], &[2.0, 1.0]).unwrap();
+    let mut rng = Rng::seed(12);
+    let mut u = |s: f64| s * (2.0 * rng.uniform() - 1.0);
+    for _ in 0..100 {
+        let (q, qd, tau) = ([u(3.0), u(3.0)], [u(2.0), u(2.0)], [u(50.0), u(20.0)]);
+        let mut qdd = [0.0; 2];
+        viscous.forward_dynamics(&q, &qd, &tau, &mut qdd);
+        let want = friction_arm().accel(&q, &qd, &tau);
+        let mut qdd_c = [0.0; 2];
+        coulomb.forward_dynamics(&q, &qd, &tau, &mut qdd_c);
+        let want_c = plain.accel(&q, &qd, &[tau[0] - 2.0 * qd[0].signum(), tau[1] - qd[1].signum()]);
+        for j in 0..2 {
+            assert!((qdd[j] - want[j]).abs() < 1e-10 * (1.0 + want[j].abs()), "viscous q{}", j + 1);
+            assert!((qdd_c[j] - want_c[j]).abs() < 1e-10 * (1.0 + want_c[j].abs()), "Coulomb q{}", j + 1);
+        }
+    }
+    assert!(WithFriction::new(ViaMassMatrix(plain), &[-1.0, 0.0], &[0.0; 2]).is_err());
 }
 
 /// 2 s of a swing from rest at q = (−π/2 + 0.3, 0.4) under gravity and a varying torque, with

@@ -5,7 +5,7 @@
 //! |---|---|---|
 //! | joint limits only | [`DoubleIntegratorPlant`] (`q̈ = u`, exact) | [`LinearComputedTorque::double_integrator`] (PD + feed-forward) |
 //! | linear `M q̈ + D q̇ = τ` | [`linear_plant`] → [`LinearPlant`] (exact ZOH) | [`linear_controller`] → [`LinearComputedTorque`] |
-//! | rigid body | [`RigidBodyPlant`] over [`ViaMassMatrix`] (RK4) | [`ComputedTorque`] |
+//! | rigid body | [`RigidBodyPlant`] over [`ViaMassMatrix`] (RK4), friction error with [`WithFriction`] | [`ComputedTorque`] |
 //! | thesis joint models | `pvc_core::plant::JointPlant` | `pvc_core::controller::ThesisController` |
 //!
 //! The plants and the linear controller live in `pvc-core` (allocation-free, no_std); this
@@ -31,6 +31,7 @@ pub use loops::{
 };
 pub use pvc_core::controller_computed_torque::{LinearComputedTorque, TrackingGains, DEFAULT_BANDWIDTH};
 pub use pvc_core::plant_double_integrator::DoubleIntegratorPlant;
+pub use pvc_core::plant_friction::WithFriction;
 pub use pvc_core::plant_linear::LinearPlant;
 pub use pvc_core::plant_rigid_body::{ForwardDynamics, RigidBodyPlant, DEFAULT_SUBSTEPS};
 pub use rigid_body::ViaMassMatrix;

@@ -17,7 +17,7 @@ use pvc_core::kinematics::ForwardKinematics;
 use pvc_core::pvc::{PvcSettings, Reason};
 use pvc_opt::models::{AccelerationLimits, LinearDynamics, RigidBody, VelocityLimits};
 use pvc_opt::path::{CubicSpline, SplineOptions};
-use pvc_opt::sim_models::{self, SimOptions, ViaMassMatrix};
+use pvc_opt::sim_models::{self, NoiseSpec, SimOptions, ViaMassMatrix, WithFriction};
 use pvc_opt::{solve, Problem, Solution, SolveSettings};
 use two_link::{Tip, TwoLink};
 
@@ -45,6 +45,12 @@ pub const TAU_MAX_3: [f64; 3] = [6.0, 5.0, 3.0];
 pub const TAU_MAX_2R: [f64; 2] = [60.0, 20.0];
 /// The payload the planner assumes on the two-link arm (kg).
 pub const PAYLOAD: f64 = 1.0;
+
+/// Friction of the simulated arm that its controller does not know: viscous (N·m·s/rad) and
+/// Coulomb (N·m) per joint.
+pub const FRICTION: ([f64; 2], [f64; 2]) = ([0.5, 0.2], [1.0, 0.3]);
+/// Measurement noise of the noisy arm: σ_q (rad), σ_q̇ (rad/s) per joint.
+pub const NOISE: ([f64; 2], [f64; 2]) = ([1e-4; 2], [1e-3; 2]);
 
 pub fn mass() -> DMatrix<f64> {
     DMatrix::from_row_slice(3, 3, &[2.0, 0.4, -0.2, 0.4, 1.5, 0.3, -0.2, 0.3, 1.0])
@@ -108,8 +114,9 @@ pub enum Model {
     JointLimits { heavier: f64 },
     /// Linear dynamics; the plant's `M` is `heavier` times the planner's.
     Linear { heavier: f64 },
-    /// The two-link arm; the plant's payload is `heavier` times the planner's.
-    TwoLink { heavier: f64 },
+    /// The two-link arm; the plant's payload is `heavier` times the planner's, with
+    /// [`FRICTION`] the controller does not know of, with [`NOISE`] on the measurements.
+    TwoLink { heavier: f64, friction: bool, noise: bool },
 }
 
 /// One closed-loop run.
@@ -133,8 +140,10 @@ pub fn cases() -> Vec<Case> {
         ("joint limits, 20 % heavier", Model::JointLimits { heavier: 1.2 }),
         ("linear M, D", Model::Linear { heavier: 1.0 }),
         ("linear M, D, M 20 % heavier", Model::Linear { heavier: 1.2 }),
-        ("two-link arm", Model::TwoLink { heavier: 1.0 }),
-        ("two-link arm, payload 20 % heavier", Model::TwoLink { heavier: 1.2 }),
+        ("two-link arm", Model::TwoLink { heavier: 1.0, friction: false, noise: false }),
+        ("two-link arm, payload 20 % heavier", Model::TwoLink { heavier: 1.2, friction: false, noise: false }),
+        ("two-link arm, unmodelled friction", Model::TwoLink { heavier: 1.0, friction: true, noise: false }),
+        ("two-link arm, measurement noise", Model::TwoLink { heavier: 1.0, friction: false, noise: true }),
     ] {
         for k in [0.0, 50.0] {
             out.push(Case { name: format!("{label}, α=500, k={k}"), model, pvc: pvc(500.0, k) });
@@ -182,7 +191,10 @@ pub fn run(setup: &Setup, case: &Case) -> Row {
         Model::TwoLink { .. } => &setup.two_link,
     };
     let t_star = solved.solution.traversal_time;
+    let noisy = matches!(case.model, Model::TwoLink { noise: true, .. });
+    let noise = noisy.then(|| NoiseSpec { std_q: NOISE.0.to_vec(), std_qd: NOISE.1.to_vec(), seed: 7 });
     let options = SimOptions {
+        noise,
         loop_settings: LoopSettings { t_max: 10.0 * t_star + 1.0, t_star: Some(t_star), ..LoopSettings::default() },
         ..SimOptions::default()
     };
@@ -211,8 +223,10 @@ pub fn run(setup: &Setup, case: &Case) -> Row {
                 .expect("loop")
                 .run(&mut watch)
         }
-        Model::TwoLink { heavier } => {
+        Model::TwoLink { heavier, friction, .. } => {
             let real = ViaMassMatrix(TwoLink::nominal().with_payload(PAYLOAD * heavier));
+            let (viscous, coulomb) = if friction { FRICTION } else { ([0.0; 2], [0.0; 2]) };
+            let real = WithFriction::new(real, &viscous, &coulomb).expect("friction");
             let tip = Some(Tip(arm()));
             sim_models::rigid_body_loop(&path, profile, case.pvc, arm(), real, tau, tip, &options)
                 .expect("loop")
