@@ -4,7 +4,8 @@
 //! control period, the input held over the period (zero-order hold).
 //!
 //! RK4's error per period is `O((h/substeps)⁵)`; `pvc-opt`'s `tests/sim_models_rigid_body.rs` measures it on a
-//! planar two-link arm against a 100 times finer step. Model errors (payload, friction, link
+//! planar two-link arm against an independent integration at a 100 times finer step
+//! (2.8e-10 rad after 2 s at the default 1 ms sub-step). Model errors (payload, friction, link
 //! masses) belong to the forward-dynamics model handed in: give the plant the "real" robot
 //! and the controller the planner's. The input is saturated at the torque limits;
 //! measurements may carry seeded Gaussian noise.

@@ -1,7 +1,8 @@
 //! The rigid-body plant (RK4 over `ViaMassMatrix` forward dynamics) and the computed-torque
 //! controller on a planar two-link arm whose dynamics are written in closed form
-//! (`sim_models_two_link`): forward dynamics against the closed-form 2×2 inverse, RK4's error
-//! against a 100 times finer step and its fourth order, energy conservation of the unforced
+//! (`sim_models_two_link`): forward dynamics against the closed-form 2×2 inverse, the plant
+//! against an integration written here (closed-form dynamics, RK4 at 10 µs), RK4's error at
+//! the default 1 ms sub-step and its fourth order, energy conservation of the unforced
 //! arm, and the β-form of the controller against its control law.
 
 mod sim_models_two_link;
@@ -65,20 +66,52 @@ fn added_friction_takes_its_torque_off_the_input_before_the_dynamics() {
     assert!(WithFriction::new(ViaMassMatrix(plain), &[-1.0, 0.0], &[0.0; 2]).is_err());
 }
 
-/// 2 s of a swing from rest at q = (−π/2 + 0.3, 0.4) under gravity and a varying torque, with
-/// `substeps` RK4 sub-steps per 4 ms period; the final state.
+/// The torque of the swing test over the period starting at `t` (N·m), held for 4 ms.
+fn swing_torque(t: f64) -> [f64; 2] {
+    [10.0 * (3.0 * t).sin(), 4.0 * (5.0 * t).cos()]
+}
+
+const SWING_START: [f64; 2] = [-1.27, 0.4];
+
+/// 2 s of a swing from rest under gravity and [`swing_torque`], with `substeps` RK4
+/// sub-steps per 4 ms period of the plant; the final state.
 fn swing(substeps: u32) -> ([f64; 2], [f64; 2]) {
-    let mut plant = RigidBodyPlant::new(ViaMassMatrix(friction_arm()), &[-1.27, 0.4], &[0.0; 2])
+    let mut plant = RigidBodyPlant::new(ViaMassMatrix(friction_arm()), &SWING_START, &[0.0; 2])
         .unwrap()
         .with_substeps(substeps)
         .unwrap();
     for k in 0..500 {
-        let t = k as f64 * H;
-        plant.step(&[10.0 * (3.0 * t).sin(), 4.0 * (5.0 * t).cos()], H);
+        plant.step(&swing_torque(k as f64 * H), H);
     }
     let (mut q, mut qd) = ([0.0; 2], [0.0; 2]);
     plant.state(&mut q, &mut qd);
     (q, qd)
+}
+
+/// The same swing integrated here, independently of the plant: the closed-form
+/// `TwoLink::accel` (no Cholesky) and a hand-written RK4 at 10 µs.
+fn independent_swing() -> ([f64; 2], [f64; 2]) {
+    let arm = friction_arm();
+    let (mut q, mut v) = (SWING_START, [0.0; 2]);
+    let dt = H / 400.0;
+    let add = |x: [f64; 2], c: f64, d: [f64; 2]| [x[0] + c * d[0], x[1] + c * d[1]];
+    for k in 0..500 {
+        let tau = swing_torque(k as f64 * H);
+        for _ in 0..400 {
+            let a1 = arm.accel(&q, &v, &tau);
+            let (q2, v2) = (add(q, 0.5 * dt, v), add(v, 0.5 * dt, a1));
+            let a2 = arm.accel(&q2, &v2, &tau);
+            let (q3, v3) = (add(q, 0.5 * dt, v2), add(v, 0.5 * dt, a2));
+            let a3 = arm.accel(&q3, &v3, &tau);
+            let (q4, v4) = (add(q, dt, v3), add(v, dt, a3));
+            let a4 = arm.accel(&q4, &v4, &tau);
+            for j in 0..2 {
+                q[j] += dt / 6.0 * (v[j] + 2.0 * v2[j] + 2.0 * v3[j] + v4[j]);
+                v[j] += dt / 6.0 * (a1[j] + 2.0 * a2[j] + 2.0 * a3[j] + a4[j]);
+            }
+        }
+    }
+    (q, v)
 }
 
 fn distance(a: &([f64; 2], [f64; 2]), b: &([f64; 2], [f64; 2])) -> (f64, f64) {
@@ -87,10 +120,16 @@ fn distance(a: &([f64; 2], [f64; 2]), b: &([f64; 2], [f64; 2])) -> (f64, f64) {
     (dq, dqd)
 }
 
-/// [`swing`] at 400 sub-steps (10 µs), computed once for the tests of this file.
+/// [`independent_swing`], computed once for the tests of this file.
 fn reference() -> &'static ([f64; 2], [f64; 2]) {
     static REFERENCE: std::sync::OnceLock<([f64; 2], [f64; 2])> = std::sync::OnceLock::new();
-    REFERENCE.get_or_init(|| swing(400))
+    REFERENCE.get_or_init(independent_swing)
+}
+
+#[test]
+fn the_plant_at_10_us_agrees_with_the_independent_integration_to_rounding() {
+    let (dq, dqd) = distance(&swing(400), reference());
+    assert!(dq < 1e-12 && dqd < 1e-11, "|Δq| = {dq:e}, |Δq̇| = {dqd:e}");
 }
 
 #[test]
