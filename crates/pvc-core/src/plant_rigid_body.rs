@@ -3,9 +3,9 @@
 //! with the classical fixed-step Runge–Kutta scheme (RK4) at a sub-step `h / substeps` of the
 //! control period, the input held over the period (zero-order hold).
 //!
-//! RK4's error per period is `O((h/substeps)⁵)`; `pvc-opt`'s `tests/sim_models_rigid_body.rs` measures it on a
-//! planar two-link arm against an independent integration at a 100 times finer step
-//! (2.8e-10 rad after 2 s at the default 1 ms sub-step). Model errors (payload, friction, link
+//! RK4's error per period is `O((h/substeps)⁵)`; `pvc-opt`'s `tests/sim_models_rigid_body.rs`
+//! measures it on a planar two-link arm against an independent integration at a 100 times
+//! finer step (2.8e-10 rad after 2 s at the default 1 ms sub-step). Model errors (payload, friction, link
 //! masses) belong to the forward-dynamics model handed in: give the plant the "real" robot
 //! and the controller the planner's. The input is saturated at the torque limits;
 //! measurements may carry seeded Gaussian noise.

@@ -255,15 +255,18 @@ pub fn reasons(m: &RunMetrics) -> String {
 
 /// A Markdown table of the rows.
 pub fn table(rows: &[Row]) -> String {
-    let mut s = String::from(
-        "| run | T* (s) | T (s) | T/T* | max joint error (mrad) | max TCP error (mm) | max τ/τmax (bounds consistent) | limits active | reasons |\n|---|---|---|---|---|---|---|---|---|\n",
-    );
+    let mut s = String::from(concat!(
+        "| run | end | T* (s) | T (s) | T/T* | max joint error (mrad) | max TCP error (mm) ",
+        "| max τ/τmax (bounds consistent) | limits active | reasons |\n",
+        "|---|---|---|---|---|---|---|---|---|---|\n",
+    ));
     for r in rows {
         let m = &r.metrics;
         let tcp = m.max_tcp_error_mm.map_or("–".to_string(), |x| format!("{x:.3}"));
         s += &format!(
-            "| {} | {:.3} | {:.3} | {:.4} | {:.3} | {tcp} | {:.3} ({:.6}) | {:.0} % | {} |\n",
+            "| {} | {} | {:.3} | {:.3} | {:.4} | {:.3} | {tcp} | {:.3} ({:.6}) | {:.0} % | {} |\n",
             r.name,
+            m.outcome.map_or("running".to_string(), |o| format!("{o:?}")),
             r.t_star,
             m.traversal_time,
             m.time_ratio.unwrap_or(f64::NAN),
