@@ -45,6 +45,11 @@ fn nominal_runs_follow_their_profiles_in_the_optimisers_time_with_inputs_within_
         let inverted = m.count(Reason::BoundsInverted);
         assert!(inverted * 100 <= m.steps, "{model:?}: {inverted} of {} periods inverted", m.steps);
     }
+    let kinematic = case(Model::JointLimits { heavier: 1.0 }, 0.0);
+    let speed = kinematic.max_speed_ratio.unwrap();
+    // the speed limits bind on this path and hold in closed loop (measured 0.99998)
+    println!("joint limits: max |q̇|/q̇max = {speed}");
+    assert!(speed <= 1.0 + 1e-3, "joint speeds up to {speed} of their limits");
     let arm = case(Model::TwoLink { heavier: 1.0, friction: false, noise: false }, 0.0);
     assert!(arm.metrics.max_tcp_error_mm.unwrap() < 0.5, "tip error {:?} mm", arm.metrics.max_tcp_error_mm);
 }

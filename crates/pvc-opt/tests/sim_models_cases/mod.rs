@@ -158,10 +158,18 @@ struct Watch {
     hi: Vec<f64>,
     max_input_ratio: f64,
     max_input_ratio_consistent: f64,
+    /// Joint speed limits (rad/s) of the problem, if it has them.
+    qd_max: Option<Vec<f64>>,
+    max_speed_ratio: f64,
 }
 
 impl Sink for Watch {
     fn record(&mut self, r: &StepRecord) {
+        if let Some(qd_max) = &self.qd_max {
+            for (j, v) in qd_max.iter().enumerate() {
+                self.max_speed_ratio = self.max_speed_ratio.max(r.qd[j].abs() / v);
+            }
+        }
         for j in 0..r.dof {
             let ratio = if r.tau[j] >= 0.0 { r.tau[j] / self.hi[j] } else { r.tau[j] / self.lo[j] };
             self.max_input_ratio = self.max_input_ratio.max(ratio);
@@ -182,6 +190,8 @@ pub struct Row {
     pub max_input_ratio: f64,
     /// The same over the periods whose bounds were consistent (the PVC's guarantee: ≤ 1).
     pub max_input_ratio_consistent: f64,
+    /// `max |q̇_j| / q̇max_j` of the true joint speeds, for the problem with speed limits.
+    pub max_speed_ratio: Option<f64>,
 }
 
 pub fn run(setup: &Setup, case: &Case) -> Row {
@@ -200,11 +210,14 @@ pub fn run(setup: &Setup, case: &Case) -> Row {
     };
     let (path, profile) = (solved.path.as_ref(), solved.solution.profile().expect("profile"));
     let tau = (solved.tau_min.as_slice(), solved.tau_max.as_slice());
+    let qd_max = matches!(case.model, Model::JointLimits { .. }).then(|| QD_MAX.to_vec());
     let mut watch = Watch {
         lo: solved.tau_min.clone(),
         hi: solved.tau_max.clone(),
         max_input_ratio: 0.0,
         max_input_ratio_consistent: 0.0,
+        qd_max,
+        max_speed_ratio: 0.0,
     };
     let metrics = match case.model {
         Model::JointLimits { heavier } => {
@@ -239,6 +252,7 @@ pub fn run(setup: &Setup, case: &Case) -> Row {
         metrics,
         max_input_ratio: watch.max_input_ratio,
         max_input_ratio_consistent: watch.max_input_ratio_consistent,
+        max_speed_ratio: watch.qd_max.is_some().then_some(watch.max_speed_ratio),
     }
 }
 
