@@ -33,6 +33,7 @@ pub mod models;
 pub mod path;
 pub mod problem;
 pub mod reach;
+pub mod robot;
 pub mod rows;
 mod scp;
 mod smooth;

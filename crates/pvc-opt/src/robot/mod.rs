@@ -1,0 +1,37 @@
+//! Any robot from its URDF: a rigid-body model of the serial chain from the root link to a
+//! chosen tool frame, and the rows it gives the planner.
+//!
+//! - [`RobotModel`] (`model.rs`), loaded by [`RobotModel::from_urdf_file`] /
+//!   [`RobotModel::from_urdf_str`] (`urdf.rs`, parsing by `urdf-rs`): revolute, continuous
+//!   and prismatic joints on the chain; fixed joints merged; joints off the chain held at 0
+//!   and merged ([`RobotModel::locked_joints`] lists them).
+//! - Inverse dynamics by RNEA (`rnea.rs`), tool kinematics: pose, Jacobian, `J̇ q̇`
+//!   (`kinematics.rs`), mass matrix and forward dynamics (`dynamics.rs`), all evaluated in a
+//!   [`Workspace`] allocated once (`spatial.rs` holds the spatial algebra).
+//! - Rows: torque limits from inverse dynamics with the URDF's friction ([`TorqueLimits`],
+//!   `torque.rs`), tool speed and acceleration limits ([`ToolSpeedLimit`],
+//!   [`ToolAccelerationLimit`], `tool.rs`), joint velocity limits and ranges read from
+//!   `<limit>` (`limits.rs`).
+//!
+//! Units: SI and radians; gravity `(0, 0, −9.81)` m/s² in the root frame.
+
+mod dynamics;
+mod error;
+mod kinematics;
+mod limits;
+mod model;
+mod rnea;
+mod shared;
+mod spatial;
+mod tool;
+mod torque;
+mod urdf;
+
+pub use dynamics::{sign, SingularMass};
+pub use error::RobotError;
+pub use limits::{urdf_velocity_limits, JointRanges};
+pub use model::{ChainJoint, JointLimits, JointMotion, RobotModel, Workspace, STANDARD_GRAVITY};
+pub use spatial::{Force, Inertia, Motion, Placement};
+pub use tool::{ToolAccelerationLimit, ToolSpeedLimit, NORM_POLYTOPE_SCALE};
+pub use torque::TorqueLimits;
+pub use urdf::{ToolFrame, MAX_CHAIN_JOINTS, MAX_URDF_BYTES};
