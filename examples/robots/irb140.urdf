@@ -9,7 +9,7 @@
      base frame at q = 0 (ABB's calibration pose: upper arm vertical, forearm along +x), so
      the flange centre is at (0.515, 0, 0.712). Axis 1 turns about +z, axes 2, 3, 5 about +y
      (positive tilts forward and down), axes 4, 6 about +x. The tool0 frame is the flange with
-     z out of it, as DH frame 6.
+     z out of it and x up at q = 0, as DH frame 6.
 
      Limits: velocity = ABB's maximum joint speeds (3.49, 3.49, 4.53, 6.28, 6.28, 7.85 rad/s);
      ranges close to the product specification's working range (axis 1 +-180 deg, 2 -90..+110,
@@ -128,6 +128,6 @@
   <joint name="joint_6-tool0" type="fixed">
     <parent link="link_6"/>
     <child link="tool0"/>
-    <origin xyz="0 0 0" rpy="0 1.5707963267948966 0"/>
+    <origin xyz="0 0 0" rpy="0 -1.5707963267948966 3.141592653589793"/>
   </joint>
 </robot>

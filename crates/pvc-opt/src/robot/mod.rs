@@ -7,7 +7,8 @@
 //!   and merged ([`RobotModel::locked_joints`] lists them).
 //! - Inverse dynamics by RNEA (`rnea.rs`), tool kinematics: pose, Jacobian, `J̇ q̇`
 //!   (`kinematics.rs`), mass matrix and forward dynamics (`dynamics.rs`), all evaluated in a
-//!   [`Workspace`] allocated once (`spatial.rs` holds the spatial algebra).
+//!   [`Workspace`] allocated once (`spatial.rs` holds the spatial algebra); inverse
+//!   kinematics for Cartesian waypoints (`ik.rs`).
 //! - Rows: torque limits from inverse dynamics with the URDF's friction ([`TorqueLimits`],
 //!   `torque.rs`), tool speed and acceleration limits ([`ToolSpeedLimit`],
 //!   [`ToolAccelerationLimit`], `tool.rs`), joint velocity limits and ranges read from
@@ -17,6 +18,7 @@
 
 mod dynamics;
 mod error;
+mod ik;
 mod kinematics;
 mod limits;
 mod model;
@@ -29,6 +31,7 @@ mod urdf;
 
 pub use dynamics::{sign, SingularMass};
 pub use error::RobotError;
+pub use ik::{IkError, IK_MAX_ITERATIONS, MAX_LINE_WAYPOINTS};
 pub use limits::{urdf_velocity_limits, JointRanges};
 pub use model::{ChainJoint, JointLimits, JointMotion, RobotModel, Workspace, STANDARD_GRAVITY};
 pub use spatial::{Force, Inertia, Motion, Placement};

@@ -23,7 +23,7 @@ use crate::rows::{Constraint, PathPoint, Row, RowKind, RowLabel};
 /// `κ = 1/√(9 − 2√2 − 2√6)`: the cosine of the covering angle of the 26 unit vectors
 /// `(±1|0, ±1|0, ±1|0)/|·|` (the circumcentre of the spherical triangle between a face, an
 /// edge and a corner direction is `(1, √2 − 1, √3 − √2)/|·|`).
-pub const NORM_POLYTOPE_SCALE: f64 = 0.886_452_152_046_911_6;
+pub const NORM_POLYTOPE_SCALE: f64 = 0.886_451_886_282_891_3;
 
 /// `|tool velocity| ≤ v_max` (m/s): one `b`-only row, kind `Other`, joint index 0.
 #[derive(Clone, Debug)]
