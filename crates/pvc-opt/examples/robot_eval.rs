@@ -1,0 +1,75 @@
+//! Evaluates a URDF model at given states, for comparisons with other implementations
+//! (`tests/python/test_robot_pinocchio.py` compares it with Pinocchio).
+//!
+//! Reads one JSON object on stdin:
+//! `{"urdf": "path", "tool": "link", "states": [{"q": [..], "qd": [..], "qdd": [..]}, ..]}`
+//! and writes one JSON object on stdout: `{"joints": [names], "locked": [names], "states":
+//! [{"tau", "gravity", "mass" (n×n row-major), "position" (m), "rotation" (3×3 row-major),
+//! "jacobian" (6×n row-major, linear rows first), "bias_linear", "bias_angular"}]}` — SI units,
+//! radians, root frame, torques with gravity and without friction.
+//!
+//! Run: `echo '{...}' | cargo run -p pvc-opt --example robot_eval`
+
+use std::io::Read;
+
+use pvc_opt::robot::{RobotModel, ToolFrame};
+use serde_json::{json, Value};
+
+fn numbers(v: &Value, key: &str, n: usize) -> Result<Vec<f64>, String> {
+    let a = v.get(key).and_then(Value::as_array).ok_or(format!("state: \"{key}\" is not an array"))?;
+    let x: Vec<f64> = a.iter().filter_map(Value::as_f64).collect();
+    if x.len() != n || a.len() != n {
+        return Err(format!("state: \"{key}\" needs {n} numbers, got {}", a.len()));
+    }
+    Ok(x)
+}
+
+fn evaluate(input: &Value) -> Result<Value, String> {
+    let urdf = input.get("urdf").and_then(Value::as_str).ok_or("\"urdf\" (a path) is missing")?;
+    let tool = input.get("tool").and_then(Value::as_str).ok_or("\"tool\" (a link name) is missing")?;
+    let model = RobotModel::from_urdf_file(urdf, &ToolFrame::link(tool)).map_err(|e| e.to_string())?;
+    let n = model.dof();
+    let mut ws = model.workspace();
+    let states = input.get("states").and_then(Value::as_array).ok_or("\"states\" is not an array")?;
+    let mut out = Vec::with_capacity(states.len());
+    for state in states {
+        let (q, qd, qdd) = (numbers(state, "q", n)?, numbers(state, "qd", n)?, numbers(state, "qdd", n)?);
+        model.set_configuration(&mut ws, &q);
+        let (mut tau, mut gravity, mut mass, mut jac) =
+            (vec![0.0; n], vec![0.0; n], vec![0.0; n * n], vec![0.0; 6 * n]);
+        model.rnea(&mut ws, &qd, &qdd, true, &mut tau);
+        model.rnea(&mut ws, &vec![0.0; n], &vec![0.0; n], true, &mut gravity);
+        model.mass_matrix(&mut ws, &mut mass);
+        model.tool_jacobian(&ws, &mut jac);
+        let pose = model.tool_pose(&ws);
+        let (bias_lin, bias_ang) = model.tool_bias_acceleration(&mut ws, &qd);
+        let rotation: Vec<f64> = (0..9).map(|k| pose.r[(k / 3, k % 3)]).collect();
+        out.push(json!({
+            "tau": tau,
+            "gravity": gravity,
+            "mass": mass,
+            "position": pose.p.as_slice(),
+            "rotation": rotation,
+            "jacobian": jac,
+            "bias_linear": bias_lin.as_slice(),
+            "bias_angular": bias_ang.as_slice(),
+        }));
+    }
+    Ok(json!({ "joints": model.joint_names(), "locked": model.locked_joints, "states": out }))
+}
+
+fn main() {
+    let mut text = String::new();
+    let result = std::io::stdin()
+        .read_to_string(&mut text)
+        .map_err(|e| e.to_string())
+        .and_then(|_| serde_json::from_str::<Value>(&text).map_err(|e| format!("input is not JSON: {e}")))
+        .and_then(|input| evaluate(&input));
+    match result {
+        Ok(v) => println!("{v}"),
+        Err(e) => {
+            eprintln!("robot_eval: {e}");
+            std::process::exit(1);
+        }
+    }
+}
