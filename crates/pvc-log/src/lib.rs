@@ -26,6 +26,7 @@
 
 mod read;
 mod record;
+pub mod scene;
 mod topics;
 mod writer;
 

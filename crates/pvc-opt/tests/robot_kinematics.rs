@@ -131,3 +131,29 @@ fn norm_polytope_lies_inside_the_ball_and_touches_it() {
     let c = nalgebra::Vector3::new(1.0, 2f64.sqrt() - 1.0, 3f64.sqrt() - 2f64.sqrt()).normalize();
     assert!((dirs.iter().map(|n| n.dot(&c)).fold(f64::MIN, f64::max) - NORM_POLYTOPE_SCALE).abs() < 1e-15);
 }
+
+#[test]
+fn link_frames_compose_to_the_flange_and_name_urdf_links() {
+    use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+    let model = irb140();
+    let mut ws = model.workspace();
+    for q in configurations(5) {
+        let frames = model.link_frames(&mut ws, &q);
+        assert_eq!(frames.len(), 7);
+        assert_eq!((frames[0].parent.as_str(), frames[0].child.as_str()), ("base_link", "link_1"));
+        assert_eq!((frames[6].parent.as_str(), frames[6].child.as_str()), ("tool0", pvc_opt::robot::TOOL_FRAME));
+        let (mut r, mut p) = (UnitQuaternion::identity(), Vector3::zeros());
+        for (f, g) in frames[..6].iter().zip(&frames[1..6]) {
+            assert_eq!(f.child, g.parent, "a chain of URDF links");
+        }
+        for f in &frames[..6] {
+            let [x, y, z, w] = f.rotation;
+            let fr = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z));
+            p += r * Vector3::from(f.translation);
+            r *= fr;
+        }
+        // link_6's origin is the flange centre (the fixed joint to tool0 has no translation)
+        let flange = Irb140::default().flange_pose(&q).p;
+        assert!((0..3).all(|i| (p[i] - flange[i]).abs() < 1e-12), "{p} vs {flange:?}");
+    }
+}

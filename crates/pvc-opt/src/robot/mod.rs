@@ -8,7 +8,8 @@
 //! - Inverse dynamics by RNEA (`rnea.rs`), tool kinematics: pose, Jacobian, `J̇ q̇`
 //!   (`kinematics.rs`), mass matrix and forward dynamics (`dynamics.rs`), all evaluated in a
 //!   [`Workspace`] allocated once (`spatial.rs` holds the spatial algebra); inverse
-//!   kinematics for Cartesian waypoints (`ik.rs`).
+//!   kinematics for Cartesian waypoints (`ik.rs`); the link frames for a 3D viewer
+//!   (`frames.rs`).
 //! - Rows: torque limits from inverse dynamics with the URDF's friction ([`TorqueLimits`],
 //!   `torque.rs`), tool speed and acceleration limits ([`ToolSpeedLimit`],
 //!   [`ToolAccelerationLimit`], `tool.rs`), joint velocity limits and ranges read from
@@ -18,6 +19,7 @@
 
 mod dynamics;
 mod error;
+mod frames;
 mod ik;
 mod kinematics;
 mod limits;
@@ -31,6 +33,7 @@ mod urdf;
 
 pub use dynamics::{sign, SingularMass};
 pub use error::RobotError;
+pub use frames::{LinkFrame, TOOL_FRAME};
 pub use ik::{IkError, IK_MAX_ITERATIONS, MAX_LINE_WAYPOINTS};
 pub use limits::{urdf_velocity_limits, JointRanges};
 pub use model::{ChainJoint, JointLimits, JointMotion, RobotModel, Workspace, STANDARD_GRAVITY};

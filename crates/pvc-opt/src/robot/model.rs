@@ -63,6 +63,10 @@ pub struct ChainJoint {
     pub name: String,
     /// The URDF link it moves (its child).
     pub link: String,
+    /// The URDF link it hangs from (its parent).
+    pub parent_link: String,
+    /// The URDF `<origin>` of the joint, in the parent link's frame.
+    pub urdf_origin: Placement,
     /// Joint frame in the previous body's frame (fixed joints before it folded in).
     pub origin: Placement,
     /// How it moves.
@@ -86,6 +90,8 @@ pub struct RobotModel {
     pub joints: Vec<ChainJoint>,
     /// The tool frame in the last body's frame (fixed joints and the tool offset folded in).
     pub tool: Placement,
+    /// The tool frame in the tool link's frame (the offset of [`super::ToolFrame`]).
+    pub tool_offset: Placement,
     /// Gravity in the root frame (m/s²); `(0, 0, −9.81)` by default.
     pub gravity: Vector3<f64>,
     /// Joints off the chain to the tool, held at 0 and merged into the body they hang from.
