@@ -139,3 +139,26 @@ fn urdf_friction_enters_the_rows_viscous_in_d_coulomb_in_g() {
         assert!((b[i].g - a[i].g - 1.25 * fp[i].signum()).abs() < 1e-12);
     }
 }
+
+#[test]
+fn fused_path_torque_terms_equal_three_rnea_calls_on_the_irb140() {
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/robots/irb140.urdf");
+    let model = RobotModel::from_urdf_file(urdf, &ToolFrame::link("tool0")).unwrap();
+    let mut ws = model.workspace();
+    for k in 0..20 {
+        let v = |o: f64| -> Vec<f64> { (0..6).map(|j| ((k * 6 + j) as f64 * 0.61 + o).sin() * 2.0).collect() };
+        let (q, fp, fpp) = (v(0.0), v(1.0), v(2.0));
+        model.set_configuration(&mut ws, &q);
+        let (mut m, mut c, mut g) = (vec![0.0; 6], vec![0.0; 6], vec![0.0; 6]);
+        model.path_torque_terms(&mut ws, &fp, &fpp, &mut m, &mut c, &mut g);
+        let (mut m3, mut c3, mut g3) = (vec![0.0; 6], vec![0.0; 6], vec![0.0; 6]);
+        model.rnea(&mut ws, &[0.0; 6], &fp, false, &mut m3);
+        model.rnea(&mut ws, &fp, &fpp, false, &mut c3);
+        model.rnea(&mut ws, &[0.0; 6], &[0.0; 6], true, &mut g3);
+        for i in 0..6 {
+            for (what, a, b) in [("m", m[i], m3[i]), ("c", c[i], c3[i]), ("g", g[i], g3[i])] {
+                assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "{what} of q{}: {a} vs {b}", i + 1);
+            }
+        }
+    }
+}

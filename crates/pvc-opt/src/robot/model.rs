@@ -109,6 +109,9 @@ pub struct Workspace {
     pub(crate) v: Vec<Motion>,
     pub(crate) a: Vec<Motion>,
     pub(crate) f: Vec<Force>,
+    /// Forces of the mass and gravity passes of [`RobotModel::path_torque_terms`].
+    pub(crate) fm: Vec<Force>,
+    pub(crate) fg: Vec<Force>,
     /// Scratch of the mass matrix: n×n, and n-vectors (`zero` stays all zeros).
     pub(crate) mass: Vec<f64>,
     pub(crate) col: Vec<f64>,
@@ -143,6 +146,8 @@ impl RobotModel {
             v: vec![Motion::default(); n],
             a: vec![Motion::default(); n],
             f: vec![Force::default(); n],
+            fm: vec![Force::default(); n],
+            fg: vec![Force::default(); n],
             mass: vec![0.0; n * n],
             col: vec![0.0; n],
             unit: vec![0.0; n],

@@ -50,8 +50,7 @@ impl Placement {
 
     /// A motion expressed in the parent frame, re-expressed in the child frame (`X⁻¹ v`).
     pub fn motion_to_child(&self, m: &Motion) -> Motion {
-        let rt = self.r.transpose();
-        Motion { w: rt * m.w, v: rt * (m.v + m.w.cross(&self.p)) }
+        Motion { w: self.r.tr_mul(&m.w), v: self.r.tr_mul(&(m.v + m.w.cross(&self.p))) }
     }
 
     /// A force expressed in the child frame, re-expressed in the parent frame (`Xᵀ f`).
@@ -72,6 +71,11 @@ pub struct Motion {
 }
 
 impl Motion {
+    /// `k·self`.
+    pub fn scaled(&self, k: f64) -> Motion {
+        Motion { w: self.w * k, v: self.v * k }
+    }
+
     /// `self + k·other`.
     pub fn add_scaled(&self, other: &Motion, k: f64) -> Motion {
         Motion { w: self.w + other.w * k, v: self.v + other.v * k }

@@ -3,8 +3,8 @@
 //! `τ = m·a + c·b + d·√b + g` with `m = M f'`, `c = M f'' + C(q, f') f'`, `d = D f'`,
 //! `g = g(q) + F_c sign(f')` (`C` is quadratic in the speed, so `C(q, f'√b) f'√b = b·C(q, f') f'`;
 //! Coulomb friction takes the sign of the path direction, `q̇ = f'√b` with `b > 0`).
-//! Three RNEA passes per point on one configuration: `m = RNEA(q, 0, f')` without gravity,
-//! `c = RNEA(q, f', f'')` without gravity, `g(q) = RNEA(q, 0, 0)` with gravity.
+//! Per point one configuration and one fused pass ([`RobotModel::path_torque_terms`]) of three
+//! RNEAs: `m = RNEA(q, 0, f')` and `c = RNEA(q, f', f'')` without gravity, `g(q) = RNEA(q, 0, 0)`.
 
 use std::sync::Arc;
 
@@ -84,10 +84,7 @@ impl Constraint for TorqueLimits {
         self.shared.with(|model, ws| {
             model.set_configuration(ws, p.q);
             let [mut m, mut c, mut g] = std::mem::take(&mut ws.rows);
-            let zero = std::mem::take(&mut ws.zero);
-            model.rnea(ws, &zero, p.dq, false, &mut m);
-            model.rnea(ws, p.dq, p.ddq, false, &mut c);
-            model.rnea(ws, &zero, &zero, true, &mut g);
+            model.path_torque_terms(ws, p.dq, p.ddq, &mut m, &mut c, &mut g);
             for (i, j) in model.joints.iter().enumerate() {
                 out.push(Row {
                     m: m[i],
@@ -100,7 +97,6 @@ impl Constraint for TorqueLimits {
                 });
             }
             ws.rows = [m, c, g];
-            ws.zero = zero;
         });
     }
 
