@@ -31,6 +31,14 @@ fn malformed_xml_is_an_error_not_a_panic() {
 }
 
 #[test]
+fn a_value_that_is_not_a_number_names_its_element() {
+    let e = load(&text().replacen(r#"xyz="1.0 0 0""#, r#"xyz="1.0 O 0""#, 1), "tool").unwrap_err();
+    assert!(e.to_string().contains(r#"joint "joint_2": <origin xyz="1.0 O 0"> is not a number"#), "{e}");
+    let e = load(&text().replacen(r#"<mass value="2.0"/>"#, r#"<mass value="2,0"/>"#, 1), "tool").unwrap_err();
+    assert!(e.to_string().contains(r#"link "link_1": <mass value="2,0">"#), "{e}");
+}
+
+#[test]
 fn negative_principal_moment_names_the_link() {
     let t = text().replacen(r#"iyy="0.16666666666666666""#, r#"iyy="-0.1""#, 1);
     let e = load(&t, "tool").unwrap_err();

@@ -58,7 +58,7 @@ impl RobotModel {
     /// Builds the chain from the URDF's root link to `tool`. Gravity is `(0, 0, −9.81)` m/s²
     /// in the root frame.
     pub fn from_urdf_str(text: &str, tool: &ToolFrame) -> Result<Self, RobotError> {
-        let robot = urdf_rs::read_from_string(text).map_err(|e| RobotError::Malformed(e.to_string()))?;
+        let robot = urdf_rs::read_from_string(text).map_err(|e| malformed(text, &e.to_string()))?;
         for link in &robot.links {
             check_link(link)?;
         }
@@ -322,4 +322,62 @@ fn check_link(link: &urdf_rs::Link) -> Result<(), RobotError> {
         Some(reason) => Err(RobotError::Inertia { link: link.name.clone(), reason }),
         None => Ok(()),
     }
+}
+
+/// Attributes whose values are numbers (or lists of numbers).
+const NUMERIC_ATTRIBUTES: [&str; 17] = [
+    "xyz",
+    "rpy",
+    "value",
+    "ixx",
+    "ixy",
+    "ixz",
+    "iyy",
+    "iyz",
+    "izz",
+    "lower",
+    "upper",
+    "effort",
+    "velocity",
+    "damping",
+    "friction",
+    "multiplier",
+    "offset",
+];
+
+/// The parse error of `urdf-rs`, with the link or joint and attribute it concerns where a
+/// scan of the text finds a value that is not a number (urdf-rs's messages carry no location).
+fn malformed(text: &str, message: &str) -> RobotError {
+    let message = message.trim_start_matches("custom: ");
+    match locate_bad_number(text) {
+        Some(place) => RobotError::Malformed(format!("{place} ({message})")),
+        None => RobotError::Malformed(message.to_string()),
+    }
+}
+
+fn locate_bad_number(text: &str) -> Option<String> {
+    let mut from = 0;
+    while let Some(eq) = text[from..].find("=\"").map(|i| from + i) {
+        let value_start = eq + 2;
+        let value_end = value_start + text[value_start..].find('"')?;
+        from = value_end + 1;
+        let name_start = text[..eq].rfind(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).map_or(0, |i| i + 1);
+        let (attr, value) = (&text[name_start..eq], &text[value_start..value_end]);
+        if !NUMERIC_ATTRIBUTES.contains(&attr) || value.split_whitespace().all(|t| t.parse::<f64>().is_ok()) {
+            continue;
+        }
+        let tag_start = text[..eq].rfind('<')? + 1;
+        let tag = text[tag_start..].split(|c: char| c.is_whitespace() || c == '/' || c == '>').next()?;
+        let owner = ["link", "joint"]
+            .iter()
+            .filter_map(|kind| text[..eq].rfind(&format!("<{kind} ")).map(|i| (i, *kind)))
+            .max()
+            .and_then(|(i, kind)| {
+                let name = text[i..].split("name=\"").nth(1)?.split('"').next()?;
+                Some(format!("{kind} \"{name}\""))
+            })
+            .unwrap_or_else(|| "the URDF".to_string());
+        return Some(format!("{owner}: <{tag} {attr}=\"{value}\"> is not a number"));
+    }
+    None
 }
