@@ -5,27 +5,33 @@
 use std::sync::Arc;
 
 use super::error::RobotError;
-use super::model::RobotModel;
+use super::model::{JointLimits, RobotModel};
 use crate::models::VelocityLimits;
 use crate::rows::{Constraint, PathPoint, Row, RowKind, RowLabel};
 
 /// `|q̇_i| ≤ <limit velocity>` (rad/s or m/s) for every chain joint; an error names the first
 /// joint without a positive one.
 pub fn urdf_velocity_limits(model: &RobotModel) -> Result<VelocityLimits, RobotError> {
-    let qd_max = model
-        .joints
-        .iter()
-        .enumerate()
-        .map(|(i, j)| {
-            let v = j.limits.velocity;
-            if v.is_finite() && v > 0.0 {
-                Ok(v)
-            } else {
-                Err(RobotError::MissingLimit { joint: j.name.clone(), index: i + 1, attribute: "velocity", value: v })
-            }
-        })
-        .collect::<Result<Vec<f64>, RobotError>>()?;
+    let qd_max = urdf_limit(model, "velocity", |l| l.velocity)?;
     VelocityLimits::new(qd_max).map_err(|e| RobotError::BadLimit { what: "velocity limits", reason: e.to_string() })
+}
+
+/// One `<limit>` attribute of every chain joint, each finite and positive (else an error
+/// names the joint).
+pub(crate) fn urdf_limit(
+    model: &RobotModel,
+    attribute: &'static str,
+    get: fn(&JointLimits) -> f64,
+) -> Result<Vec<f64>, RobotError> {
+    let check = |(i, j): (usize, &super::model::ChainJoint)| {
+        let value = get(&j.limits);
+        if value.is_finite() && value > 0.0 {
+            Ok(value)
+        } else {
+            Err(RobotError::MissingLimit { joint: j.name.clone(), index: i + 1, attribute, value })
+        }
+    };
+    model.joints.iter().enumerate().map(check).collect()
 }
 
 /// The path stays inside the joint ranges `<limit lower upper>`: rows `lower ≤ q_i ≤ upper`

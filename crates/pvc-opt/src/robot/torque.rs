@@ -10,6 +10,7 @@ use std::sync::Arc;
 
 use super::dynamics::sign;
 use super::error::RobotError;
+use super::limits::urdf_limit;
 use super::model::RobotModel;
 use super::shared::SharedModel;
 use crate::rows::{Constraint, PathPoint, Row, RowKind, RowLabel};
@@ -24,7 +25,7 @@ pub struct TorqueLimits {
 impl TorqueLimits {
     /// Bounds from the URDF's `<limit effort>`; an error names the first joint without one.
     pub fn from_urdf(model: Arc<RobotModel>) -> Result<Self, RobotError> {
-        let tau_max = effort_limits(&model)?;
+        let tau_max = urdf_limit(&model, "effort", |l| l.effort)?;
         Ok(Self { shared: SharedModel::new(model), tau_max })
     }
 
@@ -50,23 +51,6 @@ impl TorqueLimits {
     pub fn tau_max(&self) -> &[f64] {
         &self.tau_max
     }
-}
-
-/// The URDF's `<limit effort>` of every chain joint.
-pub(crate) fn effort_limits(model: &RobotModel) -> Result<Vec<f64>, RobotError> {
-    model
-        .joints
-        .iter()
-        .enumerate()
-        .map(|(i, j)| {
-            let e = j.limits.effort;
-            if e.is_finite() && e > 0.0 {
-                Ok(e)
-            } else {
-                Err(RobotError::MissingLimit { joint: j.name.clone(), index: i + 1, attribute: "effort", value: e })
-            }
-        })
-        .collect()
 }
 
 impl Constraint for TorqueLimits {
