@@ -8,11 +8,21 @@
 //! "jacobian" (6×n row-major, linear rows first), "bias_linear", "bias_angular"}]}` — SI units,
 //! radians, root frame, torques with gravity and without friction.
 //!
+//! With `"solve": {"waypoints": [[..], ..], "intervals": N, "backend": "socp" | "reachability"}`
+//! it also solves the time-optimal problem on the C2 spline through the waypoints (uniform
+//! parametrisation on `s ∈ [0, 1]`, not-a-knot ends) with the URDF's effort and velocity
+//! limits, rest to rest, on the uniform grid of N intervals (no refinement), and adds
+//! `"solve": {"traversal_time" (s), "solve_seconds", "s", "b"}` (`benches/robot_vs_toppra.py`).
+//!
 //! Run: `echo '{...}' | cargo run -p pvc-opt --example robot_eval`
 
 use std::io::Read;
 
-use pvc_opt::robot::{RobotModel, ToolFrame};
+use std::sync::Arc;
+
+use pvc_opt::path::{CubicSpline, Parametrisation, SplineOptions};
+use pvc_opt::robot::{urdf_velocity_limits, RobotModel, ToolFrame, TorqueLimits};
+use pvc_opt::{solve, Backend, Problem, SolveSettings};
 use serde_json::{json, Value};
 
 fn numbers(v: &Value, key: &str, n: usize) -> Result<Vec<f64>, String> {
@@ -55,7 +65,43 @@ fn evaluate(input: &Value) -> Result<Value, String> {
             "bias_angular": bias_ang.as_slice(),
         }));
     }
-    Ok(json!({ "joints": model.joint_names(), "locked": model.locked_joints, "states": out }))
+    let mut answer = json!({ "joints": model.joint_names(), "locked": model.locked_joints, "states": out });
+    if let Some(request) = input.get("solve") {
+        answer["solve"] = solve_request(Arc::new(model), request)?;
+    }
+    Ok(answer)
+}
+
+fn solve_request(model: Arc<RobotModel>, request: &Value) -> Result<Value, String> {
+    let n = model.dof();
+    let rows = request.get("waypoints").and_then(Value::as_array).ok_or("solve: \"waypoints\" is not an array")?;
+    let mut waypoints = Vec::with_capacity(rows.len() * n);
+    for row in rows {
+        let row: Vec<f64> = row.as_array().map(|r| r.iter().filter_map(Value::as_f64).collect()).unwrap_or_default();
+        if row.len() != n {
+            return Err(format!("solve: every waypoint needs {n} numbers"));
+        }
+        waypoints.extend(row);
+    }
+    let options = SplineOptions { parametrisation: Parametrisation::Uniform, ..Default::default() };
+    let path = CubicSpline::through_waypoints(&waypoints, n, &options).map_err(|e| e.to_string())?;
+    let intervals = request.get("intervals").and_then(Value::as_u64).unwrap_or(1000) as usize;
+    let backend = match request.get("backend").and_then(Value::as_str).unwrap_or("reachability") {
+        "socp" => Backend::Socp,
+        "reachability" => Backend::Reachability,
+        other => return Err(format!("solve: unknown backend \"{other}\" (socp, reachability)")),
+    };
+    let problem = Problem::new(Arc::new(path))
+        .with(TorqueLimits::from_urdf(model.clone()).map_err(|e| e.to_string())?)
+        .with(urdf_velocity_limits(&model).map_err(|e| e.to_string())?);
+    let settings = SolveSettings { intervals, backend, refinement: None, ..Default::default() };
+    let sol = solve(&problem, &settings).map_err(|e| e.to_string())?;
+    Ok(json!({
+        "traversal_time": sol.traversal_time,
+        "solve_seconds": sol.solve_time.as_secs_f64(),
+        "s": sol.s,
+        "b": sol.b,
+    }))
 }
 
 fn main() {
