@@ -119,3 +119,58 @@ def test_dynamics_and_kinematics_equal_pinocchio(relpath, tool):
         acc = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
         _close(mine["bias_linear"], acc.linear, "tool J̇q̇ (linear)")
         _close(mine["bias_angular"], acc.angular, "tool J̇q̇ (angular)")
+
+
+def test_torque_limited_time_agrees_with_toppra():
+    """Same URDF (the bundled IRB140), spline, grid and limits as benches/robot_vs_toppra.py.
+
+    Torque limits alone: both impose the rows at both ends of every interval with its
+    constant s_ddot, so T agrees to solver accuracy. With the joint speed limits too, pvc
+    bounds them over each whole interval and toppra at the nodes only: pvc is slower by a
+    small fraction of T, never faster.
+    """
+    toppra = pytest.importorskip("toppra")
+    from toppra import algorithm as ta_algo
+    from toppra import constraint as ta_constraint
+
+    urdf = REPO / "examples" / "robots" / "irb140.urdf"
+    waypoints = np.array(
+        [[-1.0, -0.2, 0.1, 0.0, 0.5, 0.0], [0.0, 0.6, -0.4, 0.8, -0.3, 1.0], [1.0, 0.9, -0.9, 1.5, 0.4, 2.0]]
+    )
+    n = 200
+    model = pin.buildModelFromUrdf(str(urdf))
+    data = model.createData()
+    tau_max, qd_max = np.array(model.effortLimit), np.array(model.velocityLimit)
+    path = toppra.SplineInterpolator(np.linspace(0, 1, len(waypoints)), waypoints, bc_type="not-a-knot")
+    grid = np.linspace(0.0, 1.0, n + 1)
+    toppra.setup_logging("WARNING")
+
+    def times(with_velocity: bool):
+        request = {"waypoints": waypoints.tolist(), "intervals": n, "velocity_limits": with_velocity}
+        done = subprocess.run(
+            [str(_robot_eval())],
+            input=json.dumps({"urdf": str(urdf), "tool": "tool0", "states": [], "solve": request}),
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
+        assert done.returncode == 0, done.stderr
+        ours = json.loads(done.stdout)["solve"]
+        constraints = [
+            ta_constraint.JointTorqueConstraint(
+                lambda q, v, a: pin.rnea(model, data, q, v, a),
+                np.column_stack([-tau_max, tau_max]),
+                np.zeros(model.nv),
+                discretization_scheme=ta_constraint.DiscretizationType.Interpolation,
+            )
+        ]
+        if with_velocity:
+            constraints.append(ta_constraint.JointVelocityConstraint(np.column_stack([-qd_max, qd_max])))
+        _, sd, _ = ta_algo.TOPPRA(constraints, path, gridpoints=grid, solver_wrapper="seidel").compute_parameterization(0, 0)
+        assert np.allclose(ours["s"], grid, atol=1e-15)
+        return ours["traversal_time"], float(np.sum(2.0 * np.diff(grid) / (sd[:-1] + sd[1:])))
+
+    ours, theirs = times(False)
+    assert abs(ours - theirs) <= 1e-6 * theirs, (ours, theirs)
+    ours, theirs = times(True)
+    assert theirs * (1 - 1e-9) <= ours <= theirs * (1 + 2e-3), (ours, theirs)

@@ -8,10 +8,10 @@
 //! "jacobian" (6×n row-major, linear rows first), "bias_linear", "bias_angular"}]}` — SI units,
 //! radians, root frame, torques with gravity and without friction.
 //!
-//! With `"solve": {"waypoints": [[..], ..], "intervals": N, "backend": "socp" | "reachability"}`
-//! it also solves the time-optimal problem on the C2 spline through the waypoints (uniform
-//! parametrisation on `s ∈ [0, 1]`, not-a-knot ends) with the URDF's effort and velocity
-//! limits, rest to rest, on the uniform grid of N intervals (no refinement), and adds
+//! With `"solve": {"waypoints": [[..], ..], "intervals": N, "backend": "socp" | "reachability",
+//! "velocity_limits": true | false}` it also solves the time-optimal problem on the C2 spline
+//! through the waypoints (uniform parametrisation on `s ∈ [0, 1]`, not-a-knot ends) with the
+//! URDF's effort limits (and velocity limits unless `false`), rest to rest, on the uniform grid of N intervals (no refinement), and adds
 //! `"solve": {"traversal_time" (s), "solve_seconds", "s", "b"}` (`benches/robot_vs_toppra.py`).
 //!
 //! Run: `echo '{...}' | cargo run -p pvc-opt --example robot_eval`
@@ -91,9 +91,10 @@ fn solve_request(model: Arc<RobotModel>, request: &Value) -> Result<Value, Strin
         "reachability" => Backend::Reachability,
         other => return Err(format!("solve: unknown backend \"{other}\" (socp, reachability)")),
     };
-    let problem = Problem::new(Arc::new(path))
-        .with(TorqueLimits::from_urdf(model.clone()).map_err(|e| e.to_string())?)
-        .with(urdf_velocity_limits(&model).map_err(|e| e.to_string())?);
+    let mut problem = Problem::new(Arc::new(path)).with(TorqueLimits::from_urdf(model.clone()).map_err(|e| e.to_string())?);
+    if request.get("velocity_limits").and_then(Value::as_bool).unwrap_or(true) {
+        problem = problem.with(urdf_velocity_limits(&model).map_err(|e| e.to_string())?);
+    }
     let settings = SolveSettings { intervals, backend, refinement: None, ..Default::default() };
     let sol = solve(&problem, &settings).map_err(|e| e.to_string())?;
     Ok(json!({
