@@ -91,7 +91,8 @@ fn solve_request(model: Arc<RobotModel>, request: &Value) -> Result<Value, Strin
         "reachability" => Backend::Reachability,
         other => return Err(format!("solve: unknown backend \"{other}\" (socp, reachability)")),
     };
-    let mut problem = Problem::new(Arc::new(path)).with(TorqueLimits::from_urdf(model.clone()).map_err(|e| e.to_string())?);
+    let mut problem =
+        Problem::new(Arc::new(path)).with(TorqueLimits::from_urdf(model.clone()).map_err(|e| e.to_string())?);
     if request.get("velocity_limits").and_then(Value::as_bool).unwrap_or(true) {
         problem = problem.with(urdf_velocity_limits(&model).map_err(|e| e.to_string())?);
     }
