@@ -6,8 +6,9 @@ pvc's model is evaluated by the Rust example `robot_eval` (JSON in, JSON out); P
 model is built from the same file with the joints that are not on pvc's chain to the tool
 locked at 0 (pvc merges them; it lists them as "locked"). At seeded random q, q̇, q̈ both must
 give the same inverse dynamics (RNEA with gravity), gravity torques, mass matrix, tool pose,
-tool Jacobian (LOCAL_WORLD_ALIGNED: tool-point velocity, root axes) and tool classical
-acceleration at q̈ = 0 (J̇ q̇), to 1e-9 relative to the largest entry of each quantity.
+tool Jacobian (LOCAL_WORLD_ALIGNED: tool-point velocity, root axes), tool classical
+acceleration at q̈ = 0 (J̇ q̇) and forward dynamics (Pinocchio's ABA, with the URDF's damping
+and friction as Pinocchio read them), to 1e-9 relative to the largest entry of each quantity.
 """
 import importlib.metadata
 import json
@@ -98,7 +99,12 @@ def test_dynamics_and_kinematics_equal_pinocchio(relpath, tool):
     fid = model.getFrameId(tool, pin.BODY)
     rng = np.random.default_rng(12)
     states = [
-        {"q": rng.uniform(-np.pi, np.pi, n).tolist(), "qd": rng.uniform(-2, 2, n).tolist(), "qdd": rng.uniform(-5, 5, n).tolist()}
+        {
+            "q": rng.uniform(-np.pi, np.pi, n).tolist(),
+            "qd": rng.uniform(-2, 2, n).tolist(),
+            "qdd": rng.uniform(-5, 5, n).tolist(),
+            "tau_in": rng.uniform(-10, 10, n).tolist(),
+        }
         for _ in range(STATES)
     ]
     ours = _pvc(urdf, tool, states)["states"]
@@ -119,6 +125,9 @@ def test_dynamics_and_kinematics_equal_pinocchio(relpath, tool):
         acc = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
         _close(mine["bias_linear"], acc.linear, "tool J̇q̇ (linear)")
         _close(mine["bias_angular"], acc.angular, "tool J̇q̇ (angular)")
+        # ABA has no friction: subtract the URDF's <dynamics> as Pinocchio read them
+        friction = model.damping * qd + model.friction * np.sign(qd)
+        _close(mine["forward"], pin.aba(model, data, q, qd, np.array(state["tau_in"]) - friction), "forward dynamics")
 
 
 def test_torque_limited_time_agrees_with_toppra():

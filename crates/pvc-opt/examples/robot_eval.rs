@@ -2,11 +2,13 @@
 //! (`tests/python/test_robot_pinocchio.py` compares it with Pinocchio).
 //!
 //! Reads one JSON object on stdin:
-//! `{"urdf": "path", "tool": "link", "states": [{"q": [..], "qd": [..], "qdd": [..]}, ..]}`
+//! `{"urdf": "path", "tool": "link", "states": [{"q": [..], "qd": [..], "qdd": [..], "tau_in": [..]}, ..]}`
+//! (`tau_in` optional)
 //! and writes one JSON object on stdout: `{"joints": [names], "locked": [names], "states":
 //! [{"tau", "gravity", "mass" (n×n row-major), "position" (m), "rotation" (3×3 row-major),
-//! "jacobian" (6×n row-major, linear rows first), "bias_linear", "bias_angular"}]}` — SI units,
-//! radians, root frame, torques with gravity and without friction.
+//! "jacobian" (6×n row-major, linear rows first), "bias_linear", "bias_angular", "forward"
+//! (q̈ under `tau_in`, with the URDF's damping and Coulomb friction)}]}` — SI units, radians,
+//! root frame, torques with gravity and without friction.
 //!
 //! With `"solve": {"waypoints": [[..], ..], "intervals": N, "backend": "socp" | "reachability",
 //! "velocity_limits": true | false}` it also solves the time-optimal problem on the C2 spline
@@ -54,6 +56,10 @@ fn evaluate(input: &Value) -> Result<Value, String> {
         let pose = model.tool_pose(&ws);
         let (bias_lin, bias_ang) = model.tool_bias_acceleration(&mut ws, &qd);
         let rotation: Vec<f64> = (0..9).map(|k| pose.r[(k / 3, k % 3)]).collect();
+        // forward dynamics under the torques "tau_in" (default: the RNEA torques), friction included
+        let tau_in = if state.get("tau_in").is_some() { numbers(state, "tau_in", n)? } else { tau.clone() };
+        let mut forward = vec![0.0; n];
+        model.forward_dynamics(&mut ws, &qd, &tau_in, &mut forward).map_err(|e| e.to_string())?;
         out.push(json!({
             "tau": tau,
             "gravity": gravity,
@@ -63,6 +69,7 @@ fn evaluate(input: &Value) -> Result<Value, String> {
             "jacobian": jac,
             "bias_linear": bias_lin.as_slice(),
             "bias_angular": bias_ang.as_slice(),
+            "forward": forward,
         }));
     }
     let mut answer = json!({ "joints": model.joint_names(), "locked": model.locked_joints, "states": out });
