@@ -34,7 +34,7 @@ impl RobotModel {
         }
     }
 
-    /// The torque-row coefficients along a path in one pass (see [`super::torque`]):
+    /// The torque-row coefficients along a path in one pass (see [`super::TorqueLimits`]):
     /// `m = M f'`, `c = M f'' + C(q, f') f'` and `g = g(q)` — the same numbers as three
     /// [`rnea`](Self::rnea) calls `(0, f')`, `(f', f'')` without gravity and `(0, 0)` with it,
     /// sharing the placements and skipping the velocity terms of the two at rest.
