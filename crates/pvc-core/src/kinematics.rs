@@ -148,6 +148,31 @@ impl Irb140 {
         }
         t
     }
+
+    /// The 6×6 TCP Jacobian at `q` (rad; missing joints read as 0): rows 0–2 the TCP's linear
+    /// velocity (m/s per rad/s), rows 3–5 the angular velocity (rad/s per rad/s), base axes.
+    /// Joint `i` turns about `z` of DH frame `i − 1`, so its column is `(zᵢ₋₁ × (p − oᵢ₋₁), zᵢ₋₁)`.
+    pub fn jacobian(&self, q: &[f64]) -> [[f64; 6]; 6] {
+        let mut frames = [Pose::IDENTITY; 6];
+        let mut t = Pose::IDENTITY;
+        for (i, row) in IRB140_DH.iter().enumerate() {
+            frames[i] = t;
+            let (sa, ca) = IRB140_TWIST[i];
+            t = t.compose(&row.transform_with(q.get(i).copied().unwrap_or(0.0), sa, ca));
+        }
+        let p = t.apply(self.tool);
+        let mut jac = [[0.0; 6]; 6];
+        for (i, f) in frames.iter().enumerate() {
+            let z = [f.r[0][2], f.r[1][2], f.r[2][2]];
+            let d = [p[0] - f.p[0], p[1] - f.p[1], p[2] - f.p[2]];
+            let v = [z[1] * d[2] - z[2] * d[1], z[2] * d[0] - z[0] * d[2], z[0] * d[1] - z[1] * d[0]];
+            for r in 0..3 {
+                jac[r][i] = v[r];
+                jac[r + 3][i] = z[r];
+            }
+        }
+        jac
+    }
 }
 
 impl ForwardKinematics for Irb140 {

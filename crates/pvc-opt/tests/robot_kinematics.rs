@@ -157,3 +157,26 @@ fn link_frames_compose_to_the_flange_and_name_urdf_links() {
         assert!((0..3).all(|i| (p[i] - flange[i]).abs() < 1e-12), "{p} vs {flange:?}");
     }
 }
+
+#[test]
+fn irb140_dh_jacobian_equals_the_urdf_jacobian() {
+    let model = irb140();
+    let mut ws = model.workspace();
+    let dh = Irb140::default();
+    for q in configurations(20) {
+        model.set_configuration(&mut ws, &q);
+        let mut jac = vec![0.0; 36];
+        model.tool_jacobian(&ws, &mut jac);
+        let j = dh.jacobian(&q);
+        for r in 0..6 {
+            for c in 0..6 {
+                assert!(
+                    (jac[r * 6 + c] - j[r][c]).abs() < 1e-12,
+                    "q = {q:?}: J[{r}][{c}] {} vs {}",
+                    jac[r * 6 + c],
+                    j[r][c]
+                );
+            }
+        }
+    }
+}

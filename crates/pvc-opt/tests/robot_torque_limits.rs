@@ -139,16 +139,17 @@ fn zero_friction_equals_the_frictionless_urdf_and_coulomb_friction_slows_down() 
 #[test]
 fn a_path_leaving_the_urdf_joint_range_is_located() {
     use pvc_opt::robot::JointRanges;
-    // joint 2 runs from 0 to 3.5 rad, past its upper limit 3.14159 at s ≈ 0.898
+    // joint 2 runs from 0 to 3.5 rad, past its <limit upper> (3.14159 rad) at s ≈ 0.898
     let model = planar(&planar_text());
     let path = Arc::new(pvc_opt::path::Line::new(&[0.0, 0.0], &[0.5, 3.5]).unwrap());
+    let upper = model.joints[1].limits.upper;
     let problem = Problem::new(path)
         .with(TorqueLimits::from_urdf(model.clone()).unwrap())
         .with(JointRanges::from_urdf(model).unwrap());
     match solve(&problem, &fixed_grid(100, Backend::Auto)) {
         Err(SolveError::Infeasible { s, label: Some(label), .. }) => {
             assert_eq!((label.kind, label.joint), (RowKind::Other, 1));
-            assert!(3.5 * s > 3.14159 && 3.5 * (s - 0.01) <= 3.14159, "first grid point past the limit, s = {s}");
+            assert!(3.5 * s > upper && 3.5 * (s - 0.01) <= upper, "first grid point past the limit, s = {s}");
         }
         other => panic!("expected a located infeasibility, got {other:?}"),
     }
