@@ -16,6 +16,28 @@
 //!   `<limit>` (`limits.rs`).
 //!
 //! Units: SI and radians; gravity `(0, 0, −9.81)` m/s² in the root frame.
+//!
+//! A welding-like task (`examples/weld_urdf.rs` prints its answer):
+//!
+//! ```no_run
+//! use std::sync::Arc;
+//! use pvc_opt::robot::{urdf_velocity_limits, RobotModel, ToolFrame, ToolSpeedLimit, TorqueLimits};
+//! use pvc_opt::{solve, Problem, SolveSettings};
+//!
+//! let model = Arc::new(RobotModel::from_urdf_file("examples/robots/irb140.urdf", &ToolFrame::link("tool0"))?);
+//! let q0 = [-0.4, 0.4, 0.3, 0.0, 0.87, 0.0];
+//! let mut ws = model.workspace();
+//! model.set_configuration(&mut ws, &q0);
+//! let p = model.tool_position(&ws);
+//! let seam = model.tool_line_path(&q0, [p.x, p.y + 0.4, p.z], 41)?; // 0.4 m along +y by IK
+//! let problem = Problem::new(Arc::new(seam))
+//!     .with(TorqueLimits::from_urdf(model.clone())?) // <limit effort>, <dynamics> friction
+//!     .with(urdf_velocity_limits(&model)?) // <limit velocity>
+//!     .with(ToolSpeedLimit::new(model.clone(), 0.1)?); // 0.1 m/s at the tool
+//! let sol = solve(&problem, &SolveSettings::default())?;
+//! println!("T = {} s", sol.traversal_time);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 mod dynamics;
 mod error;

@@ -133,13 +133,13 @@ impl<'a> Tree<'a> {
 
     /// Joint indices from the root to `tool`, in order.
     fn chain_to(&self, tool: &str) -> Result<Vec<usize>, RobotError> {
-        let Some(&mut_link) = self.link_index.get(tool) else {
+        let Some(&tool_index) = self.link_index.get(tool) else {
             let mut known: Vec<&str> = self.robot.links.iter().map(|l| l.name.as_str()).collect();
             known.truncate(40);
             return Err(RobotError::UnknownLink { link: tool.to_string(), known: known.join(", ") });
         };
         let mut chain = Vec::new();
-        let mut link = mut_link;
+        let mut link = tool_index;
         while let Some(j) = self.parent_joint[link] {
             if chain.len() > self.robot.joints.len() {
                 return Err(RobotError::NotATree(format!("a cycle through link \"{tool}\"")));
