@@ -167,7 +167,7 @@ impl core::fmt::Display for LoopError {
 impl std::error::Error for LoopError {}
 
 /// Number of [`Reason`] variants (length of [`RunMetrics::reason_counts`]).
-pub const REASON_COUNT: usize = 10;
+pub const REASON_COUNT: usize = 12;
 
 /// Every [`Reason`], in the order of [`reason_index`].
 pub const REASONS: [Reason; REASON_COUNT] = [
@@ -181,6 +181,8 @@ pub const REASONS: [Reason; REASON_COUNT] = [
     Reason::Off,
     Reason::Stalled,
     Reason::InvalidInput,
+    Reason::FaultStop,
+    Reason::Paused,
 ];
 
 /// Index of `reason` in [`REASONS`] and [`RunMetrics::reason_counts`].
@@ -196,6 +198,8 @@ pub fn reason_index(reason: Reason) -> usize {
         Reason::Off => 7,
         Reason::Stalled => 8,
         Reason::InvalidInput => 9,
+        Reason::FaultStop => 10,
+        Reason::Paused => 11,
     }
 }
 

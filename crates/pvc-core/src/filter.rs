@@ -6,7 +6,7 @@
 //! discretisation of `T ẏ = x − y`. The first sample after a reset initialises the state (no
 //! start-up transient from zero). Fixed-size state, no allocation.
 
-use crate::pvc::MAX_DOF;
+use crate::MAX_DOF;
 
 /// Filter state for up to [`MAX_DOF`] joints, two channels (`β1`, `β2`).
 #[derive(Clone, Copy, Debug)]

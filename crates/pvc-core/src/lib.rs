@@ -12,11 +12,18 @@ pub mod bounds;
 pub mod closed_loop;
 pub mod controller;
 pub mod filter;
+pub mod follower;
 pub mod integrator;
 pub mod irb140;
 pub mod kinematics;
 pub mod path;
+pub mod plan;
 pub mod plant;
 pub mod profile;
 pub mod pvc;
 pub mod rng;
+
+/// Largest number of joints pvc-core handles (fixed-size state everywhere, no allocation).
+/// Lives at the crate root so that the PVC and its `β` filter both read it without importing
+/// each other.
+pub const MAX_DOF: usize = 12;

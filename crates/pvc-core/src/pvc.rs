@@ -72,8 +72,8 @@ use crate::integrator::{advance, advance_gamma};
 use crate::profile::Profile;
 use core::fmt;
 
-/// Largest number of joints the PVC handles (fixed-size filter state, no allocation).
-pub const MAX_DOF: usize = 12;
+/// Largest number of joints the PVC handles (re-exported from the crate root).
+pub use crate::MAX_DOF;
 
 /// Largest `σ̇` the PVC ever holds (`[s]`/s); keeps `σ̇²` finite under hostile inputs.
 pub const SIGMA_DOT_LIMIT: f64 = 1e100;
@@ -169,6 +169,11 @@ pub struct PvcSettings {
     /// within `1/α` of `sf`; §4.4 "implementation issues", Simulation 5) and overshooting `sf`
     /// with speed left. Default true; false in [`PvcSettings::thesis`].
     pub terminal_landing: bool,
+    /// Largest rate of change of the speed scale `κ` (1/s, finite, `> 0`): how fast a new
+    /// speed override ([`Pvc::set_speed_override`]), a pause (override 0) or a fault stop
+    /// ([`Pvc::fault_stop`]) takes effect. Default 2 (from full speed to rest in 0.5 s unless
+    /// the bounds brake harder or allow less).
+    pub override_rate: f64,
 }
 
 impl Default for PvcSettings {
@@ -187,6 +192,7 @@ impl Default for PvcSettings {
             stall_speed: 1e-6,
             accel_limit: 1e6,
             terminal_landing: true,
+            override_rate: 2.0,
         }
     }
 }
@@ -265,6 +271,8 @@ impl PvcSettings {
         }
         check("stall_steps", f64::from(self.stall_steps), self.stall_steps >= 1, "at least 1 step")?;
         check("stall_speed", self.stall_speed, finite_nonneg(self.stall_speed), "finite speed >= 0")?;
+        let rate = self.override_rate;
+        check("override_rate", rate, rate.is_finite() && rate > 0.0, "finite rate > 0 1/s")?;
         check(
             "accel_limit",
             self.accel_limit,
@@ -275,8 +283,8 @@ impl PvcSettings {
 }
 
 /// Why the PVC's `σ̈` is what it is in one period (one reason, the first that applies in this
-/// order: Off, Stopped, InvalidInput, Stalled, BoundsInverted, Stopping (stopper), Scaling,
-/// SaturatedLow/High, Stopping (landing), Nominal).
+/// order: Off, Stopped, InvalidInput, FaultStop, Paused, Stalled, BoundsInverted, Stopping
+/// (stopper), Scaling, SaturatedLow/High, Stopping (landing), Nominal).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Reason {
     /// `σ̈ = u` within the bounds: following the (scaled) profile.
@@ -304,8 +312,16 @@ pub enum Reason {
     /// divergence. Clears by itself when the command accelerates again.
     Stalled,
     /// `β1`, `β2` or the limits unusable this period (length mismatch, more than [`MAX_DOF`]
-    /// joints, NaN, `±∞`): the last usable bounds are held (before any, `σ̈ ≤ 0`).
+    /// joints, NaN, `±∞`): the last usable bounds are held (before any, `σ̈ ≤ 0`) and the PVC
+    /// latches a fault stop ([`Reason::FaultStop`]).
     InvalidInput,
+    /// Fault stop (latched by an invalid input or by [`Pvc::fault_stop`], cleared only by
+    /// [`Pvc::clear_fault`]): the speed scale `κ` ramps to 0 at
+    /// [`PvcSettings::override_rate`], `σ̈ ≤ 0` (never accelerating) within the bounds of the
+    /// last usable input, until the path is at rest on the path. Never moves on blindly.
+    FaultStop,
+    /// At rest with the speed override at 0 ([`Pvc::set_speed_override`]): a pause.
+    Paused,
 }
 
 impl Reason {
@@ -322,6 +338,8 @@ impl Reason {
             Self::Off => "off",
             Self::Stalled => "stalled",
             Self::InvalidInput => "invalid_input",
+            Self::FaultStop => "fault_stop",
+            Self::Paused => "paused",
         }
     }
 }
@@ -386,6 +404,8 @@ struct Computed {
     landing: bool,
     /// The landing deceleration is applied unsaturated with exact integration.
     lands: bool,
+    /// The speed scale `κ` at the start of the period.
+    scale: f64,
 }
 
 /// Which side saturated.
@@ -412,6 +432,12 @@ pub struct Pvc {
     still_steps: u32,
     held: (f64, f64),
     filter: Option<BetaFilter>,
+    /// Speed scale `κ` now, in `[0, 1]`.
+    scale: f64,
+    /// The override `κ` ramps to, in `[0, 1]`.
+    scale_target: f64,
+    /// A latched fault stop.
+    fault: bool,
 }
 
 /// Bounds used before any usable input arrived: do not accelerate.
@@ -440,6 +466,9 @@ impl Pvc {
             still_steps: 0,
             held: INITIAL_HELD,
             filter,
+            scale: 1.0,
+            scale_target: 1.0,
+            fault: false,
         };
         pvc.reset();
         Ok(pvc)
@@ -497,9 +526,54 @@ impl Pvc {
         self.segment = 0;
         self.still_steps = 0;
         self.held = INITIAL_HELD;
+        self.scale = 1.0;
+        self.scale_target = 1.0;
+        self.fault = false;
         if let Some(f) = self.filter.as_mut() {
             f.reset();
         }
+    }
+
+    /// Sets the speed override `κ ∈ [0, 1]` (NaN reads as 0, values outside are clamped): the
+    /// PVC follows the profile scaled to `κ γ v1(σ)`, reaching a new `κ` at
+    /// [`PvcSettings::override_rate`]. While `κ` is below 1 or changing, `σ̇` tracks
+    /// `κ γ v1` at the end of each period, within the bounds; at `κ = 1` the PVC is eq. 3.14
+    /// exactly. `κ = 0` brakes to rest on the path and holds there ([`Reason::Paused`]).
+    pub fn set_speed_override(&mut self, kappa: f64) {
+        self.scale_target = if kappa.is_nan() { 0.0 } else { kappa.clamp(0.0, 1.0) };
+    }
+
+    /// The speed override `κ` the scale ramps to.
+    pub fn speed_override(&self) -> f64 {
+        self.scale_target
+    }
+
+    /// The speed scale `κ` in effect now, in `[0, 1]` (0 once a fault stop has ramped down).
+    pub fn speed_scale(&self) -> f64 {
+        self.scale
+    }
+
+    /// Sets the speed scale in effect now, without a ramp (clamped to `[0, 1]`, NaN → 0): for
+    /// taking over a path already moving at `σ̇ = κ v1(σ)`, e.g. with `κ = σ̇ / v1(σ)`; the
+    /// scale then ramps from there to the override.
+    pub fn set_speed_scale(&mut self, kappa: f64) {
+        self.scale = if kappa.is_nan() { 0.0 } else { kappa.clamp(0.0, 1.0) };
+    }
+
+    /// Latches a fault stop ([`Reason::FaultStop`]), e.g. when measurements are stale.
+    pub fn fault_stop(&mut self) {
+        self.fault = true;
+    }
+
+    /// Clears a latched fault stop: the scale ramps back to the override from where it is.
+    /// The next invalid input latches it again.
+    pub fn clear_fault(&mut self) {
+        self.fault = false;
+    }
+
+    /// Whether a fault stop is latched.
+    pub fn faulted(&self) -> bool {
+        self.fault
     }
 
     /// Puts the PVC at `σ, σ̇, γ` (e.g. to resume on a robot, or in tests), not finished.
@@ -548,19 +622,97 @@ impl Pvc {
         }
         let (v1, v2, b_sigma) = self.profile_at(profile, self.sigma);
         let b = self.step_bounds(beta1, beta2, tau_min, tau_max);
+        self.fault |= b.invalid;
+        let (scale, next_scale) = self.ramp_scale();
+        if scale == 0.0 && next_scale == 0.0 && self.sigma_dot == 0.0 {
+            return self.hold_output(profile, &b);
+        }
         let landing = self.landing_applies(profile);
         let exact = self.settings.integrator == Integrator::ExactConstantAcceleration;
-        let (u, v2) = if exact && self.settings.interpolation == Interpolation::SquaredSpeed {
+        let scaled = scale != 1.0 || next_scale != 1.0;
+        let (u, v2) = if scaled {
+            (self.command_tracking(profile, next_scale), v2)
+        } else if exact && self.settings.interpolation == Interpolation::SquaredSpeed {
             let g2v2 = self.period_v2(profile, b_sigma, v2);
             (self.command_scaled(b_sigma, g2v2), g2v2)
         } else {
             (self.command(v1, v2), v2)
         };
-        let (u, on_landing) = if landing { self.land(u, v1) } else { (u, false) };
-        let (sdd, limits_active, side) = self.saturate(u, &b);
+        let (u, on_landing) = match landing {
+            // scaled (override, pause, fault): the landing may only brake harder, never less
+            true if scaled => match self.land(u, scale * v1) {
+                (l, true) if l < u => (l, true),
+                _ => (u, false),
+            },
+            true => self.land(u, v1),
+            false => (u, false),
+        };
+        let (mut sdd, limits_active, side) = self.saturate(u, &b);
+        if self.fault {
+            sdd = sdd.min(0.0); // a fault stop never accelerates
+        }
         // applied unsaturated, the landing's exact stop inside a period is at sf
         let lands = on_landing && side == Side::None && exact && !b.bounds.inverted();
-        self.finish_step(Computed { v1, v2, u, sdd, limits_active, side, landing, lands }, &b)
+        self.finish_step(Computed { v1, v2, u, sdd, limits_active, side, landing, lands, scale }, &b)
+    }
+
+    /// `(κ now, κ at the end of the period)`, the latter moved towards the override (0 in a
+    /// fault stop) by at most `override_rate · h`; stores the latter.
+    fn ramp_scale(&mut self) -> (f64, f64) {
+        let now = self.scale;
+        let target = if self.fault { 0.0 } else { self.scale_target };
+        let step = self.settings.override_rate * self.settings.h;
+        let next = if target > now { (now + step).min(target) } else { (now - step).max(target) };
+        self.scale = next;
+        (now, next)
+    }
+
+    /// At rest with `κ = 0` (paused, or a fault stop completed): nothing integrated. A fault
+    /// at rest counts as still, so a simulation ends as for a stall.
+    fn hold_output(&mut self, profile: &Profile<'_>, b: &StepBounds) -> PvcOutput {
+        let reason = if b.invalid {
+            Reason::InvalidInput
+        } else if self.fault {
+            Reason::FaultStop
+        } else {
+            Reason::Paused
+        };
+        self.still_steps = if self.fault { self.still_steps.saturating_add(1) } else { 0 };
+        self.rest_output(profile, reason)
+    }
+
+    /// The constant `σ̈` that ends the period at the scaled profile's speed,
+    /// `σ̇ + h σ̈ = κ' γ v1(σ + Δ)`, `Δ = h σ̇ + h² σ̈ / 2`, by fixed-point iteration (`κ'` the
+    /// scale at the end of the period). On the scaled profile it is its acceleration; off it,
+    /// it closes the speed error in one period (the bounds then limit it).
+    fn command_tracking(&self, profile: &Profile<'_>, next_scale: f64) -> f64 {
+        let (h, sd) = (self.settings.h, self.sigma_dot);
+        let w = |x: f64| next_scale * self.gamma * self.speed_at(profile, x);
+        let mut u = (w(self.sigma) - sd) / h;
+        for _ in 0..4 {
+            let d = h * sd + 0.5 * h * h * u;
+            let next = (w(self.sigma + d.max(0.0)) - sd) / h;
+            if !next.is_finite() || next == u {
+                break;
+            }
+            u = next;
+        }
+        if u.is_finite() {
+            u
+        } else {
+            -self.settings.accel_limit
+        }
+    }
+
+    /// `v1(x)` per [`Interpolation`] (clamped to the table), without moving the cursor.
+    fn speed_at(&self, profile: &Profile<'_>, x: f64) -> f64 {
+        let (s, v1, _) = profile.tables();
+        let x = x.clamp(s[0], s[s.len() - 1]);
+        let i = segment_from(s, self.segment, x);
+        match self.settings.interpolation {
+            Interpolation::Linear => v1[i] + (x - s[i]) / (s[i + 1] - s[i]) * (v1[i + 1] - v1[i]),
+            Interpolation::SquaredSpeed => libm::sqrt(squared_speed(s, v1, i, x)),
+        }
     }
 
     /// Whether the terminal landing bounds eq. 3.14 this period (see
@@ -595,12 +747,14 @@ impl Pvc {
 
     /// Integrates, applies the stopper and the stall check, and builds the output.
     fn finish_step(&mut self, c: Computed, b: &StepBounds) -> PvcOutput {
-        let Computed { v1, v2, u, sdd, limits_active, side, landing, lands } = c;
+        let Computed { v1, v2, u, sdd, limits_active, side, landing, lands, scale } = c;
         let s = &self.settings;
         let (sigma0, sd0, gamma0) = (self.sigma, self.sigma_dot, self.gamma);
-        // γ (eq. 3.13 with D.7's logic), from the state at the start of the period
-        if s.k > 0.0 && limits_active && v1 != 0.0 && gamma0 * v1 >= sd0 && sd0 > 0.0 {
-            self.gamma = advance_gamma(s.integrator, s.h, s.k, gamma0, sd0, v1);
+        // γ (eq. 3.13 with D.7's logic) against the scaled profile κ v1, from the state at the
+        // start of the period
+        let v1_scaled = scale * v1;
+        if s.k > 0.0 && limits_active && v1_scaled != 0.0 && gamma0 * v1_scaled >= sd0 && sd0 > 0.0 {
+            self.gamma = advance_gamma(s.integrator, s.h, s.k, gamma0, sd0, v1_scaled);
         }
         let adv = advance(s.integrator, s.h, sigma0, sd0, sdd);
         // stopper: σ never decreases, never passes sf, snaps to sf within sfeps
@@ -649,6 +803,8 @@ impl Pvc {
     fn reason(&self, b: &StepBounds, stopping: bool, scaled: bool, side: Side, landing: bool) -> Reason {
         if b.invalid {
             Reason::InvalidInput
+        } else if self.fault {
+            Reason::FaultStop
         } else if self.stalled() {
             Reason::Stalled
         } else if b.bounds.inverted() {

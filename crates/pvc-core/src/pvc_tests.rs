@@ -293,23 +293,46 @@ fn after_the_stopper_the_pvc_reports_stopped_at_sf() {
 }
 
 #[test]
-fn unusable_inputs_hold_the_last_bounds_and_say_so() {
+fn unusable_inputs_hold_the_last_bounds_and_latch_a_fault_stop() {
     let (s, v1, v2) = flat();
     let p = Profile::new(&s, &v1, &v2).unwrap();
     let mut pvc = Pvc::new(linear(PvcSettings::default()), (0.0, 10.0)).unwrap();
     // before any usable input: σ̈ ≤ 0
     let o = pvc.step(&p, &[f64::NAN], &[0.0], &[-1.0], &[2.0]);
     assert_eq!((o.reason, o.sigma_ddot, o.upper), (Reason::InvalidInput, 0.0, 0.0));
-    pvc.step(&p, &[1.0], &[0.0], &[-1.0], &[2.0]);
+    assert!(pvc.faulted());
+    pvc.clear_fault();
+    for _ in 0..200 {
+        pvc.step(&p, &[1.0], &[0.0], &[-1.0], &[2.0]);
+    }
+    assert!(pvc.sigma_dot() > 0.5, "moving before the fault: σ̇ = {}", pvc.sigma_dot());
     for bad in [[f64::INFINITY, 0.0], [1.0, f64::NAN], [1.0, f64::NEG_INFINITY]] {
         let o = pvc.step(&p, &[bad[0]], &[bad[1]], &[-1.0], &[2.0]);
-        assert_eq!((o.reason, o.lower, o.upper, o.sigma_ddot), (Reason::InvalidInput, -1.0, 2.0, 2.0));
+        // the last usable bounds are held, and the PVC brakes within them
+        assert_eq!((o.reason, o.lower, o.upper), (Reason::InvalidInput, -1.0, 2.0));
+        assert!((-1.0..0.0).contains(&o.sigma_ddot), "σ̈ = {}", o.sigma_ddot);
     }
+    // valid input again: still braking until told to resume
+    let o = pvc.step(&p, &[1.0], &[0.0], &[-1.0], &[2.0]);
+    assert_eq!(o.reason, Reason::FaultStop);
+    assert!(o.sigma_ddot < 0.0);
     let o = pvc.step(&p, &[1.0, 1.0], &[0.0], &[-1.0], &[2.0]);
-    assert_eq!((o.reason, o.sigma_ddot), (Reason::InvalidInput, 2.0));
+    assert_eq!(o.reason, Reason::InvalidInput);
     let many = [1.0; MAX_DOF + 1];
     let o = pvc.step(&p, &many, &[0.0; MAX_DOF + 1], &[-1.0; MAX_DOF + 1], &[2.0; MAX_DOF + 1]);
     assert_eq!(o.reason, Reason::InvalidInput);
+    for _ in 0..2000 {
+        pvc.step(&p, &[1.0], &[0.0], &[-1.0], &[2.0]);
+    }
+    assert_eq!((pvc.sigma_dot(), pvc.speed_scale()), (0.0, 0.0), "at rest after the fault stop");
+    let o = pvc.step(&p, &[1.0], &[0.0], &[-1.0], &[2.0]);
+    assert_eq!((o.reason, o.sigma_ddot), (Reason::FaultStop, 0.0));
+    pvc.clear_fault();
+    for _ in 0..300 {
+        pvc.step(&p, &[1.0], &[0.0], &[-1.0], &[2.0]);
+    }
+    assert_eq!(pvc.speed_scale(), 1.0);
+    assert!(pvc.sigma_dot() > 0.5, "resumed: σ̇ = {}", pvc.sigma_dot());
 }
 
 #[test]

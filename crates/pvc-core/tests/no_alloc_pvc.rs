@@ -48,6 +48,7 @@ fn pvc_step_does_not_allocate() {
                     pvc.step(&p, &beta1, &beta2, &lo, &hi)
                 };
                 std::hint::black_box(o);
+                pvc.clear_fault(); // an operator resuming after each fault stop
                 if k == 100 {
                     pvc.set_enabled(false);
                 }

@@ -2,6 +2,8 @@
 //! controller inputs (NaN, ±∞, huge and tiny values, wrong lengths in `β1`, `β2` and the
 //! limits): `σ` never decreases and stays in `[s0, sf]`, `σ̇ ≥ 0`, `γ ∈ [0, 1]`, every output
 //! is finite, a rerun gives the same bits, and a well-posed run ends or reports a stall.
+//! While the input is invalid (a fault stop, issue 11 §6) `σ̇` never grows and `σ` advances by
+//! at most `h σ̇` a period, and the path comes to rest within the time the held bounds allow.
 
 use proptest::prelude::*;
 use pvc_core::profile::Profile;
@@ -82,7 +84,7 @@ fn settings_strategy() -> impl Strategy<Value = PvcSettings> {
             prop_oneof![Just(0.0), 0.0f64..100.0],
             prop_oneof![Just(0.0), 0.0f64..1e-3],
         ),
-        (0usize..3, any::<bool>(), any::<bool>(), any::<bool>()),
+        (0usize..3, any::<bool>(), any::<bool>(), any::<bool>(), 0.1f64..50.0),
         (
             prop::option::of(1e-3f64..1.0),
             1u32..50,
@@ -94,7 +96,7 @@ fn settings_strategy() -> impl Strategy<Value = PvcSettings> {
         .prop_map(
             |(
                 (h, alpha, k, sfeps),
-                (policy, euler, linear, landing),
+                (policy, euler, linear, landing, override_rate),
                 (filter, stall_steps, accel_limit, tol, stall_speed),
             )| PvcSettings {
                 h,
@@ -111,6 +113,7 @@ fn settings_strategy() -> impl Strategy<Value = PvcSettings> {
                 stall_speed,
                 accel_limit,
                 terminal_landing: landing,
+                override_rate,
             },
         )
 }
@@ -154,6 +157,13 @@ fn hostile_run(case: &Case, seed: u64, steps: usize) -> Result<Vec<[u64; 10]>, T
             (fill(lens[0], &mut rng), fill(lens[1], &mut rng), fill(lens[2], &mut rng), fill(lens[3], &mut rng));
         if rng.next() % 50 < 1 {
             pvc.set_enabled(!pvc.enabled());
+        }
+        // an operator clearing fault stops and moving the speed override
+        match rng.next() % 40 {
+            0..=3 => pvc.clear_fault(),
+            4 => pvc.set_speed_override(rng.unit()),
+            5 => pvc.set_speed_override(1.0),
+            _ => {}
         }
         let o = pvc.step(&p, &b1, &b2, &lo, &hi);
         let fields = [o.sigma, o.sigma_dot, o.sigma_ddot, o.gamma, o.u, o.lower, o.upper, o.v1, o.v2];
@@ -218,5 +228,36 @@ proptest! {
         if pvc.finished() {
             prop_assert_eq!(pvc.sigma(), sf);
         }
+    }
+
+    /// A double integrator `τ = c σ̈`, `|τ| ≤ L`, valid for `valid` periods, then NaN in `β2`
+    /// for good: from then on `σ̇` never increases, `σ` advances by at most `h σ̇` each
+    /// period (never more than the speed at the fault allows), and the path is at rest (or at
+    /// `sf`) within the scale's ramp `1/override_rate` plus the braking time `σ̇ c / L` at the
+    /// held bound, two periods of rounding.
+    #[test]
+    fn an_invalid_input_brakes_to_rest_and_never_advances_more_than_the_speed_allows(
+        case in case_strategy(), c in 0.1f64..10.0, limit in 0.05f64..100.0, valid in 0usize..400,
+    ) {
+        let p = Profile::new(&case.s, &case.v1, &case.v2).unwrap();
+        let mut pvc = Pvc::for_profile(case.settings, &p).unwrap();
+        let h = case.settings.h;
+        for _ in 0..valid {
+            pvc.step(&p, &[c], &[0.0], &[-limit], &[limit]);
+        }
+        let sd_fault = pvc.sigma_dot();
+        let allowed = 1.0 / case.settings.override_rate + sd_fault * c / limit + 2.0 * h;
+        let periods = (allowed / h).ceil() as usize + 1;
+        for k in 0..periods.min(2_000_000) {
+            let (sigma, sd) = (pvc.sigma(), pvc.sigma_dot());
+            let o = pvc.step(&p, &[c], &[f64::NAN], &[-limit], &[limit]);
+            prop_assert!(o.reason == Reason::InvalidInput || o.reason == Reason::Stopped, "period {k}: {:?}", o.reason);
+            prop_assert!(pvc.sigma_dot() <= sd, "period {k}: σ̇ grew from {sd} to {}", pvc.sigma_dot());
+            // (rounding of σ + h σ̇ + h² σ̈/2: a few ulps of σ)
+            let ulps = 4.0 * f64::EPSILON * sigma.abs().max(1.0);
+            prop_assert!(pvc.sigma() - sigma <= h * sd + ulps || pvc.finished(), "period {k}: σ advanced {} > h σ̇ = {}", pvc.sigma() - sigma, h * sd);
+            prop_assert!(o.sigma_ddot <= 0.0, "period {k}: σ̈ = {} > 0 in a fault stop", o.sigma_ddot);
+        }
+        prop_assert!(pvc.sigma_dot() == 0.0, "not at rest {allowed} s after the fault: σ̇ = {} (from {sd_fault})", pvc.sigma_dot());
     }
 }

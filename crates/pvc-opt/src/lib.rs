@@ -31,6 +31,7 @@ pub mod error;
 pub mod grid;
 pub mod models;
 pub mod path;
+pub mod plan_writer;
 pub mod problem;
 pub mod reach;
 pub mod rows;
