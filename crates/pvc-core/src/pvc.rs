@@ -438,6 +438,9 @@ pub struct Pvc {
     scale_target: f64,
     /// A latched fault stop.
     fault: bool,
+    /// Tracking the scaled profile (see [`Pvc::set_speed_override`]): since `κ` left 1, until
+    /// a period at `κ = 1` applied the tracking command unsaturated (back on the profile).
+    tracking: bool,
 }
 
 /// Bounds used before any usable input arrived: do not accelerate.
@@ -469,6 +472,7 @@ impl Pvc {
             scale: 1.0,
             scale_target: 1.0,
             fault: false,
+            tracking: false,
         };
         pvc.reset();
         Ok(pvc)
@@ -529,6 +533,7 @@ impl Pvc {
         self.scale = 1.0;
         self.scale_target = 1.0;
         self.fault = false;
+        self.tracking = false;
         if let Some(f) = self.filter.as_mut() {
             f.reset();
         }
@@ -536,8 +541,9 @@ impl Pvc {
 
     /// Sets the speed override `κ ∈ [0, 1]` (NaN reads as 0, values outside are clamped): the
     /// PVC follows the profile scaled to `κ γ v1(σ)`, reaching a new `κ` at
-    /// [`PvcSettings::override_rate`]. While `κ` is below 1 or changing, `σ̇` tracks
-    /// `κ γ v1` at the end of each period, within the bounds; at `κ = 1` the PVC is eq. 3.14
+    /// [`PvcSettings::override_rate`]. While `κ` is below 1 or changing, and afterwards until
+    /// `σ̇` is back on `γ v1` (a period whose tracking command was not saturated), `σ̇` tracks
+    /// `κ γ v1` at the end of each period within the bounds; otherwise the PVC is eq. 3.14
     /// exactly. `κ = 0` brakes to rest on the path and holds there ([`Reason::Paused`]).
     pub fn set_speed_override(&mut self, kappa: f64) {
         self.scale_target = if kappa.is_nan() { 0.0 } else { kappa.clamp(0.0, 1.0) };
@@ -629,7 +635,8 @@ impl Pvc {
         }
         let landing = self.landing_applies(profile);
         let exact = self.settings.integrator == Integrator::ExactConstantAcceleration;
-        let scaled = scale != 1.0 || next_scale != 1.0;
+        let ramping = scale != 1.0 || next_scale != 1.0;
+        let scaled = self.tracking || ramping;
         let (u, v2) = if scaled {
             (self.command_tracking(profile, next_scale), v2)
         } else if exact && self.settings.interpolation == Interpolation::SquaredSpeed {
@@ -651,6 +658,8 @@ impl Pvc {
         if self.fault {
             sdd = sdd.min(0.0); // a fault stop never accelerates
         }
+        // back on the profile at κ = 1 once the tracking command went through unsaturated
+        self.tracking = scaled && (ramping || side != Side::None || self.fault);
         // applied unsaturated, the landing's exact stop inside a period is at sf
         let lands = on_landing && side == Side::None && exact && !b.bounds.inverted();
         self.finish_step(Computed { v1, v2, u, sdd, limits_active, side, landing, lands, scale }, &b)
@@ -688,16 +697,21 @@ impl Pvc {
     fn command_tracking(&self, profile: &Profile<'_>, next_scale: f64) -> f64 {
         let (h, sd) = (self.settings.h, self.sigma_dot);
         let w = |x: f64| next_scale * self.gamma * self.speed_at(profile, x);
-        let mut u = (w(self.sigma) - sd) / h;
+        let mut target = w(self.sigma);
+        let mut u = (target - sd) / h;
         for _ in 0..4 {
             let d = h * sd + 0.5 * h * h * u;
-            let next = (w(self.sigma + d.max(0.0)) - sd) / h;
+            target = w(self.sigma + d.max(0.0));
+            let next = (target - sd) / h;
             if !next.is_finite() || next == u {
                 break;
             }
             u = next;
         }
-        if u.is_finite() {
+        if target == 0.0 && sd > 0.0 {
+            // to rest in this period for certain: σ̇ + h u rounds to ≤ 0, never a tiny creep
+            -(sd / h) * (1.0 + 1e-9)
+        } else if u.is_finite() {
             u
         } else {
             -self.settings.accel_limit

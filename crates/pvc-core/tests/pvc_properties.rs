@@ -233,8 +233,8 @@ proptest! {
     /// A double integrator `τ = c σ̈`, `|τ| ≤ L`, valid for `valid` periods, then NaN in `β2`
     /// for good: from then on `σ̇` never increases, `σ` advances by at most `h σ̇` each
     /// period (never more than the speed at the fault allows), and the path is at rest (or at
-    /// `sf`) within the scale's ramp `1/override_rate` plus the braking time `σ̇ c / L` at the
-    /// held bound, two periods of rounding.
+    /// `sf`) within the scale's ramp `1/override_rate` plus the braking time at the held bound
+    /// `L/c` (or `accel_limit`), two periods of rounding.
     #[test]
     fn an_invalid_input_brakes_to_rest_and_never_advances_more_than_the_speed_allows(
         case in case_strategy(), c in 0.1f64..10.0, limit in 0.05f64..100.0, valid in 0usize..400,
@@ -246,7 +246,9 @@ proptest! {
             pvc.step(&p, &[c], &[0.0], &[-limit], &[limit]);
         }
         let sd_fault = pvc.sigma_dot();
-        let allowed = 1.0 / case.settings.override_rate + sd_fault * c / limit + 2.0 * h;
+        // the hardest braking: the held bound −L/c, or the PVC's own accel_limit
+        let decel = (limit / c).min(case.settings.accel_limit);
+        let allowed = 1.0 / case.settings.override_rate + sd_fault / decel + 2.0 * h;
         let periods = (allowed / h).ceil() as usize + 1;
         for k in 0..periods.min(2_000_000) {
             let (sigma, sd) = (pvc.sigma(), pvc.sigma_dot());
