@@ -79,6 +79,9 @@ enum Command {
         /// Time limit (s).
         #[arg(long, default_value_t = 60.0)]
         max_time: f64,
+        /// A measurement older than this is stale and fault-stops the follower (s).
+        #[arg(long, default_value_t = 0.02)]
+        max_age: f64,
     },
 }
 
@@ -123,8 +126,11 @@ fn run(cli: Cli) -> Result<ExitCode, AnyError> {
             println!("{}", serde_json::to_string(&report)?);
             Ok(ExitCode::SUCCESS)
         }
-        Command::Drive { plan, robot, drop, seed, mcap, speed_override, max_time } => {
+        Command::Drive { plan, robot, drop, seed, mcap, speed_override, max_time, max_age } => {
             check_fraction("drop", drop)?;
+            if !(max_age.is_finite() && max_age >= 0.0) {
+                return Err(format!("--max-age {max_age}: expected a finite age >= 0 s").into());
+            }
             check_fraction("speed-override", speed_override)?;
             let bytes = read_plan(&plan)?;
             let plan = Plan::parse(&bytes)?;
@@ -132,7 +138,8 @@ fn run(cli: Cli) -> Result<ExitCode, AnyError> {
             let view = plan.decode(&mut storage)?;
             let udp = Udp::bind("127.0.0.1:0".parse()?, Some(robot))?;
             let mut log = mcap.as_deref().map(DriverLog::create).transpose()?;
-            let options = DriverOptions { max_time, speed_override, ..DriverOptions::default() };
+            let mut options = DriverOptions { max_time, speed_override, ..DriverOptions::default() };
+            options.follower.max_measurement_age = max_age;
             let summary = run_driver(Lossy::new(udp, drop, seed), view, &options, log.as_mut())?;
             if let Some(log) = log {
                 log.finish(summary.duration, &summary)?;

@@ -52,7 +52,9 @@ pub fn irb140_example(csv: &Path, intervals: usize) -> PlanResult<Irb140Example>
     let (path, _) = CubicSpline::fit_recording(&samples, 6, &FitOptions::with_tolerance(1e-3))?;
     let models = JointModels::irb140();
     let problem = Problem::new(Arc::new(path.clone())).with(models.clone());
-    let solution = solve(&problem, &SolveSettings { intervals, ..SolveSettings::default() })?;
+    // on the given grid, as the thesis (no refinement)
+    let settings = SolveSettings { intervals, refinement: None, ..SolveSettings::default() };
+    let solution = solve(&problem, &settings)?;
     Ok(Irb140Example { path, models, problem, solution })
 }
 
