@@ -195,3 +195,53 @@ fn same_path(block: &PathBlock, problem: &Problem, grid: &[f64]) -> Result<(), P
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use pvc_core::plan::PlanModel as ReadModel;
+
+    use super::*;
+    use crate::{solve, SolveSettings};
+
+    fn line_problem(line: &Line, limits: &AccelerationLimits) -> (Problem, Solution) {
+        let problem = Problem::new(Arc::new(line.clone())).with(limits.clone());
+        let solution = solve(&problem, &SolveSettings { intervals: 20, ..SolveSettings::default() }).unwrap();
+        (problem, solution)
+    }
+
+    #[test]
+    fn a_line_is_written_as_one_cubic_segment_and_reads_back() {
+        let line = Line::new(&[0.1, -0.3], &[0.7, 0.2]).unwrap();
+        let limits = AccelerationLimits::symmetric(vec![2.0, 1.0]).unwrap();
+        let (problem, solution) = line_problem(&line, &limits);
+        let bytes =
+            write_plan(&solution, &problem, PlanPath::Line(&line), PlanModel::JointAcceleration(&limits)).unwrap();
+        let plan = Plan::parse(&bytes).unwrap();
+        let mut storage = vec![0.0; plan.storage_len()];
+        let view = plan.decode(&mut storage).unwrap();
+        assert_eq!(view.path.breaks(), &[0.0, 1.0]);
+        assert_eq!(view.path.coeffs(), &[0.1, 0.6, 0.0, 0.0, -0.3, 0.5, 0.0, 0.0]);
+        assert_eq!(view.profile.tables().1, &solution.v1[..]);
+        assert_eq!(view.summary.traversal_time, solution.traversal_time);
+        assert_eq!(view.model, ReadModel::JointAcceleration { qdd_min: &[-2.0, -1.0], qdd_max: &[2.0, 1.0] });
+    }
+
+    #[test]
+    fn a_path_other_than_the_problems_is_refused_naming_the_joint() {
+        let line = Line::new(&[0.1, -0.3], &[0.7, 0.2]).unwrap();
+        let other = Line::new(&[0.1, -0.3], &[0.7, 0.25]).unwrap();
+        let limits = AccelerationLimits::symmetric(vec![2.0, 1.0]).unwrap();
+        let (problem, solution) = line_problem(&line, &limits);
+        let err = write_plan(&solution, &problem, PlanPath::Line(&other), PlanModel::JointAcceleration(&limits));
+        match err {
+            Err(PlanWriteError::NotTheProblemPath { joint: 2, .. }) => {}
+            other => panic!("expected a path mismatch at q2, got {other:?}"),
+        }
+        let three = AccelerationLimits::symmetric(vec![2.0, 1.0, 1.0]).unwrap();
+        let err =
+            write_plan(&solution, &problem, PlanPath::Line(&line), PlanModel::JointAcceleration(&three)).unwrap_err();
+        assert_eq!(err.to_string(), "plan: the model has 3 joints, expected 2 (at most 12)");
+    }
+}
