@@ -44,6 +44,25 @@
 //! near a rest point makes `σ` leave and approach it exponentially, and the `v2` table
 //! disagrees with it there, so eq. 3.14 brakes to rest before `sf` (§4.4, Simulation 5).
 //!
+//! ## Speed override, pause and fault stop (issue 13; issue 11 §6)
+//!
+//! A speed scale `κ ∈ [0, 1]` multiplies the profile: the PVC follows `κ γ v1(σ)`. It moves
+//! towards the override ([`Pvc::set_speed_override`]) at no more than
+//! [`PvcSettings::override_rate`] per second. While `κ` is below 1 or moving (and until the
+//! speed is back on the profile), the command is the constant `σ̈` that ends the period at
+//! `κ γ v1` ([`Pvc::set_speed_override`]), saturated by the bounds like eq. 3.14's — so the
+//! inputs stay within their limits and the path is never left; at `κ = 1` nothing changes
+//! from eq. 3.14 (same bits). `κ = 0` brakes to rest and holds there ([`Reason::Paused`]).
+//!
+//! **Fault stop policy.** The PVC never moves on blindly: an unusable input (NaN, `±∞`,
+//! wrong lengths) latches a fault stop. From that period on the target scale is 0, `σ̈ ≤ 0`
+//! always (the PVC never accelerates in a fault), and the bounds are those of the last
+//! usable input while the input stays unusable ("the limits it still trusts"), the current
+//! ones once it is usable again. So `σ̇` never grows and `σ` advances by at most `h σ̇` a
+//! period (property-tested). At rest it reports [`Reason::FaultStop`] (and counts as still,
+//! so a simulation ends as stalled). Only [`Pvc::clear_fault`] resumes; a driver may also
+//! latch it ([`Pvc::fault_stop`], e.g. for stale measurements, see `follower`).
+//!
 //! ```
 //! use pvc_core::profile::Profile;
 //! use pvc_core::pvc::{Pvc, PvcSettings};
@@ -638,7 +657,7 @@ impl Pvc {
         let ramping = scale != 1.0 || next_scale != 1.0;
         let scaled = self.tracking || ramping;
         let (u, v2) = if scaled {
-            (self.command_tracking(profile, next_scale), v2)
+            (self.command_tracking(profile, next_scale, v2), v2)
         } else if exact && self.settings.interpolation == Interpolation::SquaredSpeed {
             let g2v2 = self.period_v2(profile, b_sigma, v2);
             (self.command_scaled(b_sigma, g2v2), g2v2)
@@ -693,12 +712,15 @@ impl Pvc {
     /// The constant `σ̈` that ends the period at the scaled profile's speed,
     /// `σ̇ + h σ̈ = κ' γ v1(σ + Δ)`, `Δ = h σ̇ + h² σ̈ / 2`, by fixed-point iteration (`κ'` the
     /// scale at the end of the period). On the scaled profile it is its acceleration; off it,
-    /// it closes the speed error in one period (the bounds then limit it).
-    fn command_tracking(&self, profile: &Profile<'_>, next_scale: f64) -> f64 {
-        let (h, sd) = (self.settings.h, self.sigma_dot);
-        let w = |x: f64| next_scale * self.gamma * self.speed_at(profile, x);
+    /// it closes the speed error in one period (the bounds then limit it). The iteration
+    /// starts from that one-period speed correction, except at rest on a rest point of the
+    /// profile (`σ̇ = 0`, `v1 = 0`), where it starts from the scaled profile's acceleration
+    /// `κ'² γ² v2`: the fixed point that leaves the rest point (`σ̈ = 0` is the other).
+    fn command_tracking(&self, profile: &Profile<'_>, next_scale: f64, v2: f64) -> f64 {
+        let (h, sd, g) = (self.settings.h, self.sigma_dot, self.gamma);
+        let w = |x: f64| next_scale * g * self.speed_at(profile, x);
         let mut target = w(self.sigma);
-        let mut u = (target - sd) / h;
+        let mut u = if sd == 0.0 && target == 0.0 { next_scale * next_scale * g * g * v2 } else { (target - sd) / h };
         for _ in 0..4 {
             let d = h * sd + 0.5 * h * h * u;
             target = w(self.sigma + d.max(0.0));

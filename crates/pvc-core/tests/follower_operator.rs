@@ -108,8 +108,37 @@ fn a_speed_override_keeps_the_setpoint_within_the_limits_and_consistent() {
             prev = Some(sp);
             k += 1;
         }
-        assert_eq!(f.state(), FollowerState::Finished);
+        assert_eq!(
+            f.state(),
+            FollowerState::Finished,
+            "σ = {}, σ̇ = {}, {:?}",
+            f.pvc().sigma(),
+            f.pvc().sigma_dot(),
+            prev.map(|p| p.pvc)
+        );
         assert!((min_scale - 0.3).abs() < 1e-12, "the scale reached {min_scale}");
+    });
+}
+
+#[test]
+fn an_override_set_before_the_start_leaves_the_rest_point_and_takes_longer() {
+    with_view(|view| {
+        let t_star = view.summary.traversal_time;
+        let mut f = Follower::new(view, FollowerSettings::default()).unwrap();
+        f.set_speed_override(0.5);
+        let mut robot = Robot::at_start();
+        let mut k = 0;
+        while f.state() != FollowerState::Finished {
+            let sp = f.step(&robot.measure());
+            check_setpoint(f.plan(), &sp, k);
+            robot.follow(&sp);
+            k += 1;
+            assert!(k < 10_000, "stuck at σ = {}", f.pvc().sigma());
+        }
+        // every speed halved: twice the time, less what the first 0.25 s (κ ramping from 1 to
+        // 0.5 at 2/s) gain by being faster, to a period
+        let t = k as f64 * H;
+        assert!(t <= 2.0 * t_star + H && t >= 2.0 * t_star - 0.25, "T = {t} s vs 2 T* = {} s", 2.0 * t_star);
     });
 }
 
