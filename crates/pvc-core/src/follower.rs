@@ -284,7 +284,7 @@ impl<'p, C: Controller> Follower<'p, C> {
         if !(age.is_finite() && age >= 0.0) {
             return Err(FollowerError::Setting { name: "max_measurement_age", value: age });
         }
-        if !(step > 0.0) {
+        if step.is_nan() || step <= 0.0 {
             return Err(FollowerError::Setting { name: "max_position_step", value: step });
         }
         let pvc = Pvc::for_profile(settings.pvc, &view.profile).map_err(FollowerError::Pvc)?;

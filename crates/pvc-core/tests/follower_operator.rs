@@ -5,6 +5,9 @@
 //! measurements brake along the path within the limits and wait for `resume`; a start from a
 //! moving state reaches the end.
 
+// Joint-indexed loops over several parallel arrays read like the equations.
+#![allow(clippy::needless_range_loop)]
+
 use pvc_core::follower::{Follower, FollowerSettings, FollowerState, Measurement, MeasurementIssue, Setpoint};
 use pvc_core::path::PathEval;
 use pvc_core::plan::{Plan, PlanView};

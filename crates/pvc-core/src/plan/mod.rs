@@ -464,7 +464,7 @@ fn check_model(a: &Arrays<'_>, l: &Layout) -> Result<(), PlanError> {
         a.check(lo_name, lo, n, "not NaN, below +inf", |x, _| !x.is_nan() && x < f64::INFINITY)?;
         for j in 0..n {
             let (x, y) = (a.at(lo, j), a.at(lo + n, j));
-            if !(y > x) {
+            if y.is_nan() || y <= x {
                 return Err(PlanError::Value {
                     array: hi_name,
                     index: j,
