@@ -9,15 +9,16 @@
 //! `q̈_ref = f'(σ) σ̈ + f''(σ) σ̇²` are consistent with `q_ref` by construction.
 //!
 //! **Fault stop** (issue 11 §6): a measurement with the wrong length, a NaN or `±∞`, an age
-//! beyond [`FollowerSettings::max_measurement_age`] (stale) or a position step beyond
-//! [`FollowerSettings::max_position_step`] (a jump) latches the PVC's fault stop
+//! beyond [`FollowerSettings::max_measurement_age`] (stale), a position step beyond
+//! [`FollowerSettings::max_position_step`] (a jump) or a position farther than
+//! [`FollowerSettings::max_tracking_error`] from the reference (e.g. frozen) latches the PVC's fault stop
 //! ([`Reason::FaultStop`]): the speed scale ramps to 0, `σ̈ ≤ 0`, and the bounds come from the
 //! plan's model alone (feed-forward `β`, no measurement in it), the limits the follower still
 //! trusts. The controller's feedback is skipped while measurements are bad; the input
 //! reported is the model's feed-forward. Only [`resume`](Follower::resume) restarts.
 //!
-//! Per period, in this order (the closed loop's, `closed_loop` module docs): check the
-//! measurement → path at `σ_k` → controller `β` (or the model's in a fault) → PVC step →
+//! Per period, in this order (the closed loop's, `closed_loop` module docs): path at `σ_k` →
+//! check the measurement → controller `β` (or the model's in a fault) → PVC step →
 //! input `τ = β1 σ̈ + β2` → controller update. Allocation-free, deterministic, `no_std`.
 
 // Joint-indexed loops over several parallel arrays read like the equations.
@@ -40,11 +41,20 @@ pub struct FollowerSettings {
     /// A measured joint position that moved by more than this (rad, `> 0`) since the last
     /// good measurement is a jump. Default 0.1 rad (25 rad/s at 4 ms: beyond any arm joint).
     pub max_position_step: f64,
+    /// A measured joint position farther than this (rad, `> 0`) from the reference `f(σ)` of
+    /// the period is refused: it catches a frozen measurement that still arrives on time.
+    /// Default 0.1 rad.
+    pub max_tracking_error: f64,
 }
 
 impl Default for FollowerSettings {
     fn default() -> Self {
-        Self { pvc: PvcSettings::default(), max_measurement_age: 0.012, max_position_step: 0.1 }
+        Self {
+            pvc: PvcSettings::default(),
+            max_measurement_age: 0.012,
+            max_position_step: 0.1,
+            max_tracking_error: 0.1,
+        }
     }
 }
 
@@ -81,6 +91,12 @@ pub enum MeasurementIssue {
         /// Joint, from 0.
         joint: usize,
     },
+    /// Farther than [`FollowerSettings::max_tracking_error`] from the reference at this joint
+    /// (e.g. a frozen measurement).
+    TrackingError {
+        /// Joint, from 0.
+        joint: usize,
+    },
 }
 
 impl core::fmt::Display for MeasurementIssue {
@@ -90,6 +106,7 @@ impl core::fmt::Display for MeasurementIssue {
             Self::NonFinite { joint } => write!(f, "measurement of q{} is not finite", joint + 1),
             Self::Stale { age } => write!(f, "measurement is stale ({age:e} s old)"),
             Self::Jump { joint } => write!(f, "measurement of q{} jumped", joint + 1),
+            Self::TrackingError { joint } => write!(f, "measurement of q{} is too far from the reference", joint + 1),
         }
     }
 }
@@ -284,8 +301,10 @@ impl<'p, C: Controller> Follower<'p, C> {
         if !(age.is_finite() && age >= 0.0) {
             return Err(FollowerError::Setting { name: "max_measurement_age", value: age });
         }
-        if step.is_nan() || step <= 0.0 {
-            return Err(FollowerError::Setting { name: "max_position_step", value: step });
+        for (name, value) in [("max_position_step", step), ("max_tracking_error", settings.max_tracking_error)] {
+            if value.is_nan() || value <= 0.0 {
+                return Err(FollowerError::Setting { name, value });
+            }
         }
         let pvc = Pvc::for_profile(settings.pvc, &view.profile).map_err(FollowerError::Pvc)?;
         let (lo, hi) = view.model.input_limits();
@@ -370,15 +389,15 @@ impl<'p, C: Controller> Follower<'p, C> {
     /// setpoint for this period (module docs for the order).
     pub fn step(&mut self, measured: &Measurement<'_>) -> Setpoint {
         let n = self.n;
-        let issue = self.check(measured);
-        if issue.is_some() {
-            self.pvc.fault_stop();
-        }
         let mut r = PathPoint::zero(n);
         r.sigma = self.pvc.sigma();
         r.sigma_dot = self.pvc.sigma_dot();
         self.path_hint =
             self.view.path.eval_from(self.path_hint, r.sigma, &mut r.f[..n], &mut r.df[..n], &mut r.ddf[..n]);
+        let issue = self.check(measured, &r.f[..n]);
+        if issue.is_some() {
+            self.pvc.fault_stop();
+        }
         let (mut beta1, mut beta2, mut input) = ([0.0; MAX_DOF], [0.0; MAX_DOF], [0.0; MAX_DOF]);
         let (q, qd) = if issue.is_none() { (measured.q, measured.qd) } else { (&[][..], &[][..]) };
         if issue.is_none() {
@@ -439,8 +458,9 @@ impl<'p, C: Controller> Follower<'p, C> {
         }
     }
 
-    /// The measurement checks of the module docs; remembers a good measurement's positions.
-    fn check(&mut self, m: &Measurement<'_>) -> Option<MeasurementIssue> {
+    /// The measurement checks of the module docs against the last good measurement and the
+    /// reference `q_ref`; remembers a good measurement's positions.
+    fn check(&mut self, m: &Measurement<'_>, q_ref: &[f64]) -> Option<MeasurementIssue> {
         let n = self.n;
         if m.q.len() != n || m.qd.len() != n {
             return Some(MeasurementIssue::Length);
@@ -456,6 +476,10 @@ impl<'p, C: Controller> Follower<'p, C> {
             if let Some(joint) = (0..n).find(|&j| libm::fabs(m.q[j] - last[j]) > step) {
                 return Some(MeasurementIssue::Jump { joint });
             }
+        }
+        let far = self.settings.max_tracking_error;
+        if let Some(joint) = (0..n).find(|&j| libm::fabs(m.q[j] - q_ref[j]) > far) {
+            return Some(MeasurementIssue::TrackingError { joint });
         }
         let mut last = [0.0; MAX_DOF];
         last[..n].copy_from_slice(m.q);

@@ -192,10 +192,21 @@ fn fault_then_resume(bad: impl Fn(&Robot, &mut [f64; 2], &mut [f64; 2]) -> f64, 
         }
         let mut k = 0;
         let mut last_speed = f.pvc().sigma_dot();
+        let mut refused = false;
         loop {
             let (mut q, mut qd) = (robot.q, robot.qd);
             let age = bad(&robot, &mut q, &mut qd);
             let sp = f.step(&Measurement { q: &q, qd: &qd, age });
+            // a bad measurement may pass the checks for a while (a frozen one, until it is
+            // far from the reference); from the first refusal on, every one is refused
+            if sp.issue.is_none() && !refused {
+                assert!(k < 1000, "never refused");
+                robot.follow(&sp);
+                last_speed = f.pvc().sigma_dot();
+                k += 1;
+                continue;
+            }
+            refused = true;
             assert!(sp.issue.is_some_and(expect), "period {k}: {:?}", sp.issue);
             check_setpoint(f.plan(), &sp, k);
             assert!(
@@ -236,6 +247,33 @@ fn a_nan_measurement_leads_to_a_fault_stop_along_the_path() {
             0.0
         },
         |i| i == MeasurementIssue::NonFinite { joint: 1 },
+    );
+}
+
+#[test]
+fn an_infinite_measurement_leads_to_a_fault_stop_along_the_path() {
+    fault_then_resume(
+        |_, q, _| {
+            q[0] = f64::INFINITY;
+            0.0
+        },
+        |i| i == MeasurementIssue::NonFinite { joint: 0 },
+    );
+}
+
+#[test]
+fn a_frozen_measurement_that_arrives_on_time_leads_to_a_fault_stop_along_the_path() {
+    let frozen = std::cell::Cell::new(None::<[f64; 2]>);
+    fault_then_resume(
+        |robot, q, qd| {
+            let held = *frozen.get().get_or_insert(robot.q);
+            frozen.set(Some(held));
+            *q = held;
+            *qd = [0.0; 2];
+            0.0
+        },
+        // on time and without a jump: refused once the reference has moved 0.1 rad away
+        |i| matches!(i, MeasurementIssue::TrackingError { .. }),
     );
 }
 
