@@ -556,3 +556,49 @@ fn hardest_joint_ignores_a_joint_that_sigma_ddot_barely_moves() {
     assert_eq!(brake.sigma_ddot, -1.0 / 0.004);
     assert_eq!(Reason::BoundsInverted.to_string(), "bounds_inverted");
 }
+
+/// A constant profile `v1 = 1`, `v2 = 0` (consistent) and a double integrator with wide
+/// limits: an override of 0.5 ramps the speed down at `override_rate` and holds it at exactly
+/// 0.5 (the tracking command lands on `κ v1` each period, unsaturated).
+#[test]
+fn a_speed_override_scales_the_path_speed_exactly() {
+    let (s, v1, v2) = (vec![0.0, 100.0], vec![1.0, 1.0], vec![0.0, 0.0]);
+    let p = Profile::new(&s, &v1, &v2).unwrap();
+    let mut pvc = Pvc::for_profile(PvcSettings::default(), &p).unwrap();
+    pvc.set_state(0.0, 1.0, 1.0);
+    pvc.set_speed_override(0.5);
+    // 0.5 / (2/s · 0.004 s) = 62.5 periods of ramp
+    for k in 0..100 {
+        let o = pvc.step(&p, &[1.0], &[0.0], &[-100.0], &[100.0]);
+        assert!(o.sigma_ddot <= 0.0, "period {k}");
+    }
+    assert_eq!(pvc.speed_scale(), 0.5);
+    assert!((pvc.sigma_dot() - 0.5).abs() < 1e-12, "σ̇ = {}", pvc.sigma_dot());
+    let o = pvc.step(&p, &[1.0], &[0.0], &[-100.0], &[100.0]);
+    assert_eq!((o.reason, o.sigma_ddot.abs() < 1e-9), (Reason::Nominal, true));
+}
+
+/// Override 0: brakes to rest, then holds with [`Reason::Paused`] and never reports a stall;
+/// back to 1 it leaves the rest point again.
+#[test]
+fn an_override_of_zero_pauses_without_stalling_and_one_resumes() {
+    let (s, v1, v2) = (vec![0.0, 100.0], vec![1.0, 1.0], vec![0.0, 0.0]);
+    let p = Profile::new(&s, &v1, &v2).unwrap();
+    let mut pvc = Pvc::for_profile(PvcSettings::default(), &p).unwrap();
+    pvc.set_state(0.0, 1.0, 1.0);
+    pvc.set_speed_override(0.0);
+    for _ in 0..200 {
+        pvc.step(&p, &[1.0], &[0.0], &[-100.0], &[100.0]);
+    }
+    let sigma = pvc.sigma();
+    for _ in 0..100 {
+        let o = pvc.step(&p, &[1.0], &[0.0], &[-100.0], &[100.0]);
+        assert_eq!((o.reason, o.sigma, o.sigma_dot), (Reason::Paused, sigma, 0.0));
+    }
+    assert!(!pvc.stalled());
+    pvc.set_speed_override(1.0);
+    for _ in 0..200 {
+        pvc.step(&p, &[1.0], &[0.0], &[-100.0], &[100.0]);
+    }
+    assert!((pvc.sigma_dot() - 1.0).abs() < 1e-12, "σ̇ = {}", pvc.sigma_dot());
+}
