@@ -557,6 +557,13 @@ fn hardest_joint_ignores_a_joint_that_sigma_ddot_barely_moves() {
     assert_eq!(Reason::BoundsInverted.to_string(), "bounds_inverted");
 }
 
+/// A PVC on `p` at `σ = 0` moving at `σ̇ = 1`.
+fn moving_at_full_speed(p: &Profile<'_>) -> Pvc {
+    let mut pvc = Pvc::for_profile(PvcSettings::default(), p).unwrap();
+    pvc.set_state(0.0, 1.0, 1.0);
+    pvc
+}
+
 /// A constant profile `v1 = 1`, `v2 = 0` (consistent) and a double integrator with wide
 /// limits: an override of 0.5 ramps the speed down at `override_rate` and holds it at exactly
 /// 0.5 (the tracking command lands on `κ v1` each period, unsaturated).
@@ -564,8 +571,7 @@ fn hardest_joint_ignores_a_joint_that_sigma_ddot_barely_moves() {
 fn a_speed_override_scales_the_path_speed_exactly() {
     let (s, v1, v2) = (vec![0.0, 100.0], vec![1.0, 1.0], vec![0.0, 0.0]);
     let p = Profile::new(&s, &v1, &v2).unwrap();
-    let mut pvc = Pvc::for_profile(PvcSettings::default(), &p).unwrap();
-    pvc.set_state(0.0, 1.0, 1.0);
+    let mut pvc = moving_at_full_speed(&p);
     pvc.set_speed_override(0.5);
     // 0.5 / (2/s · 0.004 s) = 62.5 periods of ramp
     for k in 0..100 {
@@ -584,8 +590,7 @@ fn a_speed_override_scales_the_path_speed_exactly() {
 fn an_override_of_zero_pauses_without_stalling_and_one_resumes() {
     let (s, v1, v2) = (vec![0.0, 100.0], vec![1.0, 1.0], vec![0.0, 0.0]);
     let p = Profile::new(&s, &v1, &v2).unwrap();
-    let mut pvc = Pvc::for_profile(PvcSettings::default(), &p).unwrap();
-    pvc.set_state(0.0, 1.0, 1.0);
+    let mut pvc = moving_at_full_speed(&p);
     pvc.set_speed_override(0.0);
     for _ in 0..200 {
         pvc.step(&p, &[1.0], &[0.0], &[-100.0], &[100.0]);
