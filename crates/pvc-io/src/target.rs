@@ -96,7 +96,8 @@ fn resolve_links(shown: &Path) -> Result<PathBuf, IoError> {
     for _ in 0..MAX_LINKS {
         match std::fs::symlink_metadata(&path) {
             Ok(m) if m.file_type().is_symlink() => {
-                let link = std::fs::read_link(&path).map_err(|e| IoError::NotWritable { file: shown.into(), cause: e })?;
+                let link =
+                    std::fs::read_link(&path).map_err(|e| IoError::NotWritable { file: shown.into(), cause: e })?;
                 path = match path.parent() {
                     Some(dir) if link.is_relative() => dir.join(link),
                     _ => link,
@@ -129,8 +130,10 @@ fn directory(shown: &Path, path: &Path) -> Result<PathBuf, IoError> {
 
 /// `access(path, W_OK)`: permissions and read-only mounts, checked before any work.
 fn writable(shown: &Path, path: &Path) -> Result<(), IoError> {
-    let c = CString::new(path.as_os_str().as_bytes())
-        .map_err(|_| IoError::NotWritable { file: shown.into(), cause: io::Error::from(io::ErrorKind::InvalidInput) })?;
+    let c = CString::new(path.as_os_str().as_bytes()).map_err(|_| IoError::NotWritable {
+        file: shown.into(),
+        cause: io::Error::from(io::ErrorKind::InvalidInput),
+    })?;
     // SAFETY: `c` is a valid NUL-terminated string that outlives the call.
     if unsafe { libc::access(c.as_ptr(), libc::W_OK) } == 0 {
         Ok(())

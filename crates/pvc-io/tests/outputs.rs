@@ -1,5 +1,7 @@
-//! OutputFile and Plan against real files, symlinks, hard links, FIFOs, /dev/null and
-//! /dev/full (Linux; the CI runs as root, which is when replacing /dev/null would succeed).
+//! OutputFile and Plan against real files, symlinks, hard links, FIFOs and the null and full
+//! devices (Linux; the CI runs as root, which is when replacing /dev/null would succeed).
+//! The devices are private nodes with /dev/null's and /dev/full's numbers (1:3, 1:7), made
+//! in a temporary directory, so that a regression cannot break the system's own.
 
 use std::fs;
 use std::io::{Read, Write};
@@ -9,7 +11,8 @@ use std::path::{Path, PathBuf};
 use pvc_io::{write_file, IoError, OutputFile, Plan};
 
 fn entries(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    let mut v: Vec<String> =
+        fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
     v.sort();
     v
 }
@@ -22,6 +25,27 @@ fn mkfifo(path: &Path) {
 extern "C" {
     #[link_name = "mkfifo"]
     fn libc_mkfifo(path: *const std::ffi::c_char, mode: u32) -> i32;
+    fn mknod(path: *const std::ffi::c_char, mode: u32, dev: u64) -> i32;
+}
+
+/// A device node `major:minor` (`S_IFCHR` or `S_IFBLK` in `kind`) named `name` in `dir`.
+fn device(dir: &Path, name: &str, kind: u32, major: u64, minor: u64) -> PathBuf {
+    let p = dir.join(name);
+    let c = std::ffi::CString::new(p.as_os_str().as_encoded_bytes()).unwrap();
+    let dev = (major << 8) | minor; // glibc's makedev for numbers < 256
+    assert_eq!(unsafe { mknod(c.as_ptr(), kind | 0o666, dev) }, 0, "mknod {name} (needs root)");
+    p
+}
+
+const S_IFCHR: u32 = 0o020000;
+const S_IFBLK: u32 = 0o060000;
+
+fn null_device(dir: &Path) -> PathBuf {
+    device(dir, "null", S_IFCHR, 1, 3)
+}
+
+fn full_device(dir: &Path) -> PathBuf {
+    device(dir, "full", S_IFCHR, 1, 7)
 }
 
 #[test]
@@ -92,26 +116,30 @@ fn a_symlink_loop_is_refused_by_name() {
 }
 
 #[test]
-fn dev_null_stays_a_character_device() {
-    write_file(Path::new("/dev/null"), b"discarded").unwrap();
-    let m = fs::metadata("/dev/null").unwrap();
-    assert!(m.file_type().is_char_device());
-    // a symlink to /dev/null too
+fn the_null_device_stays_a_character_device() {
     let dir = tempfile::tempdir().unwrap();
-    let link = dir.path().join("null");
-    std::os::unix::fs::symlink("/dev/null", &link).unwrap();
+    let null = null_device(dir.path());
+    write_file(&null, b"discarded").unwrap();
+    assert!(fs::metadata(&null).unwrap().file_type().is_char_device());
+    // through a symlink too
+    let link = dir.path().join("link");
+    std::os::unix::fs::symlink(&null, &link).unwrap();
     write_file(&link, b"discarded").unwrap();
-    assert!(fs::metadata("/dev/null").unwrap().file_type().is_char_device());
+    assert!(fs::metadata(&null).unwrap().file_type().is_char_device());
+    assert!(fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+    assert_eq!(entries(dir.path()), ["link", "null"]);
 }
 
 #[test]
 fn a_full_device_is_an_error_naming_the_file() {
-    let e = write_file(Path::new("/dev/full"), &[0u8; 100_000]).unwrap_err();
-    assert_eq!(e.to_string(), "cannot write /dev/full: no space left on device");
+    let dir = tempfile::tempdir().unwrap();
+    let full = full_device(dir.path());
+    let e = write_file(&full, &[0u8; 100_000]).unwrap_err();
+    assert_eq!(e.to_string(), format!("cannot write {}: no space left on device", full.display()));
     assert_eq!(e.exit_code(), 1);
-    assert!(fs::metadata("/dev/full").unwrap().file_type().is_char_device());
+    assert!(fs::metadata(&full).unwrap().file_type().is_char_device());
     // a small write fails only on flush: still an error
-    let mut out = OutputFile::create(Path::new("/dev/full")).unwrap();
+    let mut out = OutputFile::create(&full).unwrap();
     out.write_all(b"{}").unwrap();
     assert!(out.commit().unwrap_err().to_string().contains("no space left on device"));
 }
@@ -151,12 +179,11 @@ fn directories_missing_parents_and_block_devices_are_refused() {
     assert!(matches!(e, IoError::ParentNotDirectory { .. }), "{e}");
     let e = write_file(Path::new(""), b"x").unwrap_err();
     assert_eq!(e.to_string(), "an output file name is empty");
-    if let Some(block) = ["/dev/loop0", "/dev/sda", "/dev/vda", "/dev/nvme0n1"].iter().find(|p| {
-        fs::metadata(p).map(|m| m.file_type().is_block_device()).unwrap_or(false)
-    }) {
-        let e = write_file(Path::new(block), b"x").unwrap_err();
-        assert!(e.to_string().contains("block device"), "{e}");
-    }
+    // a private node of an unused loop minor: never a real disk
+    let block = device(dir.path(), "blk", S_IFBLK, 7, 200);
+    let e = write_file(&block, b"x").unwrap_err();
+    assert!(e.to_string().contains("block device"), "{e}");
+    assert!(fs::metadata(&block).unwrap().file_type().is_block_device());
 }
 
 #[test]
@@ -178,7 +205,10 @@ fn an_output_that_is_an_input_is_refused_also_through_links() {
     let p = dir.path().join("p.toml");
     fs::write(&p, "x").unwrap();
     let e = plan_with_input(&p).output(&p).unwrap_err();
-    assert_eq!(e.to_string(), format!("cannot write {0}: it is the problem file {0} (the same file); choose another output", p.display()));
+    assert_eq!(
+        e.to_string(),
+        format!("cannot write {0}: it is the problem file {0} (the same file); choose another output", p.display())
+    );
     let sym = dir.path().join("sym.toml");
     std::os::unix::fs::symlink(&p, &sym).unwrap();
     assert!(matches!(plan_with_input(&p).output(&sym), Err(IoError::OutputIsInput { .. })));
@@ -201,14 +231,15 @@ fn two_outputs_that_are_one_file_are_refused_but_special_files_may_repeat() {
     plan.output(&dir.path().join("a.json")).unwrap();
     let e = plan.output(&dir.path().join("./a.json")).unwrap_err();
     assert!(matches!(e, IoError::SameOutputTwice { .. }), "{e}");
-    plan.output(Path::new("/dev/null")).unwrap();
-    plan.output(Path::new("/dev/null")).unwrap();
+    let null = null_device(dir.path());
+    plan.output(&null).unwrap();
+    plan.output(&null).unwrap();
     plan.output(Path::new("-")).unwrap();
     assert!(plan.output(Path::new("-")).is_err());
-    // /dev/null as input and output destroys nothing
+    // the null device as input and output destroys nothing
     let mut plan = Plan::new();
-    plan.input("problem file", Path::new("/dev/null")).unwrap();
-    plan.output(Path::new("/dev/null")).unwrap();
+    plan.input("problem file", &null).unwrap();
+    plan.output(&null).unwrap();
 }
 
 #[test]
