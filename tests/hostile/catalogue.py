@@ -223,7 +223,7 @@ class Ctx:
 def expect_error(r: Ran, code: int, *words: str, seconds: Optional[float] = None):
     """Exit `code` with a one-line message naming each of `words` (case-insensitive)."""
     if r.rc != code:
-        raise Failure(f"exit {r.rc}, expected {code}: {r.err.strip()[:300] or r.text[:200]}")
+        raise Failure(f"exit {r.rc}, expected {code}: {r.err.strip()[:300] or 'accepted, no message'}")
     if not r.err.strip():
         raise Failure("no message on stderr")
     missing = [w for w in words if w.lower() not in r.err.lower()]
@@ -441,8 +441,14 @@ def _null_link(ctx):
     return ["solve", ctx.problem(), "-o", "null.json"]
 
 
+def output_symlink_to_null(ctx: Ctx):
+    special_output(_null_link)(ctx)
+    if not (ctx.dir / "null.json").is_symlink():
+        raise Failure("the symlink null.json was replaced by a file")
+
+
 cli_case(OUT, "output_symlink_to_dev_null", "`-o null.json` → /dev/null: exit 0, /dev/null a device, link stays",
-         special_output(_null_link))
+         output_symlink_to_null)
 
 
 @case(OUT, "`-o link.json` → real.json: real.json holds the result, link.json stays a symlink")
@@ -736,8 +742,8 @@ def _sparse(ctx, name, size):
 
 
 cli_case(RES, "problem_file_larger_than_the_limit",
-         "a (sparse) problem file one byte over MAX_INPUT_BYTES: exit 2 without reading it",
-         zero_input(lambda c: ["solve", _sparse(c, "big.toml", LIMITS["MAX_INPUT_BYTES"] + 1)]))
+         "a (sparse) problem file one byte over MAX_TEXT_BYTES: exit 2 without reading it",
+         zero_input(lambda c: ["solve", _sparse(c, "big.toml", LIMITS["MAX_TEXT_BYTES"] + 1)]))
 cli_case(RES, "mcap_to_inspect_larger_than_the_limit", "a 64 GiB (sparse) file to inspect: exit 2 at once",
          zero_input(lambda c: ["inspect", _sparse(c, "big.mcap", 64 << 30)]))
 
@@ -1427,6 +1433,11 @@ def run_case(c: Case, cli: Path, python: Optional[str], shared: Path) -> Optiona
     return None
 
 
+def one_line(text: str, width: int = 400) -> str:
+    text = " ".join(text.split())
+    return text if len(text) <= width else text[: width - 1] + "…"
+
+
 def default_cli() -> Path:
     return Path(os.environ.get("PVC_CLI", ROOT / "target" / "debug" / "pvc-cli"))
 
@@ -1452,6 +1463,8 @@ def main(argv=None) -> int:
     if not cli.exists():
         print(f"no CLI at {cli} (build it: cargo build -p pvc-cli)", file=sys.stderr)
         return 2
+    if args.python and os.sep in args.python:
+        args.python = os.path.abspath(args.python)  # cases run in their own directories
     why_no_python = python_ready(args.python)
     reader = args.python if python_ready(args.python, "mcap") is None else None
     passed = failed = skipped = 0
@@ -1465,7 +1478,7 @@ def main(argv=None) -> int:
                 passed += 1
             else:
                 failed += 1
-                print(f"FAIL {c.cls}/{c.name}: {why}", flush=True)
+                print(f"FAIL {c.cls}/{c.name}: {one_line(why)}", flush=True)
     if skipped:
         print(f"{skipped} Python cases skipped: {why_no_python}")
     print(f"{passed} passed, {failed} failed")

@@ -29,6 +29,7 @@ mod target;
 pub use error::{describe, IoError};
 pub use input::{read_bytes, read_text};
 pub use interrupt::Signal;
+pub use limits::OverLimit;
 pub use number::Num;
 pub use output::{print_stdout, write_file, OutputFile};
 pub use plan::Plan;
