@@ -75,6 +75,13 @@ pub fn periods(t_max: f64, h: f64) -> f64 {
     (t_max / h).ceil()
 }
 
+// The limits fit together (checked when compiling): recorded ≤ simulated periods; a
+// recording of MAX_RECORDING_SAMPLES rows of 6 joints ("-0.1234567," ≈ 11 B each) fits in
+// MAX_RECORDING_BYTES; a result at MAX_INTERVALS fits in MAX_TEXT_BYTES (≈ 400 B per node).
+const _: () = assert!(MAX_RECORDED_PERIODS <= MAX_PERIODS);
+const _: () = assert!(MAX_RECORDING_SAMPLES as u64 * 6 * 11 < MAX_RECORDING_BYTES);
+const _: () = assert!((MAX_INTERVALS as u64 + 1) * 400 < MAX_TEXT_BYTES);
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -90,10 +97,3 @@ mod tests {
         assert!(check("x", f64::NAN, 1.0).is_err());
     }
 }
-
-// The limits fit together (checked when compiling): recorded ≤ simulated periods; a
-// recording of MAX_RECORDING_SAMPLES rows of 6 joints ("-0.1234567," ≈ 11 B each) fits in
-// MAX_RECORDING_BYTES; a result at MAX_INTERVALS fits in MAX_TEXT_BYTES (≈ 400 B per node).
-const _: () = assert!(MAX_RECORDED_PERIODS <= MAX_PERIODS);
-const _: () = assert!(MAX_RECORDING_SAMPLES as u64 * 6 * 11 < MAX_RECORDING_BYTES);
-const _: () = assert!((MAX_INTERVALS as u64 + 1) * 400 < MAX_TEXT_BYTES);
