@@ -135,9 +135,13 @@ MEMORY_CAP = 4 << 30
 
 
 def capped():
+    """In the child: the memory cap, and SIGINT back to its default (a shell starts background
+    jobs with SIGINT ignored, and an ignored signal is inherited: the interruption cases would
+    test nothing)."""
     import resource
 
     resource.setrlimit(resource.RLIMIT_AS, (MEMORY_CAP, MEMORY_CAP))
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 @dataclass
@@ -781,7 +785,7 @@ cli_case(RES, "simulate_intervals_over_the_limit", "`simulate --intervals 100000
 
 @case(RES, "`grid.intervals = MAX+1` in the file: exit 2, naming grid.intervals and the limit")
 def grid_intervals_in_the_file_over_the_limit(ctx):
-    r = ctx.run("solve", ctx.problem({"grid.intervals": LIMITS["MAX_INTERVALS"] + 1}))
+    r = ctx.run("solve", ctx.problem({"grid.intervals": LIMITS["MAX_INTERVALS"] + 1}), timeout=20)
     expect_error(r, 2, "grid.intervals", str(LIMITS["MAX_INTERVALS"]), seconds=10)
 
 
@@ -907,6 +911,8 @@ def interrupt_simulate(sig: int, code: int):
             proc.kill()
             proc.communicate()
             raise Failure("did not stop within 20 s of the signal")
+        if proc.returncode < 0:
+            raise Failure(f"killed by {signal.Signals(-proc.returncode).name} (no handler: nothing finished or cleaned)")
         if proc.returncode != code:
             raise Failure(f"exit {proc.returncode}, expected {code}: {err.decode(errors='replace').strip()[:200]}")
         left = ctx.files() - {"p.toml"}
@@ -943,6 +949,8 @@ def sigint_during_solve(ctx):
         proc.communicate()
         raise Failure("still running 30 s after SIGINT")
     waited = time.monotonic() - t0
+    if proc.returncode < 0:
+        raise Failure(f"killed by {signal.Signals(-proc.returncode).name} after {waited:.1f} s (no handler)")
     if proc.returncode != 130:
         raise Failure(f"exit {proc.returncode}, expected 130 (after {waited:.1f} s)")
     if waited > 2.0:
@@ -958,7 +966,7 @@ def late_bad_input(args: list, *words: str):
     def fn(ctx: Ctx):
         p = ctx.problem()
         before = ctx.files()
-        r = ctx.run("simulate", p, *args, "--mcap", "run.mcap", "-o", "s.json")
+        r = ctx.run("simulate", p, *args, "--mcap", "run.mcap", "-o", "s.json", timeout=60)
         expect_error(r, 2, *words)
         expect_files(ctx, before)
 
@@ -976,7 +984,7 @@ for arg, words in [
     ("q1=0.8", ("model-error",)),
 ]:
     cli_case(LATE, f"model_error_{arg}", f"`--model-error {arg}`: exit 2 before running, no MCAP or summary written",
-             late_bad_input(["--model-error", arg], *words))
+             late_bad_input([f"--model-error={arg}"], *words))
 
 for flag, value, words in [
     ("--sfeps", "1e308", ("sfeps", "1e308")),
@@ -1002,7 +1010,7 @@ for flag, value, words in [
 ]:
     cli_case(LATE, f"simulate_{flag.strip('-')}_{value}",
              f"`simulate {flag} {value}`: exit 2 before running, the flag and value named, no file written",
-             late_bad_input([flag, value], *words))
+             late_bad_input([f"{flag}={value}"], *words))
 
 # --- 4. semantic validation: accepted means meaningful ----------------------------------------
 
@@ -1227,6 +1235,11 @@ def infeasible_names_s_and_joint(ctx):
         raise Failure(f"message names no joint q1..q2 nor the field: {r.err.strip()[:200]}")
 
 
+@case(MSG, "`--alpha -1` (a negative value after a space): exit 2, the message names --alpha")
+def negative_flag_value_named(ctx):
+    expect_error(ctx.run("simulate", ctx.problem(), "--alpha", "-1"), 2, "alpha")
+
+
 @case(MSG, "`--intervals 1000000000`: the message states the limit value")
 def intervals_message_states_limit(ctx):
     expect_error(ctx.run("solve", ctx.problem(), "--intervals", "1000000000"), 2, str(LIMITS["MAX_INTERVALS"]))
@@ -1372,17 +1385,17 @@ py_case("write_mcap_symlink", "`Run.write_mcap(link)` → real.mcap: real.mcap w
 
 py_case("solve_interrupted_by_sigint",
         "SIGINT 0.5 s into a long `pvc.solve`: KeyboardInterrupt within 1 s of the signal", f"""
-    n = min(5000, {LIMITS['MAX_INTERVALS']})
+    n = min(4000, {LIMITS['MAX_INTERVALS']})
     sent = {{}}
     def fire():
         time.sleep(0.5); sent['t'] = time.monotonic(); os.kill(os.getpid(), signal.SIGINT)
     threading.Thread(target=fire, daemon=True).start()
     try:
-        pvc.solve(line, model, intervals=n)
+        pvc.solve(line, model, intervals=n, refinement=False)
     except KeyboardInterrupt:
         waited = time.monotonic() - sent['t']
         if waited > 1.0:
-            print(f"FAIL KeyboardInterrupt {{waited:.2f}} s after SIGINT"); sys.exit(1)
+            print(f"FAIL KeyboardInterrupt only {{waited:.1f}} s after SIGINT (when the solve returned)"); sys.exit(1)
         sys.exit(0)
     waited = time.monotonic() - sent.get('t', time.monotonic())
     print(f"FAIL the solve ran to its end; KeyboardInterrupt only {{waited:.1f}} s after SIGINT"); sys.exit(1)
@@ -1396,7 +1409,7 @@ py_case("simulate_interrupted_by_sigint",
         time.sleep(0.5); sent['t'] = time.monotonic(); os.kill(os.getpid(), signal.SIGINT)
     threading.Thread(target=fire, daemon=True).start()
     try:
-        pvc.simulate(r, models=models, h=1e-5, t_max=60.0, record=False)
+        pvc.simulate(r, models=models, h=1e-5, settle_time=60.0, t_max=70.0, record=False)
     except KeyboardInterrupt:
         if time.monotonic() - sent['t'] > 1.0:
             print("FAIL KeyboardInterrupt later than 1 s after SIGINT"); sys.exit(1)
