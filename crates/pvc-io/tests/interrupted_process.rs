@@ -26,7 +26,7 @@ fn child_writes_until_interrupted() {
         }
         writeln!(out, "period {period}").unwrap();
         period += 1;
-        if period % 1000 == 0 {
+        if period.is_multiple_of(1000) {
             out.flush().unwrap();
             std::thread::sleep(Duration::from_millis(1));
         }
