@@ -1052,10 +1052,10 @@ for key, value, words in [
              bad_problem({key: value}, "simulate", *words))
 
 for key, value, words, codes in [
-    ("smoothing", {"time_slack": 1e308}, ("smoothing.time_slack",), (2,)),
-    ("smoothing", {"time_slack": -0.01}, ("smoothing.time_slack",), (2,)),
-    ("boundary", {"start_speed": 1e308, "end_speed": 0.0}, ("boundary.start_speed",), (2, 3)),
-    ("boundary", {"start_speed": float("nan"), "end_speed": 0.0}, ("boundary.start_speed",), (2,)),
+    ("smoothing.time_slack", 1e308, ("smoothing.time_slack",), (2,)),
+    ("smoothing.time_slack", -0.01, ("smoothing.time_slack",), (2,)),
+    ("boundary.start_speed", 1e308, ("boundary.start_speed",), (2, 3)),
+    ("boundary.start_speed", float("nan"), ("boundary.start_speed",), (2,)),
     ("limits.velocity", [1.0, -1.0], ("limits.velocity", "q2"), (2,)),
     ("limits.input_min", [-1.0, 2.0], ("limits.input", "q2"), (2,)),
     ("model.mass", [[1.0, 0.0], [0.0, -1.5]], ("model.mass",), (2,)),
@@ -1409,7 +1409,7 @@ py_case("simulate_interrupted_by_sigint",
         time.sleep(0.5); sent['t'] = time.monotonic(); os.kill(os.getpid(), signal.SIGINT)
     threading.Thread(target=fire, daemon=True).start()
     try:
-        pvc.simulate(r, models=models, h=1e-5, settle_time=60.0, t_max=70.0, record=False)
+        pvc.simulate(r, models=models, h=1e-6, settle_time=5.0, t_max=9.9, record=False)
     except KeyboardInterrupt:
         if time.monotonic() - sent['t'] > 1.0:
             print("FAIL KeyboardInterrupt later than 1 s after SIGINT"); sys.exit(1)
