@@ -1521,6 +1521,18 @@ try:
         if why is not None:
             pytest.fail(f"{c.expect}\n{why}", pytrace=False)
 
+    def test_problem_text_reads_back_as_the_base_problem_with_its_changes():
+        import tomllib
+
+        assert tomllib.loads(problem_text()) == BASE
+        changed = tomllib.loads(problem_text({"simulate.pvc.alpha": "fast", "model.damping": DELETE}))
+        assert changed["simulate"]["pvc"]["alpha"] == "fast" and "damping" not in changed["model"]
+        assert math.isnan(tomllib.loads(problem_text({"limits.input_max": [1.0, math.nan]}))["limits"]["input_max"][1])
+
+    def test_limits_are_read_from_their_one_source():
+        assert LIMITS["MAX_INTERVALS"] > 0 and LIMITS["MAX_TEXT_BYTES"] == 64 << 20
+        assert set(LIMITS) >= {"MAX_PERIODS", "MAX_RECORDED_PERIODS", "MAX_WAYPOINTS", "MAX_JOINTS"}
+
 except ImportError:  # standalone, without pytest
     pass
 
