@@ -2,7 +2,8 @@
 //! with a last line, removes nothing but its temporary file, and exits 130 / 143.
 //!
 //! The test binary runs itself as the child (`PVC_IO_CHILD_DIR` set): the child writes
-//! `run.log` through an [`OutputFile`] until interrupted.
+//! `run.log` through an [`OutputFile`] until interrupted. A second signal while the first is
+//! pending kills a run that does not stop (`PVC_IO_STUBBORN` child).
 
 use std::io::Write;
 use std::path::Path;
@@ -34,6 +35,59 @@ fn child_writes_until_interrupted() {
     writeln!(out, "interrupted by {} after {period} periods", signal.name()).unwrap();
     out.commit().unwrap();
     std::process::exit(signal.exit_code() as i32);
+}
+
+/// A child that sees the first signal and does not stop (a loop that never polls again).
+#[test]
+fn stubborn_child_ignores_the_flag() {
+    if std::env::var(STUBBORN).is_err() {
+        return;
+    }
+    interrupt::install().unwrap();
+    println!("ready");
+    while interrupt::requested().is_none() {
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    println!("interrupted");
+    loop {
+        std::thread::sleep(Duration::from_millis(1));
+    }
+}
+
+const STUBBORN: &str = "PVC_IO_STUBBORN";
+
+#[test]
+fn a_second_sigint_kills_a_run_that_does_not_stop() {
+    use std::io::{BufRead, BufReader};
+    use std::os::unix::process::ExitStatusExt;
+    if std::env::var(CHILD).is_ok() || std::env::var(STUBBORN).is_ok() {
+        return;
+    }
+    let mut child = Command::new(std::env::current_exe().unwrap())
+        .args(["--exact", "stubborn_child_ignores_the_flag", "--nocapture", "--test-threads=1"])
+        .env(STUBBORN, "1")
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let reap = Reap(child.id());
+    // libtest prints "test NAME ... " before the test's own output: match the line's end
+    let (tx, rx) = std::sync::mpsc::channel();
+    let stdout = child.stdout.take().unwrap();
+    std::thread::spawn(move || BufReader::new(stdout).lines().map_while(Result::ok).for_each(|l| drop(tx.send(l))));
+    let wait_for = |want: &str| loop {
+        match rx.recv_timeout(Duration::from_secs(30)) {
+            Ok(line) if line.trim_end().ends_with(want) => break,
+            Ok(_) => {}
+            Err(e) => panic!("no `{want}` from the child: {e}"),
+        }
+    };
+    wait_for("ready");
+    assert_eq!(unsafe { kill(child.id() as i32, 2) }, 0);
+    wait_for("interrupted");
+    assert_eq!(unsafe { kill(child.id() as i32, 2) }, 0);
+    let status = child.wait().unwrap();
+    std::mem::forget(reap); // reaped: its pid may be reused
+    assert_eq!(status.signal(), Some(2), "{status:?}");
 }
 
 fn interrupt_child(sig: i32, code: i32) {
@@ -73,9 +127,18 @@ extern "C" {
     fn kill(pid: i32, sig: i32) -> i32;
 }
 
+/// Kills a child left running by a failed assertion (SIGKILL on drop).
+struct Reap(u32);
+
+impl Drop for Reap {
+    fn drop(&mut self) {
+        unsafe { kill(self.0 as i32, 9) };
+    }
+}
+
 #[test]
 fn sigint_finishes_the_output_and_exits_130() {
-    if std::env::var(CHILD).is_ok() {
+    if std::env::var(CHILD).is_ok() || std::env::var(STUBBORN).is_ok() {
         return;
     }
     interrupt_child(2, 130);
@@ -83,7 +146,7 @@ fn sigint_finishes_the_output_and_exits_130() {
 
 #[test]
 fn sigterm_finishes_the_output_and_exits_143() {
-    if std::env::var(CHILD).is_ok() {
+    if std::env::var(CHILD).is_ok() || std::env::var(STUBBORN).is_ok() {
         return;
     }
     interrupt_child(15, 143);
