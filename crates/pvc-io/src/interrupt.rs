@@ -78,6 +78,11 @@ pub fn requested() -> Option<Signal> {
     }
 }
 
+/// The exit code the process should end with when a signal was received (130, 143).
+pub fn exit_code() -> Option<u8> {
+    requested().map(Signal::exit_code)
+}
+
 /// `Err(IoError::Interrupted)` once a signal was received: `interrupt::check()?` in a loop.
 pub fn check() -> Result<(), IoError> {
     match requested() {
