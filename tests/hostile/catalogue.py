@@ -295,7 +295,7 @@ def refuse_output_onto_input(flag_args: Callable[[Ctx], tuple[list, Path, str]])
         args, victim, text = flag_args(ctx)
         before = ctx.files()
         r = ctx.run(*args)
-        expect_error(r, 2, victim.name if victim.name != "p.toml" else "p.toml", seconds=20)
+        expect_error(r, 2, victim.name, seconds=20)
         expect_unchanged(victim, text)
         expect_files(ctx, before)
 
