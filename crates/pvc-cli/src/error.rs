@@ -18,33 +18,10 @@ pub enum CliError {
         /// The underlying error.
         source: std::io::Error,
     },
-    /// Malformed TOML, an unknown or missing field (message has line and column).
-    #[error("{}: {message}", file.display())]
-    Toml {
-        /// The problem file.
-        file: PathBuf,
-        /// toml's message with its position.
-        message: String,
-    },
-    /// A CSV path file with a bad header or row.
-    #[error("{}: {message}", file.display())]
-    Csv {
-        /// The CSV file.
-        file: PathBuf,
-        /// What is wrong and where (line number).
-        message: String,
-    },
-    /// A value that parses but is not admissible (non-finite, wrong count, lower ≥ upper).
-    #[error("invalid problem: `{field}` {message}")]
-    Invalid {
-        /// The TOML field (dotted path).
-        field: String,
-        /// What is wrong.
-        message: String,
-    },
-    /// A path that could not be built from the given data.
-    #[error("path: {0}")]
-    Path(String),
+    /// A problem file (or a file it names) that is malformed or not admissible; the message
+    /// locates the key (file:line:column, dotted key).
+    #[error(transparent)]
+    Spec(#[from] pvc_spec::SpecError),
     /// The optimiser found no admissible profile, or failed.
     #[error("solve failed: {0}")]
     Solve(String),
@@ -81,16 +58,10 @@ pub enum CliError {
 }
 
 impl CliError {
-    /// An [`CliError::Invalid`] for a field.
-    pub fn invalid(field: impl Into<String>, message: impl Into<String>) -> Self {
-        CliError::Invalid { field: field.into(), message: message.into() }
-    }
-
     /// The process exit code for this error.
     pub fn exit_code(&self) -> i32 {
         match self {
-            CliError::Read { .. } | CliError::Toml { .. } | CliError::Csv { .. } => 2,
-            CliError::Invalid { .. } | CliError::Path(_) | CliError::Result { .. } | CliError::OutputDir { .. } => 2,
+            CliError::Read { .. } | CliError::Spec(_) | CliError::Result { .. } | CliError::OutputDir { .. } => 2,
             CliError::Log(pvc_log::LogError::MissingDirectory { .. } | pvc_log::LogError::NotMcap { .. }) => 2,
             CliError::Solve(_) => 3,
             CliError::Simulation(_) => 4,

@@ -14,18 +14,16 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-mod build;
 mod error;
 mod inspect;
 mod output;
-mod pathcsv;
 mod plot;
-mod problem;
 mod progress;
 mod result;
 mod sim_report;
 mod simulate;
 mod solve;
+mod solve_report;
 
 /// The reference of the problem file format, printed by `solve --help` and `simulate --help`.
 const FORMAT_HELP: &str = include_str!("../../../docs/problem-format.md");
@@ -141,12 +139,18 @@ fn run(cli: Cli) -> Result<String, error::CliError> {
             output,
             intervals,
         } => {
-            let o = simulate::Overrides { alpha, k, h, sfeps, model_error, seed, t_max, result, intervals };
+            let keys = pvc_spec::SimOverrides { alpha, k, h, sfeps, seed, t_max, gain_factors: model_error };
+            let o = simulate::Overrides { keys, result, intervals };
             let out = simulate::SimOutputs { mcap, plot, json: output };
             simulate::run(&problem, &o, &out, quiet, json)
         }
         Command::Inspect { log } => inspect::run(&log, json),
     }
+}
+
+/// The command line that was run, for the logs' `command` metadata.
+pub fn command_line() -> String {
+    std::env::args().collect::<Vec<_>>().join(" ")
 }
 
 /// Prints to stdout; a closed pipe (`pvc-cli … | head`) is not an error.

@@ -5,8 +5,9 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use pvc_opt::rows::{RowKind, RowLabel};
+use pvc_opt::rows::RowLabel;
 use pvc_opt::solution::Solution;
+use pvc_opt::trajectory::TimeLaw;
 use serde::{Deserialize, Serialize};
 
 use crate::error::CliError;
@@ -82,13 +83,7 @@ pub struct ResultFile {
 
 /// `input q1`-style name of a row.
 pub fn row_name(label: &RowLabel) -> String {
-    let kind = match label.kind {
-        RowKind::Input => "input",
-        RowKind::Velocity => "velocity",
-        RowKind::Acceleration => "acceleration",
-        RowKind::Other => "constraint",
-    };
-    format!("{kind} q{}", label.joint + 1)
+    format!("{} q{}", label.kind, label.joint + 1)
 }
 
 /// Closeness to a bound, as a share of the half-range, at which an input row counts as
@@ -111,10 +106,6 @@ fn binding(sol: &Solution) -> Vec<Option<String>> {
             }
         })
         .collect()
-}
-
-fn snake<T: Serialize>(v: &T) -> String {
-    serde_json::to_value(v).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default()
 }
 
 fn rows(flat: &[f64], cols: usize) -> Vec<Vec<f64>> {
@@ -159,8 +150,8 @@ impl ResultFile {
             problem_file: problem_file.into(),
             traversal_time: sol.traversal_time,
             time_optimal: sol.time_optimal,
-            status: snake(&sol.status),
-            backend: snake(&sol.backend),
+            status: sol.status.to_string(),
+            backend: sol.backend.to_string(),
             intervals: sol.intervals(),
             dof: sol.dof,
             scp_iterations: sol.iterations.scp,
@@ -180,15 +171,14 @@ impl ResultFile {
         }
     }
 
-    /// The nominal time at each node: `t_{k+1} = t_k + 2 Δs_k / (v1_k + v1_{k+1})` (s).
+    /// The nominal time at each node (s), pvc-opt's `TimeLaw` of the tables.
     pub fn node_times(&self) -> Vec<f64> {
-        let mut t = vec![0.0; self.s.len()];
-        for k in 1..self.s.len() {
-            let den = self.v1[k - 1] + self.v1[k];
-            let dt = if den > 0.0 { 2.0 * (self.s[k] - self.s[k - 1]) / den } else { 0.0 };
-            t[k] = t[k - 1] + dt;
-        }
-        t
+        TimeLaw::new(&self.s, &self.b).map(|l| l.node_times().to_vec()).unwrap_or_else(|_| vec![0.0; self.s.len()])
+    }
+
+    /// The flat (row-major) inputs and their normalised values, as a solution holds them.
+    pub fn flat_inputs(&self) -> (Vec<f64>, Vec<f64>) {
+        (self.tau.concat(), self.tau_normalized.concat())
     }
 
     /// Reads a result file written by `solve -o`, checking the tables.
@@ -202,6 +192,9 @@ impl ResultFile {
         }
         if let Err(e) = pvc_core::profile::Profile::new(&r.s, &r.v1, &r.v2) {
             return Err(bad(format!("profile tables s, v1, v2 are not usable: {e:?}")));
+        }
+        if let Err(e) = TimeLaw::new(&r.s, &r.b) {
+            return Err(bad(format!("profile tables s, b are not usable: {e}")));
         }
         if !(r.traversal_time.is_finite() && r.traversal_time > 0.0) {
             return Err(bad(format!("traversal_time {} is not a positive number of seconds", r.traversal_time)));

@@ -21,12 +21,10 @@ kind = "line"
 start = [0.0, 0.0]
 end = [4.0, 1.0]
 
-[model]
+[[constraint]]
 kind = "linear"
 mass = [[1.0, 0.0], [0.0, 1.5]]
 damping = [[0.5, 0.0], [0.0, 0.3]]
-
-[limits]
 input_max = [1.0, 1.0]
 
 [grid]
@@ -81,7 +79,7 @@ fn thesis_2axis_time_matches_the_closed_form_phase_plane_solution() {
     let out = dir.path().join("r.json");
     cli()
         .arg("solve")
-        .arg(repo().join("examples/thesis_2axis.toml"))
+        .arg(repo().join("examples/01_thesis_2axis.toml"))
         .args(["--intervals", "100", "-q", "-o"])
         .arg(&out)
         .assert()
@@ -105,7 +103,7 @@ fn thesis_2axis_simulation_follows_the_profile_and_writes_every_output() {
     let d = dir.path();
     let out = cli()
         .arg("simulate")
-        .arg(repo().join("examples/thesis_2axis.toml"))
+        .arg(repo().join("examples/01_thesis_2axis.toml"))
         .args(["--intervals", "60", "--json", "--mcap"])
         .arg(d.join("run.mcap"))
         .arg("--plot")
@@ -131,7 +129,7 @@ fn thesis_2axis_simulation_follows_the_profile_and_writes_every_output() {
 fn irb140_example_solves_and_simulates_from_its_result_file() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let example = repo().join("examples/irb140.toml");
+    let example = repo().join("examples/02_irb140.toml");
     cli()
         .arg("solve")
         .arg(&example)
@@ -178,7 +176,7 @@ fn a_missing_problem_file_is_named() {
 fn malformed_toml_gives_line_and_column() {
     let dir = tempfile::tempdir().unwrap();
     let p = write(dir.path(), "bad.toml", "[path]\nkind = \"line\"\nstart = [0.0, \n");
-    solve_fails(dir.path(), &p, 2, &["bad.toml", "line 3, column 14", "unclosed array"]);
+    solve_fails(dir.path(), &p, 2, &["bad.toml:3:14", "unclosed array"]);
     assert_only(dir.path(), &["bad.toml"]);
 }
 
@@ -186,13 +184,53 @@ fn malformed_toml_gives_line_and_column() {
 fn an_unknown_field_is_an_error_not_ignored() {
     let dir = tempfile::tempdir().unwrap();
     let p = write(dir.path(), "p.toml", &TWO_AXIS.replace("intervals = 40", "intervals = 40\nintervalz = 3"));
-    solve_fails(dir.path(), &p, 2, &["unknown field `intervalz`", "line "]);
+    let line = TWO_AXIS.lines().position(|l| l.starts_with("intervals =")).unwrap() + 2;
+    let at = format!("p.toml:{line}:1");
+    solve_fails(dir.path(), &p, 2, &["unknown field `intervalz`", &at, "did you mean `intervals`?"]);
+}
+
+#[test]
+fn a_problem_in_the_old_format_points_at_the_new_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let old = "[path]\nkind = \"line\"\nstart = [0.0]\nend = [1.0]\n\n[model]\nkind = \"linear\"\n";
+    let p = write(dir.path(), "old.toml", old);
+    solve_fails(dir.path(), &p, 2, &["old.toml:6:2", "`model`", "[[constraint]]", "docs/problem-format.md"]);
+}
+
+#[test]
+fn a_misspelt_constraint_kind_gets_a_suggestion() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "p.toml", &TWO_AXIS.replace("kind = \"linear\"", "kind = \"lineer\""));
+    solve_fails(dir.path(), &p, 2, &["unknown variant `lineer`", "did you mean `linear`?"]);
+}
+
+#[test]
+fn a_kinematic_only_problem_solves_from_the_command_line() {
+    let out = cli()
+        .arg("solve")
+        .arg(repo().join("examples/03_six_axis_waypoints.toml"))
+        .args(["--intervals", "100", "--json"])
+        .assert()
+        .success();
+    let s: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    assert_eq!(s["dof"], 6);
+    assert_eq!(s["status"], "solved");
+    let rows: Vec<&str> = s["binding"].as_array().unwrap().iter().map(|b| b["row"].as_str().unwrap()).collect();
+    assert!(rows.iter().all(|r| r.starts_with("acceleration q") || r.starts_with("velocity q")), "{rows:?}");
+}
+
+#[test]
+fn a_second_dynamics_model_is_refused_naming_both() {
+    let dir = tempfile::tempdir().unwrap();
+    let second = "\n[[constraint]]\nkind = \"joint_models\"\ngain = [1.0, 1.0]\ntime_constant = [0.1, 0.1]\ninput_max = [1.0, 1.0]\n";
+    let p = write(dir.path(), "p.toml", &format!("{TWO_AXIS}{second}"));
+    solve_fails(dir.path(), &p, 2, &["constraint[2].kind", "constraint[1] is already one"]);
 }
 
 #[test]
 fn a_missing_field_is_named() {
     let dir = tempfile::tempdir().unwrap();
-    let p = write(dir.path(), "p.toml", &TWO_AXIS.replace("input_max = [1.0, 1.0]", "velocity = [1.0, 1.0]"));
+    let p = write(dir.path(), "p.toml", &TWO_AXIS.replace("input_max = [1.0, 1.0]\n", ""));
     solve_fails(dir.path(), &p, 2, &["missing field `input_max`"]);
 }
 
@@ -219,16 +257,16 @@ fn a_joint_count_mismatch_between_path_and_model_is_reported() {
     let p = write(dir.path(), "p.toml", &TWO_AXIS.replace("end = [4.0, 1.0]", "end = [4.0, 1.0, 2.0]"));
     solve_fails(dir.path(), &p, 2, &["path.end", "3 entries", "2 joints"]);
     let p = write(dir.path(), "q.toml", &TWO_AXIS.replace("input_max = [1.0, 1.0]", "input_max = [1.0, 1.0, 1.0]"));
-    solve_fails(dir.path(), &p, 2, &["limits.input_max", "3 entries", "2 joints"]);
+    solve_fails(dir.path(), &p, 2, &["`constraint[1].input_max`", "3 entries", "2 joints"]);
 }
 
 #[test]
 fn non_finite_numbers_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let p = write(dir.path(), "p.toml", &TWO_AXIS.replace("end = [4.0, 1.0]", "end = [nan, 1.0]"));
-    solve_fails(dir.path(), &p, 2, &["path.end", "joint 1", "not a finite number"]);
+    solve_fails(dir.path(), &p, 2, &["`path.end`", "q1", "not a finite number"]);
     let p = write(dir.path(), "q.toml", &TWO_AXIS.replace("input_max = [1.0, 1.0]", "input_max = [1.0, inf]"));
-    solve_fails(dir.path(), &p, 2, &["limits.input_max", "joint 2"]);
+    solve_fails(dir.path(), &p, 2, &["`constraint[1].input_max`", "q2"]);
 }
 
 #[test]
@@ -239,7 +277,7 @@ fn a_lower_limit_not_below_the_upper_is_refused() {
         "p.toml",
         &TWO_AXIS.replace("input_max = [1.0, 1.0]", "input_max = [1.0, 1.0]\ninput_min = [-1.0, 1.0]"),
     );
-    solve_fails(dir.path(), &p, 2, &["joint 2", "lower limit 1 ≥ upper limit 1"]);
+    solve_fails(dir.path(), &p, 2, &["`constraint[1].input_min`", "q2", "lower limit 1 ≥ upper limit 1"]);
 }
 
 #[test]

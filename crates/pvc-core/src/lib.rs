@@ -15,6 +15,7 @@ pub mod filter;
 pub mod integrator;
 pub mod irb140;
 pub mod kinematics;
+pub mod names;
 pub mod path;
 pub mod plant;
 pub mod profile;

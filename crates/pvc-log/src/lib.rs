@@ -1,8 +1,9 @@
 //! `pvc-log`: MCAP run logs, written in one place for both the CLI and the Python package.
 //!
-//! - [`McapLog`]: a generic writer of JSON messages on `jsonschema` channels, written to a
-//!   temporary file beside the destination and renamed into place when finished — or when
-//!   dropped unfinished, so a run that fails half way still leaves a valid MCAP.
+//! - [`McapLog`]: a generic writer of JSON messages on `jsonschema` channels into any
+//!   `Write + Seek`; [`LogFile`], the file it usually writes: a temporary file beside the
+//!   destination renamed into place when finished — or when dropped unfinished, so a run that
+//!   fails half way still leaves a valid MCAP. [`write_atomic`]: the same for other outputs.
 //! - [`RunLog`]: pvc's topic layout (`/pvc/state`, `/joints`, `/tcp_error`,
 //!   `/profile/nominal`, `/log`) with typed messages whose JSON schemas carry units; see
 //!   `docs/mcap-layout.md`.
@@ -24,13 +25,17 @@
 //! assert_eq!(info.messages, 2);
 //! ```
 
+mod file;
 mod read;
 mod record;
+mod recorder;
 mod topics;
 mod writer;
 
-pub use read::{inspect, EventInfo, LogInfo, TopicInfo};
+pub use file::{check_dir, persist, temp_beside, write_atomic, LogFile};
+pub use read::{inspect, inspect_bytes, EventInfo, LogInfo, TopicInfo};
 pub use record::{joints_message, normalize, reason_name, state_message, tcp_message};
+pub use recorder::{reason_shares, Recorder, RunSummary, MAX_TRANSITION_EVENTS};
 pub use topics::{
     foxglove_log_schema, layout, units, Joints, Level, LogMessage, NominalPoint, PvcState, RunInfo, RunLog, TcpError,
     Timestamp, TOPIC_JOINTS, TOPIC_LOG, TOPIC_NOMINAL, TOPIC_STATE, TOPIC_TCP_ERROR,

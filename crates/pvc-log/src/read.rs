@@ -60,8 +60,13 @@ fn ns_to_s(ns: u64) -> f64 {
 /// Reads the log at `path`.
 pub fn inspect(path: &Path) -> Result<LogInfo, LogError> {
     let buf = std::fs::read(path).map_err(|source| LogError::Io { path: path.to_path_buf(), source })?;
+    inspect_bytes(&buf, path)
+}
+
+/// Reads a log held in memory (`path` names it in errors).
+pub fn inspect_bytes(buf: &[u8], path: &Path) -> Result<LogInfo, LogError> {
     let bad = |e: mcap::McapError| LogError::NotMcap { path: path.to_path_buf(), reason: e.to_string() };
-    let summary = mcap::Summary::read(&buf).map_err(bad)?;
+    let summary = mcap::Summary::read(buf).map_err(bad)?;
     let Some(summary) = summary else {
         return Err(LogError::NotMcap {
             path: path.to_path_buf(),
@@ -70,7 +75,7 @@ pub fn inspect(path: &Path) -> Result<LogInfo, LogError> {
     };
     let mut metadata = BTreeMap::new();
     for index in &summary.metadata_indexes {
-        let m = mcap::read::metadata(&buf, index).map_err(bad)?;
+        let m = mcap::read::metadata(buf, index).map_err(bad)?;
         metadata.insert(m.name, m.metadata);
     }
     let mut topics: BTreeMap<u16, TopicInfo> = BTreeMap::new();
@@ -91,7 +96,7 @@ pub fn inspect(path: &Path) -> Result<LogInfo, LogError> {
     let mut events = Vec::new();
     let mut span: Option<(u64, u64)> = None;
     let mut total = 0;
-    for message in mcap::MessageStream::new(&buf).map_err(bad)? {
+    for message in mcap::MessageStream::new(buf).map_err(bad)? {
         let message = message.map_err(bad)?;
         total += 1;
         let t = ns_to_s(message.log_time);

@@ -9,11 +9,13 @@
 //! directly. Log times are the simulated time base, in seconds from the start of the run.
 
 use std::collections::BTreeMap;
+use std::io::{Seek, Write};
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
+use crate::file::LogFile;
 use crate::writer::{Channel, LogError, McapLog};
 
 /// Topic of the PVC state, one message per control period.
@@ -332,19 +334,33 @@ pub struct RunInfo {
     pub extra: BTreeMap<String, String>,
 }
 
-/// A pvc run log: the topic layout of this module on top of a [`McapLog`].
-/// Channels are added on first use, so a log lists only topics it has messages on.
-pub struct RunLog {
-    log: McapLog,
+/// A pvc run log: the topic layout of this module on top of a [`McapLog`] writing into `W`
+/// (by default the [`LogFile`] of [`RunLog::create`]). Channels are added on first use, so a
+/// log lists only topics it has messages on.
+pub struct RunLog<W: Write + Seek = LogFile> {
+    log: McapLog<W>,
     channels: BTreeMap<&'static str, Channel>,
     last_time: f64,
     errors: usize,
 }
 
-impl RunLog {
-    /// Starts a run log at `path` (see [`McapLog::create`]) and writes the `pvc` metadata.
+impl RunLog<LogFile> {
+    /// Starts a run log in a [`LogFile`] at `path` and writes the `pvc` metadata.
     pub fn create(path: &Path, info: &RunInfo) -> Result<Self, LogError> {
-        let mut log = McapLog::create(path)?;
+        Self::new(LogFile::create(path)?, path, info)
+    }
+
+    /// Finishes the log and moves it into place; returns its path.
+    pub fn finish(self) -> Result<PathBuf, LogError> {
+        self.into_inner()?.commit()
+    }
+}
+
+impl<W: Write + Seek> RunLog<W> {
+    /// Starts a run log in `w` (`name`: the file it will be, for errors) and writes the `pvc`
+    /// metadata.
+    pub fn new(w: W, name: &Path, info: &RunInfo) -> Result<Self, LogError> {
+        let mut log = McapLog::new(w, name)?;
         let mut meta = units();
         meta.insert("command".into(), info.command.clone());
         meta.insert("problem_file".into(), info.problem_file.clone());
@@ -435,8 +451,8 @@ impl RunLog {
         self.log.metadata("summary", entries)
     }
 
-    /// Finishes the log and moves it into place; returns its path.
-    pub fn finish(self) -> Result<PathBuf, LogError> {
+    /// Finishes the MCAP and hands back the writer.
+    pub fn into_inner(self) -> Result<W, LogError> {
         self.log.finish()
     }
 }

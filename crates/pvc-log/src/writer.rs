@@ -1,19 +1,15 @@
-//! A generic MCAP writer for JSON messages with JSON-schema channels.
-//!
-//! [`McapLog`] writes to a temporary file beside the destination and renames it into place
-//! when the log is finished, so the destination is never a half-written file. If the owner
-//! drops the log without finishing it (an error half way, a panic), `Drop` still finishes the
-//! MCAP and renames it: a run that fails leaves a valid, finished file with whatever it logged.
+//! A generic MCAP writer for JSON messages with JSON-schema channels, over any
+//! `Write + Seek` the caller owns (as the `mcap` crate's writer); [`crate::file::LogFile`] is
+//! the file a CLI or Python run writes into. Dropped unfinished (an error half way, a panic),
+//! the MCAP is still finished by `mcap`'s own `Drop`, so a failed run leaves a valid log.
 //! Times are seconds in the caller's time base (pvc uses simulated time), stored as
 //! nanoseconds.
 
 use std::collections::BTreeMap;
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::{Seek, Write};
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
-use tempfile::TempPath;
 
 /// Schema encoding of every channel pvc writes (what Foxglove reads without plugins).
 pub const SCHEMA_ENCODING: &str = "jsonschema";
@@ -92,49 +88,28 @@ pub fn seconds_to_ns(t: f64) -> Option<u64> {
     }
 }
 
-/// An MCAP file being written: JSON messages on JSON-schema channels, metadata records.
-pub struct McapLog {
-    writer: Option<mcap::Writer<BufWriter<File>>>,
-    temp: Option<TempPath>,
+/// An MCAP being written into `W`: JSON messages on JSON-schema channels, metadata records.
+pub struct McapLog<W: Write + Seek> {
+    writer: mcap::Writer<W>,
     dest: PathBuf,
     topics: BTreeMap<u16, (String, u32)>,
 }
 
-impl McapLog {
-    /// Starts a log that will appear at `path` when finished (or dropped). Fails, creating
-    /// nothing, when the parent directory does not exist or cannot be written.
-    pub fn create(path: &Path) -> Result<Self, LogError> {
-        let dir = match path.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        if !dir.is_dir() {
-            return Err(LogError::MissingDirectory { path: path.to_path_buf(), dir });
-        }
-        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let io_err = |source| LogError::Io { path: path.to_path_buf(), source };
-        let temp =
-            tempfile::Builder::new().prefix(&format!(".{name}.")).suffix(".part").tempfile_in(&dir).map_err(io_err)?;
-        let (file, temp) = temp.into_parts();
+impl<W: Write + Seek> McapLog<W> {
+    /// Starts an MCAP in `w`; `name` (the file it will be) names it in errors.
+    pub fn new(w: W, name: &Path) -> Result<Self, LogError> {
         let options = mcap::WriteOptions::new().library(concat!("pvc-log ", env!("CARGO_PKG_VERSION")));
-        let writer = options
-            .create(BufWriter::new(file))
-            .map_err(|source| LogError::Mcap { path: path.to_path_buf(), source })?;
-        Ok(Self { writer: Some(writer), temp: Some(temp), dest: path.to_path_buf(), topics: BTreeMap::new() })
+        let writer = options.create(w).map_err(|source| LogError::Mcap { path: name.to_path_buf(), source })?;
+        Ok(Self { writer, dest: name.to_path_buf(), topics: BTreeMap::new() })
     }
 
-    /// The path the finished log will have.
+    /// The name of the log (its destination file).
     pub fn path(&self) -> &Path {
         &self.dest
     }
 
     fn mcap_err(&self, source: mcap::McapError) -> LogError {
         LogError::Mcap { path: self.dest.clone(), source }
-    }
-
-    fn writer(&mut self) -> &mut mcap::Writer<BufWriter<File>> {
-        // `writer` is only taken by `finish`, which consumes `self` (or by `Drop`).
-        self.writer.as_mut().expect("McapLog used after finish")
     }
 
     /// Adds a channel `topic` whose messages are JSON described by the JSON schema `schema`
@@ -147,10 +122,9 @@ impl McapLog {
         metadata: &BTreeMap<String, String>,
     ) -> Result<Channel, LogError> {
         let data = schema.to_string();
-        let w = self.writer();
-        let schema_id = w.add_schema(schema_name, SCHEMA_ENCODING, data.as_bytes());
+        let schema_id = self.writer.add_schema(schema_name, SCHEMA_ENCODING, data.as_bytes());
         let schema_id = schema_id.map_err(|e| self.mcap_err(e))?;
-        let id = self.writer().add_channel(schema_id, topic, MESSAGE_ENCODING, metadata);
+        let id = self.writer.add_channel(schema_id, topic, MESSAGE_ENCODING, metadata);
         let id = id.map_err(|e| self.mcap_err(e))?;
         self.topics.insert(id, (topic.to_string(), 0));
         Ok(Channel { id })
@@ -169,7 +143,7 @@ impl McapLog {
         })?;
         let header =
             mcap::records::MessageHeader { channel_id: channel.id, sequence: seq, log_time: ns, publish_time: ns };
-        let r = self.writer().write_to_known_channel(&header, &data);
+        let r = self.writer.write_to_known_channel(&header, &data);
         r.map_err(|e| self.mcap_err(e))?;
         if let Some(entry) = self.topics.get_mut(&channel.id) {
             entry.1 = entry.1.wrapping_add(1);
@@ -180,42 +154,13 @@ impl McapLog {
     /// Writes a metadata record `name` with string entries.
     pub fn metadata(&mut self, name: &str, entries: BTreeMap<String, String>) -> Result<(), LogError> {
         let record = mcap::records::Metadata { name: name.to_string(), metadata: entries };
-        let r = self.writer().write_metadata(&record);
+        let r = self.writer.write_metadata(&record);
         r.map_err(|e| self.mcap_err(e))
     }
 
-    /// Finishes the MCAP (summary section, footer), flushes it to disk and renames it to its
-    /// destination. Returns the destination path.
-    pub fn finish(mut self) -> Result<PathBuf, LogError> {
-        self.finish_inner()
-    }
-
-    fn finish_inner(&mut self) -> Result<PathBuf, LogError> {
-        let dest = self.dest.clone();
-        let io_err = |source| LogError::Io { path: dest.clone(), source };
-        if let Some(mut writer) = self.writer.take() {
-            writer.finish().map_err(|source| LogError::Mcap { path: dest.clone(), source })?;
-            let mut buf = writer.into_inner();
-            buf.flush().map_err(io_err)?;
-            let file = buf.into_inner().map_err(|e| io_err(e.into_error()))?;
-            file.sync_all().map_err(io_err)?;
-            // temporary files are created 0600; a log is an ordinary, readable file
-            #[cfg(unix)]
-            {
-                use std::os::unix::fs::PermissionsExt;
-                let _ = file.set_permissions(std::fs::Permissions::from_mode(0o644));
-            }
-        }
-        if let Some(temp) = self.temp.take() {
-            temp.persist(&dest).map_err(|e| io_err(e.error))?;
-        }
-        Ok(dest)
-    }
-}
-
-impl Drop for McapLog {
-    fn drop(&mut self) {
-        // A log dropped unfinished (error half way, panic) is still finished and kept.
-        let _ = self.finish_inner();
+    /// Finishes the MCAP (summary section, footer) and hands back the writer.
+    pub fn finish(mut self) -> Result<W, LogError> {
+        self.writer.finish().map_err(|e| self.mcap_err(e))?;
+        Ok(self.writer.into_inner())
     }
 }

@@ -2,7 +2,10 @@
 
 use std::collections::BTreeMap;
 
-use pvc_log::{inspect, Joints, Level, LogError, McapLog, NominalPoint, PvcState, RunInfo, RunLog, TcpError};
+use pvc_log::{
+    inspect, inspect_bytes, Joints, Level, LogError, LogFile, McapLog, NominalPoint, PvcState, RunInfo, RunLog,
+    TcpError,
+};
 
 fn run_info() -> RunInfo {
     RunInfo {
@@ -73,9 +76,9 @@ fn a_log_dropped_unfinished_is_still_a_valid_file() {
 fn nothing_is_visible_at_the_destination_before_finish() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("run.mcap");
-    let log = McapLog::create(&path).unwrap();
+    let log = McapLog::new(LogFile::create(&path).unwrap(), &path).unwrap();
     assert!(!path.exists());
-    log.finish().unwrap();
+    log.finish().unwrap().commit().unwrap();
     assert!(path.exists());
     let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(names.len(), 1, "temporary file left behind: {names:?}");
@@ -85,7 +88,7 @@ fn nothing_is_visible_at_the_destination_before_finish() {
 fn a_missing_directory_is_named_and_nothing_is_created() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("nope").join("run.mcap");
-    let err = McapLog::create(&path).err().unwrap();
+    let err = LogFile::create(&path).err().unwrap();
     assert!(matches!(err, LogError::MissingDirectory { .. }));
     assert!(err.to_string().contains("nope"), "{err}");
 }
@@ -97,4 +100,17 @@ fn negative_or_non_finite_times_are_refused() {
     let err = log.state(&PvcState { t: f64::NAN, ..PvcState::default() }).unwrap_err();
     assert!(matches!(err, LogError::BadTime { .. }));
     assert!(log.state(&PvcState { t: -1.0, ..PvcState::default() }).is_err());
+}
+
+#[test]
+fn a_log_written_into_memory_reads_back_the_same() {
+    // the caller owns the I/O: any Write + Seek, here a buffer in memory
+    let mut log = RunLog::new(std::io::Cursor::new(Vec::new()), "memory.mcap".as_ref(), &run_info()).unwrap();
+    log.state(&PvcState { t: 0.25, sigma: 0.5, ..PvcState::default() }).unwrap();
+    log.event(0.25, Level::Warning, "in memory").unwrap();
+    let bytes = log.into_inner().unwrap().into_inner();
+    let info = inspect_bytes(&bytes, "memory.mcap".as_ref()).unwrap();
+    assert_eq!(info.messages, 2);
+    assert_eq!(info.events[0].message, "in memory");
+    assert_eq!(info.time_span, Some((0.25, 0.25)));
 }

@@ -30,6 +30,7 @@ mod check;
 pub mod error;
 pub mod grid;
 pub mod models;
+pub mod names;
 pub mod path;
 pub mod problem;
 pub mod reach;

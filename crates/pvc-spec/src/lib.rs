@@ -1,0 +1,179 @@
+//! `pvc-spec`: the pvc problem format, owned once. A TOML problem file — the path, one list
+//! of `[[constraint]]` tables, boundary speeds, grid, solver, smoothing and the closed-loop
+//! simulation — is parsed (unknown keys refused, with a "did you mean"), validated (every
+//! error located: file, line and column of the key, the dotted key, joints `q1…qn`) and
+//! lowered into pvc-opt's [`Problem`] + [`SolveSettings`] and the simulation's parts.
+//! `pvc-cli` and the Python package are thin faces over it.
+//!
+//! The format, field by field with units: docs/problem-format.md.
+//!
+//! ```no_run
+//! let spec = pvc_spec::Spec::load("examples/01_thesis_2axis.toml".as_ref())?;
+//! let solution = spec.solve()?;
+//! println!("{}: T = {:.4} s", spec.name(), solution.traversal_time);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use pvc_core::path::PathEval;
+use pvc_opt::{Problem, Solution, SolveError, SolveSettings};
+
+pub mod check;
+pub mod constraints;
+mod csv_table;
+pub mod error;
+pub mod locate;
+pub mod path;
+pub mod schema;
+pub mod settings;
+pub mod simulate;
+pub mod user_rows;
+
+pub use constraints::{Dynamics, Inputs};
+pub use error::SpecError;
+pub use path::{BuiltPath, JointPath};
+pub use schema::ProblemFile;
+pub use simulate::{Nominal, SimOverrides, SimSetup};
+pub use user_rows::UserRows;
+
+use check::Checker;
+use locate::Locator;
+
+/// Largest problem file read (bytes).
+pub const MAX_FILE_BYTES: u64 = 16 << 20;
+
+/// A problem file read, validated and lowered.
+#[derive(Clone)]
+pub struct Spec {
+    /// The file as given.
+    pub file: PathBuf,
+    /// Its text.
+    pub text: String,
+    /// The parsed tables.
+    pub tables: ProblemFile,
+    /// The path with its note.
+    pub path: BuiltPath,
+    /// The lowered constraints, the model's inputs and dynamics.
+    pub lowered: constraints::Lowered,
+    /// The solver's problem.
+    pub problem: Problem,
+    /// The solver's settings.
+    pub settings: SolveSettings,
+    locator: Locator,
+}
+
+impl std::fmt::Debug for Spec {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Spec").field("file", &self.file).field("problem", &self.problem).finish()
+    }
+}
+
+impl Spec {
+    /// Reads, validates and lowers the problem file `file` (and the CSV files it names,
+    /// relative to its directory).
+    pub fn load(file: &Path) -> Result<Self, SpecError> {
+        let read = |source| SpecError::Read { what: "problem file", file: file.to_path_buf(), source };
+        let size = std::fs::metadata(file).map_err(read)?.len();
+        if size > MAX_FILE_BYTES {
+            let message = format!("{size} bytes; a problem file has at most {MAX_FILE_BYTES}");
+            return Err(SpecError::Invalid {
+                file: file.to_path_buf(),
+                line: 1,
+                column: 1,
+                key: String::new(),
+                message,
+            });
+        }
+        let text = error::read_text(file, "problem file")?;
+        Self::parse(&text, file)
+    }
+
+    /// Validates and lowers problem `text`, read from `file` (which names it in errors and
+    /// anchors relative paths).
+    pub fn parse(text: &str, file: &Path) -> Result<Self, SpecError> {
+        let locator = Locator::new(file, text)?;
+        refuse_old_format(&locator)?;
+        let tables: ProblemFile = toml::from_str(text).map_err(|e| locator.toml_error(&e))?;
+        let ck = Checker::new(&locator);
+        let path = path::build(&tables.path, &ck)?;
+        let n = path.path.dof();
+        let lowered = constraints::lower(&tables.constraints, n, &ck)?;
+        let b = &tables.boundary;
+        ck.scalar("boundary.start_speed", b.start_speed, |x| x >= 0.0, "≥ 0 1/s")?;
+        ck.scalar("boundary.end_speed", b.end_speed, |x| x >= 0.0, "≥ 0 1/s")?;
+        let shared: Arc<dyn PathEval + Send + Sync> = Arc::new(path.path.clone());
+        let mut problem = Problem::new(shared).boundary_speeds(b.start_speed, b.end_speed);
+        for c in &lowered.constraints {
+            problem = problem.with_shared(c.clone());
+        }
+        let settings = settings::solve_settings(&tables.grid, &tables.solver, tables.smoothing.as_ref(), &ck)?;
+        Ok(Spec { file: file.to_path_buf(), text: text.to_string(), tables, path, lowered, problem, settings, locator })
+    }
+
+    /// The problem's `name`, else its file.
+    pub fn name(&self) -> String {
+        self.tables.name.clone().unwrap_or_else(|| self.file.display().to_string())
+    }
+
+    /// Joints of the path.
+    pub fn dof(&self) -> usize {
+        self.path.path.dof()
+    }
+
+    /// The dynamics model's inputs (limits and unit), if the problem has a model.
+    pub fn inputs(&self) -> Option<&Inputs> {
+        self.lowered.inputs.as_ref()
+    }
+
+    /// Replaces `grid.intervals` (the CLI's `--intervals`), checked as the key is.
+    pub fn set_intervals(&mut self, n: usize) -> Result<(), SpecError> {
+        Checker::new(&self.locator).count("grid.intervals", n, 2, settings::MAX_INTERVALS)?;
+        self.settings.intervals = n;
+        Ok(())
+    }
+
+    /// Solves the time-optimal (and, with `[smoothing]`, smoothed) profile.
+    pub fn solve(&self) -> Result<Solution, SolveError> {
+        pvc_opt::solve(&self.problem, &self.settings)
+    }
+
+    /// The `pvc` metadata of a run log of this problem; `command` is what produced it.
+    pub fn run_info(&self, command: &str) -> pvc_log::RunInfo {
+        pvc_log::RunInfo {
+            command: command.to_string(),
+            problem_file: self.file.display().to_string(),
+            problem_text: self.text.clone(),
+            joints: self.dof(),
+            input_unit: self.input_unit().to_string(),
+            extra: Default::default(),
+        }
+    }
+
+    /// Unit of the model's inputs (`-` for a kinematic-only problem).
+    pub fn input_unit(&self) -> &str {
+        self.inputs().map_or("-", |i| i.unit.as_str())
+    }
+
+    /// The closed loop's parts from `[simulate]`, with `overrides` applied.
+    pub fn simulation(&self, overrides: &SimOverrides) -> Result<SimSetup, SpecError> {
+        let ck = Checker::new(&self.locator);
+        simulate::setup(&self.tables.simulate, overrides, self.lowered.dynamics.as_ref(), self.dof(), &ck)
+    }
+}
+
+/// The first version of the format had `[model]` and `[limits]`; say what replaced them.
+fn refuse_old_format(loc: &Locator) -> Result<(), SpecError> {
+    for key in ["model", "limits"] {
+        if loc.has(key) {
+            return Err(loc.error(
+                key,
+                "the [model] and [limits] tables are replaced by [[constraint]] tables with a kind: \
+                 `kind = \"joint_models\"` or `\"linear\"` (with input_max), `\"velocity_limits\"` (max), \
+                 `\"acceleration_limits\"` (max); see docs/problem-format.md, \"From [model] and [limits]\"",
+            ));
+        }
+    }
+    Ok(())
+}

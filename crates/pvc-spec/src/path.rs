@@ -1,0 +1,144 @@
+//! The path of a problem: [`JointPath`] (a line or a cubic spline, the one type both faces
+//! hold, so that it implements the closed loop's [`HintedPath`]) built from the `[path]`
+//! table, and the recorded-path CSV reader (`q1..qn`, rad).
+
+use std::path::Path;
+
+use pvc_core::closed_loop::HintedPath;
+use pvc_core::path::PathEval;
+use pvc_opt::path::{Boundary, CubicSpline, FitOptions, Line, Parametrisation, SplineOptions};
+
+use crate::check::Checker;
+use crate::error::{read_text, SpecError};
+use crate::schema::PathSpec;
+
+/// A joint-space path `q = f(s)`: a straight line or a C2 cubic spline.
+#[derive(Clone, Debug)]
+pub enum JointPath {
+    /// A straight line in joint space.
+    Line(Line),
+    /// A cubic spline (through waypoints, fitted to a recording, or from coefficients).
+    Spline(CubicSpline),
+}
+
+impl PathEval for JointPath {
+    fn dof(&self) -> usize {
+        match self {
+            JointPath::Line(l) => l.dof(),
+            JointPath::Spline(s) => s.dof(),
+        }
+    }
+
+    fn s_range(&self) -> (f64, f64) {
+        match self {
+            JointPath::Line(l) => l.s_range(),
+            JointPath::Spline(s) => s.s_range(),
+        }
+    }
+
+    fn eval(&self, s: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]) {
+        match self {
+            JointPath::Line(l) => l.eval(s, q, dq, ddq),
+            JointPath::Spline(sp) => sp.eval(s, q, dq, ddq),
+        }
+    }
+}
+
+impl HintedPath for JointPath {
+    fn eval_hinted(&self, hint: &mut usize, s: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]) {
+        match self {
+            JointPath::Line(l) => l.eval(s, q, dq, ddq),
+            JointPath::Spline(sp) => *hint = sp.as_ref().eval_from(*hint, s, q, dq, ddq),
+        }
+    }
+}
+
+/// The path of a problem with a one-line note for summaries (e.g. the fit's quality).
+#[derive(Clone, Debug)]
+pub struct BuiltPath {
+    /// The path.
+    pub path: JointPath,
+    /// e.g. "fit of 9001 samples (…): 100 knots, max deviation 7.62e-4 rad".
+    pub note: String,
+}
+
+/// Builds the `[path]` table (reading the CSV recording if there is one).
+pub fn build(spec: &PathSpec, ck: &Checker<'_>) -> Result<BuiltPath, SpecError> {
+    match spec {
+        PathSpec::Line { start, end } => {
+            ck.finite("path.start", start)?;
+            ck.joints("path.end", end, start.len())?;
+            let line = Line::new(start, end).map_err(|e| ck.error("path", e.to_string()))?;
+            Ok(BuiltPath { path: JointPath::Line(line), note: "straight line".into() })
+        }
+        PathSpec::Waypoints { points, parametrisation, boundary } => {
+            waypoints(points, parametrisation.as_deref(), boundary.as_deref(), ck)
+        }
+        PathSpec::Csv { file, tolerance, max_knots } => {
+            ck.scalar("path.tolerance", *tolerance, |x| x > 0.0, "> 0 rad")?;
+            let file = ck.resolve(file);
+            let samples = read_samples(&file)?;
+            let mut options = FitOptions::with_tolerance(*tolerance);
+            if let Some(k) = max_knots {
+                options.max_knots = *k;
+            }
+            let (spline, report) = CubicSpline::fit_recording(&samples.data, samples.dof, &options)
+                .map_err(|e| ck.error("path.file", format!("{}: {e}", file.display())))?;
+            let note = format!(
+                "fit of {} samples ({}): {} knots, max deviation {:.2e} rad (tolerance {:.1e})",
+                report.samples,
+                file.display(),
+                report.knots,
+                report.max_deviation,
+                tolerance
+            );
+            Ok(BuiltPath { path: JointPath::Spline(spline), note })
+        }
+    }
+}
+
+fn waypoints(
+    points: &[Vec<f64>],
+    param: Option<&str>,
+    boundary: Option<&str>,
+    ck: &Checker<'_>,
+) -> Result<BuiltPath, SpecError> {
+    let dof = points.first().map_or(0, |r| r.len());
+    for (i, row) in points.iter().enumerate() {
+        ck.joints(&format!("path.points[{}]", i + 1), row, dof)?;
+    }
+    let parametrisation = match param {
+        None | Some("chord_length") => Parametrisation::ChordLength,
+        Some("uniform") => Parametrisation::Uniform,
+        Some(other) => return Err(ck.unknown_name("path.parametrisation", other, &["chord_length", "uniform"])),
+    };
+    let boundary = match boundary {
+        None | Some("not_a_knot") => Boundary::NotAKnot,
+        Some("natural") => Boundary::Natural,
+        Some("zero_slopes") => Boundary::zero_slopes(dof),
+        Some(other) => return Err(ck.unknown_name("path.boundary", other, &["not_a_knot", "natural", "zero_slopes"])),
+    };
+    let flat: Vec<f64> = points.iter().flatten().copied().collect();
+    let options = SplineOptions { parametrisation, boundary };
+    let spline =
+        CubicSpline::through_waypoints(&flat, dof, &options).map_err(|e| ck.error("path.points", e.to_string()))?;
+    Ok(BuiltPath { path: JointPath::Spline(spline), note: format!("spline through {} waypoints", points.len()) })
+}
+
+/// Samples of a recorded path: row-major positions (rad).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Samples {
+    /// Number of joints (columns).
+    pub dof: usize,
+    /// `rows × dof` positions, row-major (rad).
+    pub data: Vec<f64>,
+}
+
+/// Reads a recorded path: a header `q1,…,qn`, then one row of joint positions (rad) per
+/// sample; lines starting with `#` are comments. Every error names the line.
+pub fn read_samples(file: &Path) -> Result<Samples, SpecError> {
+    let text = read_text(file, "path CSV")?;
+    let table = crate::csv_table::parse(&text, |n| Ok((1..=n).map(|j| format!("q{j}")).collect()), true)
+        .map_err(|message| SpecError::Csv { file: file.to_path_buf(), message })?;
+    Ok(Samples { dof: table.columns, data: table.data })
+}

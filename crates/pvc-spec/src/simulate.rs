@@ -1,0 +1,375 @@
+//! `[simulate]` lowered into the closed loop's parts — PVC settings, the thesis controller's
+//! PID gains, the plant with its model errors and noise, the kinematics for the TCP error —
+//! and the run itself ([`SimSetup::run`]), so that the CLI and Python simulate the same loop.
+//!
+//! Defaults are the Rust library's: `PvcSettings::default()`, pvc-core's
+//! `irb140::pid_gains()` (the thesis's §4.5), `Irb140Options::default().seed`.
+
+use pvc_core::closed_loop::{ClosedLoop, LoopSettings, RunMetrics, Sink};
+use pvc_core::controller::{PidGains, ThesisController};
+use pvc_core::irb140::{pid_gains, Irb140Options};
+use pvc_core::kinematics::Irb140;
+use pvc_core::path::PathEval;
+use pvc_core::plant::JointPlant;
+use pvc_core::profile::Profile;
+use pvc_core::pvc::{BoundsPolicy, Integrator, Interpolation, Pvc, PvcSettings, MAX_DOF};
+
+use pvc_log::NominalPoint;
+use pvc_opt::trajectory::TimeLaw;
+use pvc_opt::Solution;
+
+use crate::check::Checker;
+use crate::constraints::{Dynamics, Inputs};
+use crate::error::SpecError;
+use crate::path::JointPath;
+use crate::schema::{PvcSpec, SimulateSpec};
+
+/// Most control periods a run may take (`t_max / h`), against runs that would never end.
+pub const MAX_PERIODS: f64 = 5e7;
+
+/// The default time limit of a run (s): 10 × the nominal traversal time + 1 s.
+pub fn default_t_max(nominal_traversal_time: f64) -> f64 {
+    10.0 * nominal_traversal_time + 1.0
+}
+
+/// The thesis's PID gains (§4.5) for joint `j` (0-based), continued past joint 6 with the
+/// gains of the wrist.
+pub fn default_pid(j: usize) -> PidGains {
+    let g = pid_gains();
+    g[j.min(g.len() - 1)]
+}
+
+/// Values that replace keys of `[simulate]` (the CLI's flags), applied before validation.
+#[derive(Clone, Debug, Default)]
+pub struct SimOverrides {
+    /// `simulate.pvc.alpha`.
+    pub alpha: Option<f64>,
+    /// `simulate.pvc.k`.
+    pub k: Option<f64>,
+    /// `simulate.pvc.h` (s).
+    pub h: Option<f64>,
+    /// `simulate.pvc.sfeps`.
+    pub sfeps: Option<f64>,
+    /// `simulate.plant.seed`.
+    pub seed: Option<u64>,
+    /// `simulate.t_max` (s).
+    pub t_max: Option<f64>,
+    /// `(joint, factor)`: the plant's gain `K` of joint `joint` (1-based) times `factor`.
+    pub gain_factors: Vec<(usize, f64)>,
+}
+
+/// The plant: the thesis's joint models `K_i/((T_i s + 1) s)` with model errors and noise.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlantSetup {
+    /// Model gains `K_i` (the controller's; the plant's are times `gain_factor`).
+    pub gain: Vec<f64>,
+    /// Time constants `T_i` (s), > 0.
+    pub time_constant: Vec<f64>,
+    /// Factors on the plant's gains (dimensionless).
+    pub gain_factor: Vec<f64>,
+    /// Measurement noise: standard deviations of positions (rad) and velocities (rad/s), seed.
+    pub noise: Option<(Vec<f64>, Vec<f64>, u64)>,
+}
+
+/// Everything a closed-loop run needs besides the path, the profile and the inputs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimSetup {
+    /// The PVC's settings.
+    pub pvc: PvcSettings,
+    /// PID gains per joint.
+    pub pid: Vec<PidGains>,
+    /// The plant.
+    pub plant: PlantSetup,
+    /// Forward kinematics for the TCP error, if any.
+    pub kinematics: Option<Irb140>,
+    /// Time limit (s); `None`: [`default_t_max`] of the nominal profile.
+    pub t_max: Option<f64>,
+    /// Simulated time after the end (s).
+    pub settle_time: f64,
+}
+
+/// The nominal profile a run follows: tables over the grid and its times (s).
+#[derive(Clone, Copy, Debug)]
+pub struct Nominal<'a> {
+    /// Grid `s_k`.
+    pub s: &'a [f64],
+    /// `b = ṡ²` at the nodes (1/s²).
+    pub b: &'a [f64],
+    /// `v1 = ṡ` at the nodes (1/s).
+    pub v1: &'a [f64],
+    /// `v2 = s̈` at the nodes (1/s²).
+    pub v2: &'a [f64],
+    /// Inputs at the nodes, row-major `nodes × inputs` (input unit).
+    pub tau: &'a [f64],
+    /// The inputs mapped from their limits to `[−1, 1]`, as `tau`.
+    pub tau_normalized: &'a [f64],
+    /// Traversal time of this (possibly smoothed) profile (s).
+    pub traversal_time: f64,
+    /// Time-optimal `T*` (s), the reference of `T/T*`.
+    pub time_optimal: f64,
+}
+
+impl<'a> Nominal<'a> {
+    /// The profile of a solution.
+    pub fn of(sol: &'a Solution) -> Self {
+        Self {
+            s: &sol.s,
+            b: &sol.b,
+            v1: &sol.v1,
+            v2: &sol.v2,
+            tau: &sol.tau,
+            tau_normalized: &sol.tau_normalized,
+            traversal_time: sol.traversal_time,
+            time_optimal: sol.time_optimal,
+        }
+    }
+
+    /// `T*` of the run's `T/T*`: the time-optimal time (the nominal one when not given).
+    pub fn t_star(&self) -> f64 {
+        if self.time_optimal > 0.0 {
+            self.time_optimal
+        } else {
+            self.traversal_time
+        }
+    }
+
+    /// End of the path `sf`.
+    pub fn sf(&self) -> f64 {
+        self.s.last().copied().unwrap_or(1.0)
+    }
+
+    /// The grid points with the nominal time at which the profile reaches them
+    /// (`/profile/nominal`); empty when the tables are unusable.
+    pub fn points(&self) -> Vec<NominalPoint> {
+        let times = TimeLaw::new(self.s, self.b).map(|l| l.node_times().to_vec()).unwrap_or_default();
+        let cols = self.tau.len().checked_div(self.s.len()).unwrap_or(0);
+        let row = |v: &[f64], k: usize| v.get(k * cols..(k + 1) * cols).map(<[f64]>::to_vec).unwrap_or_default();
+        (0..self.s.len().min(times.len()))
+            .map(|k| NominalPoint {
+                t: times[k],
+                s: self.s[k],
+                v1: self.v1[k],
+                v2: self.v2[k],
+                tau: row(self.tau, k),
+                tau_normalized: row(self.tau_normalized, k),
+            })
+            .collect()
+    }
+}
+
+/// Why a run could not start.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("simulation setup: {0}")]
+pub struct SetupError(pub String);
+
+fn apply(spec: &SimulateSpec, o: &SimOverrides) -> SimulateSpec {
+    let mut s = spec.clone();
+    let pvc = &mut s.pvc;
+    pvc.alpha = o.alpha.or(pvc.alpha);
+    pvc.k = o.k.or(pvc.k);
+    pvc.h = o.h.or(pvc.h);
+    pvc.sfeps = o.sfeps.or(pvc.sfeps);
+    s.plant.seed = o.seed.or(s.plant.seed);
+    s.t_max = o.t_max.or(s.t_max);
+    s
+}
+
+/// Lowers `[simulate]` (with `overrides`) for a path of `n` joints and its dynamics model.
+pub fn setup(
+    spec: &SimulateSpec,
+    overrides: &SimOverrides,
+    dynamics: Option<&Dynamics>,
+    n: usize,
+    ck: &Checker<'_>,
+) -> Result<SimSetup, SpecError> {
+    let spec = apply(spec, overrides);
+    if n > MAX_DOF {
+        return Err(ck.error("path", format!("has {n} joints; the PVC simulates at most {MAX_DOF}")));
+    }
+    let Some((gain, time_constant)) = dynamics.and_then(joint_parameters) else {
+        let m = "simulate needs a joint_models constraint or a linear one with diagonal, positive M and D \
+                 (a kinematic-only or coupled model has no plant yet)";
+        return Err(ck.error("constraint", m));
+    };
+    if let Some(j) = time_constant.iter().position(|&t| t <= 0.0) {
+        return Err(ck.error("constraint", format!("q{}: the plant needs a time constant T > 0 s", j + 1)));
+    }
+    let c = &spec.controller;
+    let kp = ck.per_joint("simulate.controller.kp", c.kp.as_deref(), n, |j| default_pid(j).kp)?;
+    let ki = ck.per_joint("simulate.controller.ki", c.ki.as_deref(), n, |j| default_pid(j).ki)?;
+    let kv = ck.per_joint("simulate.controller.kv", c.kv.as_deref(), n, |j| default_pid(j).kv)?;
+    let pid = (0..n).map(|j| PidGains { kp: kp[j], ki: ki[j], kv: kv[j] }).collect();
+    let plant = plant(&spec, overrides, gain, time_constant, n, ck)?;
+    let kinematics = kinematics(&spec, n, ck)?;
+    ck.optional("simulate.t_max", spec.t_max, |x| x > 0.0, "> 0 s")?;
+    ck.optional("simulate.settle_time", spec.settle_time, |x| x >= 0.0, "≥ 0 s")?;
+    let pvc = pvc_settings(&spec.pvc, ck)?;
+    if let Some(t) = spec.t_max {
+        periods(t, pvc.h, ck)?;
+    }
+    Ok(SimSetup { pvc, pid, plant, kinematics, t_max: spec.t_max, settle_time: spec.settle_time.unwrap_or(0.0) })
+}
+
+fn periods(t_max: f64, h: f64, ck: &Checker<'_>) -> Result<(), SpecError> {
+    if t_max / h > MAX_PERIODS {
+        let m = format!("{t_max} s at h = {h} s is {:.3e} periods, more than {MAX_PERIODS:e}", t_max / h);
+        return Err(ck.error("simulate.t_max", m));
+    }
+    Ok(())
+}
+
+/// `K`, `T` of the model when it has the joint-model form: joint models, or a diagonal linear
+/// model with positive entries (`K = 1/d`, `T = m/d`).
+pub fn joint_parameters(d: &Dynamics) -> Option<(Vec<f64>, Vec<f64>)> {
+    match d {
+        Dynamics::JointModels { gain, time_constant } => Some((gain.clone(), time_constant.clone())),
+        Dynamics::Linear { mass, damping } => {
+            let n = (mass.len() as f64).sqrt() as usize;
+            let diagonal = (0..n * n).all(|i| i % (n + 1) == 0 || (mass[i] == 0.0 && damping[i] == 0.0));
+            let diag = |m: &[f64], i: usize| m[i * (n + 1)];
+            if !diagonal || (0..n).any(|i| diag(mass, i) <= 0.0 || diag(damping, i) <= 0.0) {
+                return None;
+            }
+            let k = (0..n).map(|i| 1.0 / diag(damping, i)).collect();
+            let t = (0..n).map(|i| diag(mass, i) / diag(damping, i)).collect();
+            Some((k, t))
+        }
+    }
+}
+
+fn plant(
+    spec: &SimulateSpec,
+    o: &SimOverrides,
+    gain: Vec<f64>,
+    time_constant: Vec<f64>,
+    n: usize,
+    ck: &Checker<'_>,
+) -> Result<PlantSetup, SpecError> {
+    let p = &spec.plant;
+    let mut gain_factor = ck.per_joint("simulate.plant.gain_factor", p.gain_factor.as_deref(), n, |_| 1.0)?;
+    for &(j, f) in &o.gain_factors {
+        if j == 0 || j > n {
+            return Err(ck.error("simulate.plant.gain_factor", format!("joint {j} does not exist (q1…q{n})")));
+        }
+        gain_factor[j - 1] = f;
+    }
+    if let Some(j) = gain_factor.iter().position(|&f| f <= 0.0) {
+        return Err(ck.error("simulate.plant.gain_factor", format!("q{}: factor must be > 0", j + 1)));
+    }
+    let nq = ck.per_joint("simulate.plant.noise_position", p.noise_position.as_deref(), n, |_| 0.0)?;
+    let nqd = ck.per_joint("simulate.plant.noise_velocity", p.noise_velocity.as_deref(), n, |_| 0.0)?;
+    for (key, v) in [("simulate.plant.noise_position", &nq), ("simulate.plant.noise_velocity", &nqd)] {
+        if let Some(j) = v.iter().position(|&x| x < 0.0) {
+            return Err(ck.error(key, format!("q{}: a standard deviation must be ≥ 0", j + 1)));
+        }
+    }
+    let seed = p.seed.unwrap_or(Irb140Options::default().seed);
+    let noise = nq.iter().chain(&nqd).any(|&x| x > 0.0).then_some((nq, nqd, seed));
+    Ok(PlantSetup { gain, time_constant, gain_factor, noise })
+}
+
+fn kinematics(spec: &SimulateSpec, n: usize, ck: &Checker<'_>) -> Result<Option<Irb140>, SpecError> {
+    if let Some(tool) = &spec.tool {
+        ck.finite("simulate.tool", tool)?;
+    }
+    let irb140 = Irb140 { tool: spec.tool.unwrap_or(Irb140::default().tool) };
+    match spec.kinematics.as_deref() {
+        None => Ok((n == 6).then_some(irb140)),
+        Some("none") => Ok(None),
+        Some("irb140") if n == 6 => Ok(Some(irb140)),
+        Some("irb140") => Err(ck.error("simulate.kinematics", format!("irb140 needs 6 joints, the path has {n}"))),
+        Some(other) => Err(ck.unknown_name("simulate.kinematics", other, &["irb140", "none"])),
+    }
+}
+
+/// `[simulate.pvc]` over `PvcSettings::default()`, checked by `PvcSettings::validate`.
+pub fn pvc_settings(spec: &PvcSpec, ck: &Checker<'_>) -> Result<PvcSettings, SpecError> {
+    let mut s = PvcSettings::default();
+    let key = |k: &str| format!("simulate.pvc.{k}");
+    let number = |k: &str, x: Option<f64>, ok: fn(f64) -> bool, what: &str, field: &mut f64| {
+        if let Some(x) = x {
+            ck.scalar(&key(k), x, ok, what)?;
+            *field = x;
+        }
+        Ok::<(), SpecError>(())
+    };
+    number("h", spec.h, |x| x > 0.0 && x <= 1.0, "in (0, 1] s", &mut s.h)?;
+    number("alpha", spec.alpha, |x| x >= 0.0, "≥ 0", &mut s.alpha)?;
+    number("k", spec.k, |x| x >= 0.0, "≥ 0", &mut s.k)?;
+    number("sfeps", spec.sfeps, |x| x >= 0.0, "≥ 0", &mut s.sfeps)?;
+    number("beta1_tolerance", spec.beta1_tolerance, |x| x >= 0.0, "≥ 0", &mut s.beta1_tolerance)?;
+    number("stall_speed", spec.stall_speed, |x| x >= 0.0, "≥ 0 1/s", &mut s.stall_speed)?;
+    number("accel_limit", spec.accel_limit, |x| x > 0.0, "> 0 1/s²", &mut s.accel_limit)?;
+    if let Some(name) = &spec.bounds_policy {
+        s.bounds_policy = ck.name::<BoundsPolicy>(&key("bounds_policy"), name, BoundsPolicy::NAMES)?;
+    }
+    if let Some(name) = &spec.integrator {
+        s.integrator = ck.name::<Integrator>(&key("integrator"), name, Integrator::NAMES)?;
+    }
+    if let Some(name) = &spec.interpolation {
+        s.interpolation = ck.name::<Interpolation>(&key("interpolation"), name, Interpolation::NAMES)?;
+    }
+    if let Some(t) = spec.beta_filter_time_constant {
+        ck.scalar(&key("beta_filter_time_constant"), t, |x| x > 0.0, "> 0 s")?;
+        s.beta_filter_time_constant = Some(t);
+    }
+    if let Some(n) = spec.stall_steps {
+        ck.count(&key("stall_steps"), n as usize, 1, u32::MAX as usize)?;
+        s.stall_steps = n;
+    }
+    if let Some(b) = spec.terminal_landing {
+        s.terminal_landing = b;
+    }
+    s.validate().map_err(|e| ck.error("simulate.pvc", e.to_string()))?;
+    Ok(s)
+}
+
+impl SimSetup {
+    /// The time limit of a run on `nominal` (s).
+    pub fn time_limit(&self, nominal: &Nominal<'_>) -> f64 {
+        self.t_max.unwrap_or_else(|| default_t_max(nominal.traversal_time))
+    }
+
+    /// Runs the closed loop PVC → thesis controller → plant from rest at `f(s0)`, each period
+    /// handed to `sink`; `progress(σ)` after each period. Returns the run's metrics.
+    pub fn run<S: Sink>(
+        &self,
+        path: &JointPath,
+        inputs: &Inputs,
+        nominal: &Nominal<'_>,
+        sink: &mut S,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<RunMetrics, SetupError> {
+        let err = |e: &dyn std::fmt::Display| SetupError(e.to_string());
+        let t_max = self.time_limit(nominal);
+        if t_max / self.pvc.h > MAX_PERIODS {
+            return Err(SetupError(format!("t_max = {t_max} s is more than {MAX_PERIODS:e} periods of h")));
+        }
+        let n = path.dof();
+        let profile = Profile::new(nominal.s, nominal.v1, nominal.v2).map_err(|e| err(&format!("profile {e:?}")))?;
+        let (s0, _) = profile.s_range();
+        let (mut q0, mut dq, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        path.eval(s0, &mut q0, &mut dq, &mut ddq);
+        let p = &self.plant;
+        let controller = ThesisController::new(&p.gain, &p.time_constant, &self.pid).map_err(|e| err(&e))?;
+        let mut plant = JointPlant::new(&p.gain, &p.time_constant, &q0)
+            .and_then(|pl| pl.with_gain_factors(&p.gain_factor))
+            .and_then(|pl| pl.with_input_limits(&inputs.min, &inputs.max))
+            .map_err(|e| err(&e))?;
+        if let Some((nq, nqd, seed)) = &p.noise {
+            plant = plant.with_noise(nq, nqd, *seed).map_err(|e| err(&e))?;
+        }
+        let pvc = Pvc::new(self.pvc, profile.s_range()).map_err(|e| err(&e))?;
+        let t_star = nominal.t_star();
+        let settings =
+            LoopSettings { t_max, settle_time: self.settle_time, t_star: Some(t_star), ..LoopSettings::default() };
+        let mut cl =
+            ClosedLoop::new(pvc, profile, path, controller, plant, self.kinematics, &inputs.min, &inputs.max, settings)
+                .map_err(|e| err(&e))?;
+        while !cl.done() {
+            cl.step(sink);
+            progress(cl.pvc().sigma());
+        }
+        Ok(*cl.metrics())
+    }
+}
