@@ -18,7 +18,7 @@ SOCP, checks). Figures and the command that reproduced them: benches/README.md.
 
 Usage (from the workspace root, venv from benches/peers-requirements.txt):
 
-    cargo build --release -p pvc-opt --example solve_problem
+    cargo build --release -p pvc-benches --example solve_problem
     /work/tgt/solverbench-venv/bin/python benches/compare_peers.py --intervals 100 1000 10000
 """
 

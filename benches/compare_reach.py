@@ -19,7 +19,7 @@ call, as in compare_peers.py); pvc's "sweep" column is `reach::solve` on prebuil
 Usage (workspace root; venv: python3 -m venv /work/tgt/reach-venv &&
 /work/tgt/reach-venv/bin/pip install numpy scipy toppra copp-py):
 
-    cargo build --release -p pvc-opt --example reach_problem --example solve_problem
+    cargo build --release -p pvc-benches --example reach_problem --example solve_problem
     /work/tgt/reach-venv/bin/python benches/compare_reach.py --intervals 100 1000 10000 --socp
 """
 

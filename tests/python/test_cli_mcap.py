@@ -71,7 +71,7 @@ EXPECTED_SCHEMAS = {
 
 
 def test_thesis_2axis_log_matches_its_summary(tmp_path):
-    path, summary = _simulate(tmp_path, "thesis_2axis.toml", "--intervals", "60")
+    path, summary = _simulate(tmp_path, "01_thesis_2axis.toml", "--intervals", "60")
     stats, metadata, messages = _read(path)
     topics = _by_topic(messages)
 
@@ -125,13 +125,13 @@ def test_thesis_2axis_log_matches_its_summary(tmp_path):
     logs = [d for *_, d in topics["/log"]]
     assert logs[0]["message"].startswith("started") and logs[-1]["message"].startswith("reached the end")
     assert all(d["level"] in (1, 2, 3, 4, 5) and d["name"] == "pvc" for d in logs)
-    assert metadata["pvc"]["problem"] == (REPO / "examples" / "thesis_2axis.toml").read_text()
+    assert metadata["pvc"]["problem"] == (REPO / "examples" / "01_thesis_2axis.toml").read_text()
     assert metadata["pvc"]["unit:/pvc/state.sigma_dot"] == "1/s"
     assert float(metadata["summary"]["traversal_time"]) == pytest.approx(t_end)
 
 
 def test_irb140_tcp_error_matches_its_summary(tmp_path):
-    path, summary = _simulate(tmp_path, "irb140.toml", "--intervals", "40", "--model-error", "1=0.8")
+    path, summary = _simulate(tmp_path, "02_irb140.toml", "--intervals", "40", "--model-error", "1=0.8")
     _, _, messages = _read(path)
     topics = _by_topic(messages)
     assert set(topics) == set(EXPECTED_SCHEMAS)
@@ -146,7 +146,7 @@ def test_irb140_tcp_error_matches_its_summary(tmp_path):
 
 
 def test_a_failed_run_leaves_a_readable_log_with_the_error_last(tmp_path):
-    path, summary = _simulate(tmp_path, "thesis_2axis.toml", "--intervals", "40", "--t-max", "0.5", expect=4)
+    path, summary = _simulate(tmp_path, "01_thesis_2axis.toml", "--intervals", "40", "--t-max", "0.5", expect=4)
     stats, metadata, messages = _read(path)
     logs = [d for _, ch, _, d in messages if ch.topic == "/log"]
     assert logs[-1]["level"] == 4 and "did not reach the end" in logs[-1]["message"]

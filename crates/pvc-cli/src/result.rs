@@ -191,7 +191,7 @@ impl ResultFile {
             return Err(bad(format!("format `{}`, expected `{FORMAT}`", r.format)));
         }
         if let Err(e) = pvc_core::profile::Profile::new(&r.s, &r.v1, &r.v2) {
-            return Err(bad(format!("profile tables s, v1, v2 are not usable: {e:?}")));
+            return Err(bad(pvc_spec::simulate::profile_message(e)));
         }
         if let Err(e) = TimeLaw::new(&r.s, &r.b) {
             return Err(bad(format!("profile tables s, b are not usable: {e}")));

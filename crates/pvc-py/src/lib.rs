@@ -8,9 +8,9 @@ use pyo3::prelude::*;
 
 pub mod arrays;
 pub mod errors;
-pub mod log;
 pub mod models;
 pub mod paths;
+pub mod problem;
 pub mod pvc;
 pub mod simulate;
 pub mod solve;
@@ -28,6 +28,7 @@ fn _pvc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     paths::register(m)?;
+    problem::register(m)?;
     models::register(m)?;
     solve::register(m)?;
     pvc::register(m)?;

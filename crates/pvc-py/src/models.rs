@@ -2,7 +2,8 @@
 //! `JointModels`, `LinearDynamics`, `VelocityLimits`, `AccelerationLimits`, and
 //! `GridConstraint`, the generic form that takes the coefficients `m, c, d, g` of
 //! `lo ≤ m·s̈ + c·ṡ² + d·ṡ + g ≤ hi` on a grid as arrays (for a user's own dynamics from
-//! pinocchio, Drake or by hand).
+//! pinocchio, Drake or by hand): pvc-spec's `UserRows`, the same rows a problem file's
+//! `user_rows` constraint reads from a CSV.
 //!
 //! Every constructor validates eagerly, so a bad model raises `pvc.ModelError` where it is
 //! built, not later in `solve`. Units: SI and radians (inputs in the model's unit: N·m, or
@@ -15,10 +16,12 @@ use pvc_opt::error::ModelError as RustModelError;
 use pvc_opt::models::{
     AccelerationLimits as RAcc, JointModels as RJoint, LinearDynamics as RLin, VelocityLimits as RVel,
 };
-use pvc_opt::rows::{Constraint as RConstraint, PathPoint, Row, RowKind, RowLabel};
+use pvc_opt::names::UnknownName;
+use pvc_opt::rows::{Constraint as RConstraint, RowKind};
+use pvc_spec::UserRows;
 use pyo3::prelude::*;
 
-use crate::arrays::{matrix, ndim, require_finite, scalar_or_vector_n, to_py1, vector, Matrix};
+use crate::arrays::{matrix, ndim, scalar_or_vector_n, to_py1, vector, Matrix};
 use crate::errors::{guarded, input_err, ModelError};
 
 fn model_err(e: RustModelError) -> PyErr {
@@ -197,69 +200,11 @@ impl AccelerationLimits {
     }
 }
 
-/// Coefficients of `lo ≤ m·a + c·b + d·√b + g ≤ hi` given on a grid, interpolated linearly
-/// in `s` between grid points and held constant outside.
-#[derive(Debug)]
-pub struct GridRowsTable {
-    s: Vec<f64>,
-    n: usize,
-    /// Per grid point, per row: `[m, c, d, g, lo, hi]`.
-    coeffs: Vec<[f64; 6]>,
-    kind: RowKind,
-}
-
-impl GridRowsTable {
-    fn at(&self, s: f64) -> (usize, f64) {
-        let last = self.s.len() - 1;
-        let s = if s.is_nan() { self.s[0] } else { s.clamp(self.s[0], self.s[last]) };
-        let i = self.s.partition_point(|&x| x <= s).saturating_sub(1).min(last - 1);
-        (i, (s - self.s[i]) / (self.s[i + 1] - self.s[i]))
-    }
-}
-
-impl RConstraint for GridRowsTable {
-    fn num_rows(&self) -> usize {
-        self.n
-    }
-
-    fn rows(&self, point: &PathPoint<'_>, out: &mut Vec<Row>) {
-        let (i, t) = self.at(point.s);
-        for j in 0..self.n {
-            let (p, q) = (&self.coeffs[i * self.n + j], &self.coeffs[(i + 1) * self.n + j]);
-            let l = |k: usize| p[k] + t * (q[k] - p[k]);
-            // an infinite bound at one end: take the tighter (finite) one, never inf - inf
-            let lo = if p[4].is_finite() && q[4].is_finite() { l(4) } else { p[4].max(q[4]) };
-            let hi = if p[5].is_finite() && q[5].is_finite() { l(5) } else { p[5].min(q[5]) };
-            out.push(Row { m: l(0), c: l(1), d: l(2), g: l(3), lo, hi, label: RowLabel { kind: self.kind, joint: j } });
-        }
-    }
-
-    fn dof(&self) -> Option<usize> {
-        Some(self.n)
-    }
-
-    fn name(&self) -> &str {
-        "grid constraint"
-    }
-}
-
 /// The generic form: coefficients `m, c, d, g` of `lo ≤ m·s̈ + c·ṡ² + d·ṡ + g ≤ hi` given on a
 /// grid `s` (shape `(N+1,)`), each of shape `(N+1, n)`; `lo`, `hi` scalars, `(n,)` or `(N+1, n)`.
 #[pyclass(extends = Constraint, frozen, module = "pvc")]
 pub struct GridConstraint {
     s: Vec<f64>,
-}
-
-fn kind_from(name: &str) -> PyResult<RowKind> {
-    match name {
-        "input" => Ok(RowKind::Input),
-        "velocity" => Ok(RowKind::Velocity),
-        "acceleration" => Ok(RowKind::Acceleration),
-        "other" => Ok(RowKind::Other),
-        other => {
-            Err(input_err(format!("kind: expected 'input', 'velocity', 'acceleration' or 'other', got {other:?}")))
-        }
-    }
 }
 
 /// A bound given as a scalar, `(n,)` or `(N+1, n)`, expanded to `(N+1) × n`.
@@ -291,10 +236,6 @@ impl GridConstraint {
         if s.len() < 2 {
             return Err(input_err(format!("s: need at least 2 grid points, got {}", s.len())));
         }
-        require_finite(&s, "s")?;
-        if let Some(k) = (1..s.len()).find(|&k| s[k] <= s[k - 1]) {
-            return Err(input_err(format!("s: not strictly increasing at index {k} ({} after {})", s[k], s[k - 1])));
-        }
         let points = s.len();
         let mm = matrix(m, "m")?;
         let n = mm.cols;
@@ -308,31 +249,11 @@ impl GridConstraint {
         for (obj, name) in [(c, "c"), (d, "d"), (g, "g")] {
             tables.push(crate::arrays::matrix_shape(obj, name, points, n, "(like m)")?.data);
         }
-        for (t, name) in tables.iter().zip(["m", "c", "d", "g"]) {
-            if let Some(i) = t.iter().position(|x| !x.is_finite()) {
-                return Err(ModelError::new_err(format!(
-                    "{name}: non-finite value {} at grid index {}, joint {}",
-                    t[i],
-                    i / n,
-                    i % n
-                )));
-            }
-        }
-        let (lo, hi) = (bound_table(lo, "lo", points, n)?, bound_table(hi, "hi", points, n)?);
-        for i in 0..points * n {
-            if lo[i].is_nan() || hi[i].is_nan() || lo[i] >= hi[i] {
-                return Err(ModelError::new_err(format!(
-                    "grid index {}, joint {}: lower bound {} is not below upper bound {}",
-                    i / n,
-                    i % n,
-                    lo[i],
-                    hi[i]
-                )));
-            }
-        }
-        let coeffs =
-            (0..points * n).map(|i| [tables[0][i], tables[1][i], tables[2][i], tables[3][i], lo[i], hi[i]]).collect();
-        let table = GridRowsTable { s: s.clone(), n, coeffs, kind: kind_from(kind)? };
+        tables.push(bound_table(lo, "lo", points, n)?);
+        tables.push(bound_table(hi, "hi", points, n)?);
+        let kind: RowKind = kind.parse().map_err(|e: UnknownName| input_err(format!("kind {kind:?}: {e}")))?;
+        let t: [&[f64]; 6] = std::array::from_fn(|k| tables[k].as_slice());
+        let table = UserRows::new(s.clone(), n, t, kind).map_err(|e| ModelError::new_err(e.to_string()))?;
         Ok(Constraint::init(table).add_subclass(GridConstraint { s }))
     }
 

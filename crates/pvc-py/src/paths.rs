@@ -17,36 +17,7 @@ use pyo3::types::PyTuple;
 
 use crate::arrays::{count, matrix, to_py1, to_py2, vector, vector_n, vector_or_scalar};
 use crate::errors::{guarded, input_err, PathError};
-
-/// The Rust paths a Python `Path` can hold.
-#[derive(Debug)]
-pub enum PathKind {
-    Spline(CubicSpline),
-    Line(Line),
-}
-
-impl PathEval for PathKind {
-    fn dof(&self) -> usize {
-        match self {
-            PathKind::Spline(p) => p.dof(),
-            PathKind::Line(p) => p.dof(),
-        }
-    }
-
-    fn s_range(&self) -> (f64, f64) {
-        match self {
-            PathKind::Spline(p) => p.s_range(),
-            PathKind::Line(p) => p.s_range(),
-        }
-    }
-
-    fn eval(&self, s: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]) {
-        match self {
-            PathKind::Spline(p) => p.eval(s, q, dq, ddq),
-            PathKind::Line(p) => p.eval(s, q, dq, ddq),
-        }
-    }
-}
+pub use pvc_spec::JointPath;
 
 pub fn path_err(e: RustPathError) -> PyErr {
     PathError::new_err(e.to_string())
@@ -55,12 +26,21 @@ pub fn path_err(e: RustPathError) -> PyErr {
 /// A joint-space path `q = f(s)`; the base class of `Spline` and `Line`.
 #[pyclass(subclass, frozen, module = "pvc")]
 pub struct Path {
-    pub inner: Arc<PathKind>,
+    pub inner: Arc<JointPath>,
 }
 
 impl Path {
-    fn init(kind: PathKind) -> PyClassInitializer<Self> {
+    fn init(kind: JointPath) -> PyClassInitializer<Self> {
         PyClassInitializer::from(Path { inner: Arc::new(kind) })
+    }
+
+    /// A Python path object (a `Spline` or a `Line`) for `path`.
+    pub fn wrap(py: Python<'_>, path: JointPath) -> PyResult<Py<Path>> {
+        let obj = match path {
+            JointPath::Spline(_) => Py::new(py, Path::init(path).add_subclass(Spline))?.into_any(),
+            JointPath::Line(_) => Py::new(py, Path::init(path).add_subclass(LinePath))?.into_any(),
+        };
+        Ok(obj.bind(py).cast::<Path>()?.clone().unbind())
     }
 }
 
@@ -93,8 +73,8 @@ impl Path {
     fn __repr__(&self) -> String {
         let (s0, sf) = self.inner.s_range();
         match &*self.inner {
-            PathKind::Spline(p) => format!("Spline(dof={}, segments={}, s_range=({s0}, {sf}))", p.dof(), p.segments()),
-            PathKind::Line(p) => format!("Line(dof={})", p.dof()),
+            JointPath::Spline(p) => format!("Spline(dof={}, segments={}, s_range=({s0}, {sf}))", p.dof(), p.segments()),
+            JointPath::Line(p) => format!("Line(dof={})", p.dof()),
         }
     }
 }
@@ -146,7 +126,7 @@ fn boundary(
 }
 
 fn spline_object(py: Python<'_>, spline: CubicSpline) -> PyResult<Py<Spline>> {
-    Py::new(py, Path::init(PathKind::Spline(spline)).add_subclass(Spline))
+    Py::new(py, Path::init(JointPath::Spline(spline)).add_subclass(Spline))
 }
 
 #[pymethods]
@@ -226,8 +206,8 @@ impl Spline {
         let py = self_.py();
         let path = self_.as_super();
         match &*path.inner {
-            PathKind::Spline(s) => to_py1(py, s.breaks().to_vec()),
-            PathKind::Line(_) => to_py1(py, vec![0.0, 1.0]),
+            JointPath::Spline(s) => to_py1(py, s.breaks().to_vec()),
+            JointPath::Line(_) => to_py1(py, vec![0.0, 1.0]),
         }
     }
 
@@ -236,7 +216,7 @@ impl Spline {
     fn coefficients<'py>(self_: PyRef<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
         let py = self_.py();
         let path = self_.as_super();
-        let PathKind::Spline(s) = &*path.inner else {
+        let JointPath::Spline(s) = &*path.inner else {
             return Err(input_err("not a spline"));
         };
         let flat = to_py2(py, s.coeffs().to_vec(), 4)?;
@@ -338,7 +318,7 @@ impl LinePath {
     fn new(q0: &Bound<'_, PyAny>, q1: &Bound<'_, PyAny>) -> PyResult<PyClassInitializer<Self>> {
         let (q0, q1) = (vector(q0, "q0")?, vector(q1, "q1")?);
         let line = guarded("building a line", || Line::new(&q0, &q1).map_err(path_err))?;
-        Ok(Path::init(PathKind::Line(line)).add_subclass(LinePath))
+        Ok(Path::init(JointPath::Line(line)).add_subclass(LinePath))
     }
 }
 

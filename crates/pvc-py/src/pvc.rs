@@ -7,7 +7,9 @@
 
 use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pvc_core::profile::{Profile, ProfileError};
-use pvc_core::pvc::{BoundsPolicy, Integrator, Interpolation, Pvc, PvcOutput as ROutput, PvcSettings, Reason};
+use pvc_core::pvc::{Pvc, PvcOutput as ROutput, PvcSettings, Reason};
+use pvc_spec::check::Checker;
+use pvc_spec::schema::PvcSpec;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -17,33 +19,6 @@ use crate::solve::SolveResult;
 
 pub fn reason_name(r: Reason) -> &'static str {
     r.as_str()
-}
-
-fn policy(name: &str) -> PyResult<BoundsPolicy> {
-    match name {
-        "decelerate" => Ok(BoundsPolicy::Decelerate),
-        "pass_through" => Ok(BoundsPolicy::PassThrough),
-        "hardest_joint" => Ok(BoundsPolicy::HardestJoint),
-        o => Err(input_err(format!(
-            "bounds_policy: expected 'decelerate', 'pass_through' or 'hardest_joint', got {o:?}"
-        ))),
-    }
-}
-
-fn integrator(name: &str) -> PyResult<Integrator> {
-    match name {
-        "exact" => Ok(Integrator::ExactConstantAcceleration),
-        "forward_euler" => Ok(Integrator::ForwardEuler),
-        o => Err(input_err(format!("integrator: expected 'exact' or 'forward_euler', got {o:?}"))),
-    }
-}
-
-fn interpolation(name: &str) -> PyResult<Interpolation> {
-    match name {
-        "squared_speed" => Ok(Interpolation::SquaredSpeed),
-        "linear" => Ok(Interpolation::Linear),
-        o => Err(input_err(format!("interpolation: expected 'squared_speed' or 'linear', got {o:?}"))),
-    }
 }
 
 /// Keyword names accepted as PVC settings (`PvcSettings` fields, plus `preset`).
@@ -64,74 +39,58 @@ pub const SETTING_NAMES: [&str; 14] = [
     "terminal_landing",
 ];
 
-/// `PvcSettings` from keyword arguments, starting from the defaults (or, with
-/// `preset="thesis"`, from `PvcSettings::thesis(alpha, k)`); unknown keys are an error.
-/// Keys in `skip` are left for the caller (e.g. `simulate`'s own arguments).
-pub fn settings_from(kwargs: Option<&Bound<'_, PyDict>>, skip: &[&str]) -> PyResult<PvcSettings> {
-    let get = |key: &str| -> Option<Bound<'_, PyAny>> { kwargs.and_then(|d| d.get_item(key).ok().flatten()) };
-    if let Some(d) = kwargs {
-        for key in d.keys() {
-            let key: String = key.extract()?;
-            if !SETTING_NAMES.contains(&key.as_str()) && !skip.contains(&key.as_str()) {
+/// The keys of `[simulate.pvc]` from keyword arguments over `base` (only their Python types
+/// are checked here; the values are checked once, by pvc-spec). Unknown keys are an error;
+/// keys in `skip` are left for the caller.
+pub fn pvc_spec_from(kwargs: Option<&Bound<'_, PyDict>>, base: PvcSpec, skip: &[&str]) -> PyResult<PvcSpec> {
+    let mut spec = base;
+    let Some(d) = kwargs else { return Ok(spec) };
+    for (key, value) in d.iter() {
+        let key: String = key.extract()?;
+        let number = || value.extract::<f64>().map_err(|_| input_err(format!("{key}: expected a number")));
+        let text = || value.extract::<String>().map_err(|_| input_err(format!("{key}: expected a string")));
+        match key.as_str() {
+            "preset" => spec.preset = Some(text()?),
+            "h" => spec.h = Some(number()?),
+            "alpha" => spec.alpha = Some(number()?),
+            "k" => spec.k = Some(number()?),
+            "sfeps" => spec.sfeps = Some(number()?),
+            "beta1_tolerance" => spec.beta1_tolerance = Some(number()?),
+            "stall_speed" => spec.stall_speed = Some(number()?),
+            "accel_limit" => spec.accel_limit = Some(number()?),
+            "bounds_policy" => spec.bounds_policy = Some(text()?),
+            "integrator" => spec.integrator = Some(text()?),
+            "interpolation" => spec.interpolation = Some(text()?),
+            "beta_filter_time_constant" => {
+                spec.beta_filter_time_constant = if value.is_none() { None } else { Some(number()?) }
+            }
+            "stall_steps" => {
+                let n: i64 = value.extract().map_err(|_| input_err("stall_steps: expected an integer"))?;
+                spec.stall_steps =
+                    Some(u32::try_from(count("stall_steps", n, 1)?).map_err(|_| input_err("stall_steps: too large"))?);
+            }
+            "terminal_landing" => {
+                spec.terminal_landing =
+                    Some(value.extract().map_err(|_| input_err("terminal_landing: expected a bool"))?)
+            }
+            k if skip.contains(&k) => {}
+            _ => {
                 return Err(input_err(format!(
                     "unknown setting {key:?}; PVC settings are: {}",
                     SETTING_NAMES.join(", ")
-                )));
+                )))
             }
         }
     }
-    let f = |key: &str| -> PyResult<Option<f64>> {
-        get(key).map(|v| v.extract::<f64>().map_err(|_| input_err(format!("{key}: expected a number")))).transpose()
-    };
-    let preset: String = match get("preset") {
-        Some(v) => v.extract().map_err(|_| input_err("preset: expected 'default' or 'thesis'"))?,
-        None => "default".into(),
-    };
-    let (alpha, k) = (f("alpha")?.unwrap_or(0.0), f("k")?.unwrap_or(0.0));
-    let mut st = match preset.as_str() {
-        "default" => PvcSettings { alpha, k, ..PvcSettings::default() },
-        "thesis" => PvcSettings::thesis(alpha, k),
-        o => return Err(input_err(format!("preset: expected 'default' or 'thesis', got {o:?}"))),
-    };
-    if let Some(v) = f("h")? {
-        st.h = v;
-    }
-    if let Some(v) = f("sfeps")? {
-        st.sfeps = v;
-    }
-    if let Some(v) = f("beta1_tolerance")? {
-        st.beta1_tolerance = v;
-    }
-    if let Some(v) = f("stall_speed")? {
-        st.stall_speed = v;
-    }
-    if let Some(v) = f("accel_limit")? {
-        st.accel_limit = v;
-    }
-    let text = |key: &str| -> PyResult<Option<String>> {
-        get(key).map(|v| v.extract::<String>().map_err(|_| input_err(format!("{key}: expected a string")))).transpose()
-    };
-    if let Some(v) = text("bounds_policy")? {
-        st.bounds_policy = policy(&v)?;
-    }
-    if let Some(v) = text("integrator")? {
-        st.integrator = integrator(&v)?;
-    }
-    if let Some(v) = text("interpolation")? {
-        st.interpolation = interpolation(&v)?;
-    }
-    if let Some(v) = get("beta_filter_time_constant") {
-        st.beta_filter_time_constant = if v.is_none() { None } else { f("beta_filter_time_constant")? };
-    }
-    if let Some(v) = get("stall_steps") {
-        let n: i64 = v.extract().map_err(|_| input_err("stall_steps: expected an integer"))?;
-        st.stall_steps = u32::try_from(count("stall_steps", n, 1)?).map_err(|_| input_err("stall_steps: too large"))?;
-    }
-    if let Some(v) = get("terminal_landing") {
-        st.terminal_landing = v.extract().map_err(|_| input_err("terminal_landing: expected a bool"))?;
-    }
-    st.validate().map_err(|e| ControllerError::new_err(e.to_string()))?;
-    Ok(st)
+    Ok(spec)
+}
+
+/// `PvcSettings` from keyword arguments over the Rust defaults (or `preset="thesis"`), checked
+/// by pvc-spec as a problem file's `[simulate.pvc]` is.
+pub fn settings_from(kwargs: Option<&Bound<'_, PyDict>>, skip: &[&str]) -> PyResult<PvcSettings> {
+    let spec = pvc_spec_from(kwargs, PvcSpec::default(), skip)?;
+    pvc_spec::simulate::pvc_settings(&spec, "", &Checker::arguments())
+        .map_err(|e| ControllerError::new_err(e.to_string()))
 }
 
 /// The profile tables, owned; [`PyPvc`] lends them to the PVC.
@@ -278,15 +237,9 @@ impl PyPvc {
     }
 }
 
-/// Why the profile tables were refused, in words.
+/// Why the profile tables were refused, in words (pvc-spec's message, the CLI's too).
 pub fn profile_message(e: ProfileError) -> String {
-    match e {
-        ProfileError::TooShort => "profile tables: need at least 2 grid points".into(),
-        ProfileError::LengthMismatch => "profile tables: s, v1 and v2 differ in length".into(),
-        ProfileError::NonFinite(i) => format!("profile tables: non-finite value at index {i}"),
-        ProfileError::NotIncreasing(i) => format!("profile tables: s not strictly increasing at index {i}"),
-        ProfileError::NegativeSpeed(i) => format!("profile tables: negative v1 at index {i}"),
-    }
+    pvc_spec::simulate::profile_message(e)
 }
 
 /// Reads a per-joint argument without copying when it is already a contiguous float64 array.

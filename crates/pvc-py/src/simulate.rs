@@ -1,50 +1,123 @@
 //! `pvc.simulate(result, ...)` → `pvc.Run`: the closed loop PVC → thesis controller (β-form,
-//! eq. 4.6–4.10) → thesis plant (`K/((T s + 1) s)` per joint, exact zero-order hold), run in
-//! Rust with the GIL released; and `Run.write_mcap(path)`, which logs the run with `pvc_log`
-//! in the same topic layout as `pvc-cli simulate --mcap`.
+//! eq. 4.6–4.10) → thesis plant (`K/((T s + 1) s)` per joint, exact zero-order hold), composed
+//! by pvc-spec (the CLI's loop) and run with the GIL released; and `Run.write_mcap(path)`,
+//! which logs the run with pvc-log's recorder, as `pvc-cli simulate --mcap` does.
 
 use std::sync::Arc;
 
 use numpy::{PyArray1, PyArray2};
-use pvc_core::closed_loop::{ClosedLoop, HintedPath, LoopSettings, Outcome, RunMetrics, StepRecord, REASONS};
-use pvc_core::controller::{PidGains, ThesisController};
-use pvc_core::kinematics::Irb140;
-use pvc_core::path::PathEval;
-use pvc_core::plant::JointPlant;
-use pvc_core::pvc::{Pvc, PvcSettings, Reason};
+use pvc_core::closed_loop::{NullSink, Outcome, RunMetrics, Sink, StepRecord, REASONS};
+use pvc_core::pvc::Reason;
+use pvc_log::{Recorder, RunInfo, RunLog, RunSummary};
 use pvc_opt::models::JointModels as RJoint;
 use pvc_opt::solution::Solution;
+use pvc_spec::check::Checker;
+use pvc_spec::simulate::setup;
+use pvc_spec::{Dynamics, Inputs, JointPath, Nominal, SimOverrides, SimSetup, Spec};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::arrays::{input_err, scalar_or_vector_n, to_py1, to_py2, vector_n};
 use crate::errors::{guarded, ControllerError};
 use crate::models::JointModels;
-use crate::paths::PathKind;
-use crate::pvc::{reason_name, settings_from};
+use crate::pvc::{pvc_spec_from, reason_name};
 use crate::solve::SolveResult;
 
-impl HintedPath for PathKind {
-    fn eval_hinted(&self, hint: &mut usize, s: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]) {
-        match self {
-            PathKind::Spline(sp) => *hint = sp.as_ref().eval_from(*hint, s, q, dq, ddq),
-            other => other.eval(s, q, dq, ddq),
-        }
+/// simulate(result, *, models=None, gain_factors=None, noise_std=None, seed=None,
+///          kp=None, ki=None, kv=None, kinematics="auto", t_max=None, settle_time=None,
+///          record=True, **pvc_settings) -> Run
+///
+/// The closed loop PVC -> thesis controller (eq. 4.6-4.10) -> thesis plant (K/((T s + 1) s)
+/// per joint, exact zero-order hold, inputs saturated at the models' bounds) on `result`'s
+/// profile, from rest at f(s0), run in Rust (pvc-spec, the loop `pvc-cli simulate` runs) with
+/// the GIL released. A result solved from a `pvc.Problem` takes the file's `[simulate]`;
+/// every keyword given replaces its key, every one left out takes the file's value, else the
+/// Rust default.
+///
+/// - models: the controller's and plant's pvc.JointModels (default: those solved with).
+/// - gain_factors: plant gain errors per joint (thesis Simulation 4: [0.8, 1, 1, 1, 1, 1]).
+/// - noise_std: measurement noise (rad, rad/s), seeded by `seed`.
+/// - kp, ki, kv: PID gains, scalars or per joint (default the thesis's §4.5).
+/// - kinematics: "auto" (IRB140 TCP error for 6 joints), "irb140" or None.
+/// - t_max: time limit in s (default 10 T + 1); settle_time: s simulated after the end.
+/// - record: keep the per-period arrays (False: metrics only).
+/// - **pvc_settings: as for pvc.Pvc (h, alpha, k, sfeps, bounds_policy, integrator, ...).
+///
+/// Raises pvc.ControllerError or pvc.InputError. Full reference: pvc/_pvc.pyi.
+#[pyfunction]
+#[pyo3(signature = (result, *, models=None, gain_factors=None, noise_std=None, seed=None,
+    kp=None, ki=None, kv=None, kinematics=Some("auto"), t_max=None, settle_time=None, record=true, **settings))]
+#[allow(clippy::too_many_arguments)]
+pub fn simulate(
+    py: Python<'_>,
+    result: PyRef<'_, SolveResult>,
+    models: Option<PyRef<'_, JointModels>>,
+    gain_factors: Option<&Bound<'_, PyAny>>,
+    noise_std: Option<(f64, f64)>,
+    seed: Option<u64>,
+    kp: Option<&Bound<'_, PyAny>>,
+    ki: Option<&Bound<'_, PyAny>>,
+    kv: Option<&Bound<'_, PyAny>>,
+    kinematics: Option<&str>,
+    t_max: Option<f64>,
+    settle_time: Option<f64>,
+    record: bool,
+    settings: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Run> {
+    let n = result.solution.dof;
+    let mut spec = result.spec.as_ref().map(|s| s.tables.simulate.clone()).unwrap_or_default();
+    spec.pvc = pvc_spec_from(settings, spec.pvc.clone(), &[])?;
+    let per_joint = |o: Option<&Bound<'_, PyAny>>, name: &str| -> PyResult<Option<Vec<f64>>> {
+        o.filter(|o| !o.is_none()).map(|o| scalar_or_vector_n(o, name, n)).transpose()
+    };
+    let c = &mut spec.controller;
+    c.kp = per_joint(kp, "kp")?.or(c.kp.take());
+    c.ki = per_joint(ki, "ki")?.or(c.ki.take());
+    c.kv = per_joint(kv, "kv")?.or(c.kv.take());
+    let p = &mut spec.plant;
+    if let Some(g) = gain_factors.filter(|o| !o.is_none()) {
+        p.gain_factor = Some(vector_n(g, "gain_factors", n)?);
     }
+    if let Some((sq, sqd)) = noise_std {
+        (p.noise_position, p.noise_velocity) = (Some(vec![sq]), Some(vec![sqd]));
+    }
+    p.seed = seed.or(p.seed);
+    spec.kinematics = match kinematics {
+        Some("auto") => spec.kinematics.take(),
+        Some(k) => Some(k.to_string()),
+        None => Some("none".into()),
+    };
+    spec.t_max = t_max.or(spec.t_max);
+    spec.settle_time = settle_time.or(spec.settle_time);
+    let (dynamics, inputs) = model_of(&result, models, n)?;
+    let ck = Checker::arguments();
+    let setup = setup(&spec, &SimOverrides::default(), Some(&dynamics), n, &ck).map_err(controller_err)?;
+    let (path, sol) = (result.path.clone(), result.solution.clone());
+    let rec = py.detach(|| guarded("simulating", || run_loop(&path, &sol, &setup, &inputs, record)))?;
+    Run::new(py, rec, setup, inputs, sol, result.spec.clone())
 }
 
-/// Most control periods `simulate` may run (t_max / h), against runs that would not end.
-pub const MAX_PERIODS: f64 = 5e7;
-
-/// Everything `simulate` needs besides the PVC settings.
-struct Setup {
-    models: RJoint,
-    gain_factors: Vec<f64>,
-    noise: Option<(f64, f64, u64)>,
-    pid: Vec<PidGains>,
-    irb140: bool,
-    loop_settings: LoopSettings,
-    record: bool,
+/// The controller's and plant's model, and its input limits: `models=`, else the problem
+/// file's, else the `JointModels` the result was solved with.
+fn model_of(r: &SolveResult, models: Option<PyRef<'_, JointModels>>, n: usize) -> PyResult<(Dynamics, Inputs)> {
+    let joint = |m: &RJoint| {
+        let d = Dynamics::JointModels { gain: m.k.clone(), time_constant: m.t.clone() };
+        (d, Inputs { min: m.u_min.clone(), max: m.u_max.clone(), unit: "rad/s".into() })
+    };
+    if let Some(m) = models {
+        if m.0.k.len() != n {
+            return Err(input_err(format!("models: written for {} joints, the path has {n}", m.0.k.len())));
+        }
+        return Ok(joint(&m.0));
+    }
+    if let Some(spec) = &r.spec {
+        if let (Some(d), Some(i)) = (&spec.lowered.dynamics, spec.inputs()) {
+            return Ok((d.clone(), i.clone()));
+        }
+    }
+    r.joint_models.as_ref().map(joint).ok_or_else(|| {
+        input_err("simulate: the result was not solved with pvc.JointModels; pass models=pvc.JointModels(...) for the controller and plant")
+    })
 }
 
 /// The records of a run, and its metrics.
@@ -57,136 +130,16 @@ fn controller_err(e: impl std::fmt::Display) -> PyErr {
     ControllerError::new_err(e.to_string())
 }
 
-fn run_loop(path: &PathKind, sol: &Solution, pvc: PvcSettings, st: &Setup) -> PyResult<Recorded> {
-    let n = path.dof();
-    let profile = sol.profile().map_err(|e| input_err(crate::pvc::profile_message(e)))?;
-    let (s0, _) = profile.s_range();
-    let (mut q0, mut dq, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    path.eval(s0, &mut q0, &mut dq, &mut ddq);
-    let m = &st.models;
-    let controller = ThesisController::new(&m.k, &m.t, &st.pid).map_err(controller_err)?;
-    let mut plant = JointPlant::new(&m.k, &m.t, &q0)
-        .and_then(|p| p.with_gain_factors(&st.gain_factors))
-        .and_then(|p| p.with_input_limits(&m.u_min, &m.u_max))
-        .map_err(controller_err)?;
-    if let Some((sq, sqd, seed)) = st.noise {
-        plant = plant.with_noise(&vec![sq; n], &vec![sqd; n], seed).map_err(controller_err)?;
-    }
-    let pvc = Pvc::new(pvc, profile.s_range()).map_err(controller_err)?;
-    let kin = st.irb140.then(Irb140::default);
-    let mut cl = ClosedLoop::new(pvc, profile, path, controller, plant, kin, &m.u_min, &m.u_max, st.loop_settings)
-        .map_err(controller_err)?;
+fn run_loop(path: &JointPath, sol: &Solution, setup: &SimSetup, inputs: &Inputs, record: bool) -> PyResult<Recorded> {
+    let nominal = Nominal::of(sol);
     let mut records = Vec::new();
-    let metrics = if st.record {
+    let metrics = if record {
         let mut sink = |r: &StepRecord| records.push(*r);
-        cl.run(&mut sink)
+        setup.run(path, inputs, &nominal, &mut sink, &mut |_| {})
     } else {
-        cl.run(&mut pvc_core::closed_loop::NullSink)
+        setup.run(path, inputs, &nominal, &mut NullSink, &mut |_| {})
     };
-    Ok(Recorded { records, metrics })
-}
-
-/// Thesis PID gains (§4.5): `K^P = 20`, `K^I = 1`, `K^V = 0.5` on joints 1–3 and 0.3 after.
-fn pid_gains(
-    n: usize,
-    kp: Option<&Bound<'_, PyAny>>,
-    ki: Option<&Bound<'_, PyAny>>,
-    kv: Option<&Bound<'_, PyAny>>,
-) -> PyResult<Vec<PidGains>> {
-    let read = |o: Option<&Bound<'_, PyAny>>, name: &str, default: &dyn Fn(usize) -> f64| -> PyResult<Vec<f64>> {
-        match o {
-            Some(o) if !o.is_none() => scalar_or_vector_n(o, name, n),
-            _ => Ok((0..n).map(default).collect()),
-        }
-    };
-    let kp = read(kp, "kp", &|_| 20.0)?;
-    let ki = read(ki, "ki", &|_| 1.0)?;
-    let kv = read(kv, "kv", &|j| if j < 3 { 0.5 } else { 0.3 })?;
-    Ok((0..n).map(|j| PidGains { kp: kp[j], ki: ki[j], kv: kv[j] }).collect())
-}
-
-/// simulate(result, *, models=None, gain_factors=None, noise_std=(0.0, 0.0), seed=0,
-///          kp=None, ki=None, kv=None, kinematics="auto", t_max=None, settle_time=0.0,
-///          record=True, **pvc_settings) -> Run
-///
-/// The closed loop PVC -> thesis controller (eq. 4.6-4.10) -> thesis plant (K/((T s + 1) s)
-/// per joint, exact zero-order hold, inputs saturated at the models' bounds) on `result`'s
-/// profile, from rest at f(s0), run in Rust with the GIL released.
-///
-/// - models: the controller's and plant's pvc.JointModels (default: those solved with).
-/// - gain_factors: plant gain errors per joint (thesis Simulation 4: [0.8, 1, 1, 1, 1, 1]).
-/// - noise_std: measurement noise (rad, rad/s), seeded by `seed`.
-/// - kp, ki, kv: PID gains, scalars or per joint (default 20, 1, 0.5 on joints 1-3 / 0.3).
-/// - kinematics: "auto" (IRB140 TCP error for 6 joints), "irb140" or None.
-/// - t_max: time limit in s (default 10 T + 1); settle_time: s simulated after the end.
-/// - record: keep the per-period arrays (False: metrics only).
-/// - **pvc_settings: as for pvc.Pvc (h, alpha, k, sfeps, bounds_policy, integrator, ...).
-///
-/// Raises pvc.ControllerError or pvc.InputError. Full reference: pvc/_pvc.pyi.
-#[pyfunction]
-#[pyo3(signature = (result, *, models=None, gain_factors=None, noise_std=(0.0, 0.0), seed=0,
-    kp=None, ki=None, kv=None, kinematics="auto", t_max=None, settle_time=0.0, record=true, **settings))]
-#[allow(clippy::too_many_arguments)]
-pub fn simulate(
-    py: Python<'_>,
-    result: PyRef<'_, SolveResult>,
-    models: Option<PyRef<'_, JointModels>>,
-    gain_factors: Option<&Bound<'_, PyAny>>,
-    noise_std: (f64, f64),
-    seed: u64,
-    kp: Option<&Bound<'_, PyAny>>,
-    ki: Option<&Bound<'_, PyAny>>,
-    kv: Option<&Bound<'_, PyAny>>,
-    kinematics: Option<&str>,
-    t_max: Option<f64>,
-    settle_time: f64,
-    record: bool,
-    settings: Option<&Bound<'_, PyDict>>,
-) -> PyResult<Run> {
-    let pvc = settings_from(settings, &[])?;
-    let n = result.solution.dof;
-    let models = match models {
-        Some(m) => m.0.clone(),
-        None => result.joint_models.clone().ok_or_else(|| {
-            input_err("simulate: the result was not solved with pvc.JointModels; pass models=pvc.JointModels(...) for the controller and plant")
-        })?,
-    };
-    if models.k.len() != n {
-        return Err(input_err(format!("models: written for {} joints, the path has {n}", models.k.len())));
-    }
-    let gain_factors = match gain_factors {
-        Some(g) => vector_n(g, "gain_factors", n)?,
-        None => vec![1.0; n],
-    };
-    let irb140 = match kinematics {
-        Some("auto") => n == 6,
-        Some("irb140") if n == 6 => true,
-        Some("irb140") => return Err(input_err(format!("kinematics='irb140' needs 6 joints, the path has {n}"))),
-        None | Some("none") => false,
-        Some(o) => return Err(input_err(format!("kinematics: expected 'auto', 'irb140' or None, got {o:?}"))),
-    };
-    let t_limit = t_max.unwrap_or(10.0 * result.solution.traversal_time + 1.0);
-    if t_limit.is_finite() && t_limit / pvc.h > MAX_PERIODS {
-        return Err(input_err(format!(
-            "t_max = {t_limit} s at h = {} s would allow {:.3e} periods, more than {MAX_PERIODS:e}: lower t_max or raise h",
-            pvc.h,
-            t_limit / pvc.h
-        )));
-    }
-    let (sq, sqd) = noise_std;
-    let t_star = result.solution.time_optimal;
-    let setup = Setup {
-        models,
-        gain_factors,
-        noise: (sq != 0.0 || sqd != 0.0).then_some((sq, sqd, seed)),
-        pid: pid_gains(n, kp, ki, kv)?,
-        irb140,
-        loop_settings: LoopSettings { t_max: t_limit, settle_time, t_star: Some(t_star), ..LoopSettings::default() },
-        record,
-    };
-    let (path, sol) = (result.path.clone(), result.solution.clone());
-    let rec = py.detach(|| guarded("simulating", || run_loop(&path, &sol, pvc, &setup)))?;
-    Run::new(py, rec, &setup, sol, pvc)
+    Ok(Recorded { records, metrics: metrics.map_err(controller_err)? })
 }
 
 /// A simulated run. Per-period arrays as attributes (t, sigma, sigma_dot, sigma_ddot, gamma,
@@ -198,33 +151,59 @@ pub struct Run {
     records: Vec<StepRecord>,
     metrics: RunMetrics,
     solution: Arc<Solution>,
-    u_min: Vec<f64>,
-    u_max: Vec<f64>,
-    pvc: PvcSettings,
+    setup: SimSetup,
+    inputs: Inputs,
+    spec: Option<Arc<Spec>>,
     arrays: Py<PyDict>,
 }
 
 fn outcome_name(o: Option<Outcome>) -> &'static str {
-    match o {
-        Some(Outcome::ReachedEnd) => "reached_end",
-        Some(Outcome::TimeLimit) => "time_limit",
-        Some(Outcome::Stalled) => "stalled",
-        None => "running",
-    }
+    o.map_or("running", Outcome::as_str)
 }
 
 impl Run {
-    fn new(py: Python<'_>, rec: Recorded, st: &Setup, solution: Arc<Solution>, pvc: PvcSettings) -> PyResult<Self> {
+    fn new(
+        py: Python<'_>,
+        rec: Recorded,
+        setup: SimSetup,
+        inputs: Inputs,
+        solution: Arc<Solution>,
+        spec: Option<Arc<Spec>>,
+    ) -> PyResult<Self> {
         let arrays = record_arrays(py, &rec.records)?;
-        Ok(Self {
-            records: rec.records,
-            metrics: rec.metrics,
-            solution,
-            u_min: st.models.u_min.clone(),
-            u_max: st.models.u_max.clone(),
-            pvc,
-            arrays: arrays.unbind(),
-        })
+        let (records, metrics) = (rec.records, rec.metrics);
+        Ok(Self { records, metrics, solution, setup, inputs, spec, arrays: arrays.unbind() })
+    }
+
+    /// Logs the run with pvc-log's recorder, exactly as `pvc-cli simulate --mcap` does.
+    fn log(&self, path: &std::path::Path, command: &str) -> Result<std::path::PathBuf, pvc_log::LogError> {
+        let info = match &self.spec {
+            Some(spec) => spec.run_info(command),
+            None => RunInfo {
+                command: command.to_string(),
+                joints: self.solution.dof,
+                input_unit: self.inputs.unit.clone(),
+                ..RunInfo::default()
+            },
+        };
+        let mut log = RunLog::create(path, &info)?;
+        let nominal = Nominal::of(&self.solution);
+        let (lo, hi) = (&self.inputs.min, &self.inputs.max);
+        let mut rec = Recorder::new(Some(&mut log), nominal.points(), lo, hi, NullSink);
+        rec.started(nominal.traversal_time, nominal.t_star(), &self.setup.pvc);
+        for r in &self.records {
+            rec.record(r);
+        }
+        let failure = rec.end(&self.metrics, nominal.t_star(), nominal.sf(), self.setup.time_limit(&nominal));
+        let (_, limiting, error) = rec.into_parts();
+        if let Some(e) = error {
+            return Err(e);
+        }
+        let t_star = nominal.t_star();
+        let summary =
+            RunSummary::new(&self.metrics, t_star, nominal.traversal_time, &limiting, failure, &self.inputs.unit);
+        log.summary(summary.entries())?;
+        log.finish()
     }
 }
 
@@ -341,16 +320,8 @@ impl Run {
         if self.records.is_empty() {
             return Err(input_err("write_mcap: the run was simulated with record=False; nothing to write"));
         }
-        let log = crate::log::RunData {
-            records: &self.records,
-            metrics: &self.metrics,
-            solution: &self.solution,
-            u_min: &self.u_min,
-            u_max: &self.u_max,
-            pvc: &self.pvc,
-            command,
-        };
-        let out = py.detach(|| guarded("writing MCAP", || crate::log::write(&path, &log)))?;
+        let log_err = |e: pvc_log::LogError| crate::errors::LogError::new_err(e.to_string());
+        let out = py.detach(|| guarded("writing MCAP", || self.log(&path, command).map_err(log_err)))?;
         Ok(out.display().to_string())
     }
     fn __repr__(&self) -> String {

@@ -7,20 +7,24 @@
 use std::sync::Arc;
 
 use numpy::{PyArray1, PyArray2};
-use pvc_opt::rows::{Constraint as RConstraint, RowKind, RowLabel};
-use pvc_opt::solution::{BackendUsed, Solution};
+use pvc_core::path::PathEval;
+use pvc_opt::names::UnknownName;
+use pvc_opt::rows::{Constraint as RConstraint, RowLabel};
+use pvc_opt::solution::Solution;
 use pvc_opt::trajectory::{sample_profile, Trajectory as RTrajectory};
 use pvc_opt::{
-    Backend, Problem, RefinementOutcome, RefinementSettings, SmoothingSettings, SolveError as RSolveError,
+    Backend, Problem as Problem_, RefinementOutcome, RefinementSettings, SmoothingSettings, SolveError as RSolveError,
     SolveSettings, SolveStatus,
 };
+use pvc_spec::Spec;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
 use crate::arrays::{count, require_finite, to_py1, to_py2, vector};
 use crate::errors::{guarded, input_err, InfeasibleError, ModelError, SolveError};
 use crate::models::{Constraint, GridConstraint, JointModels};
-use crate::paths::{Path, PathKind};
+use crate::paths::{JointPath, Path};
+use crate::problem::Problem;
 use pvc_opt::models::JointModels as RJoint;
 
 /// Maps a solver error to the Python class that says what went wrong, with its message.
@@ -36,33 +40,8 @@ pub fn solve_err(e: RSolveError) -> PyErr {
     }
 }
 
-/// `CamelCase` → `snake_case`, for enum names given to Python as strings.
-pub fn snake(name: &str) -> String {
-    let mut out = String::with_capacity(name.len() + 4);
-    for (i, ch) in name.chars().enumerate() {
-        if ch.is_ascii_uppercase() {
-            if i > 0 {
-                out.push('_');
-            }
-            out.push(ch.to_ascii_lowercase());
-        } else {
-            out.push(ch);
-        }
-    }
-    out
-}
-
-fn kind_name(kind: RowKind) -> &'static str {
-    match kind {
-        RowKind::Input => "input",
-        RowKind::Velocity => "velocity",
-        RowKind::Acceleration => "acceleration",
-        RowKind::Other => "other",
-    }
-}
-
 fn label_tuple(l: &RowLabel) -> (&'static str, usize) {
-    (kind_name(l.kind), l.joint)
+    (l.kind.as_str(), l.joint)
 }
 
 /// Settings of the smoothing stage (thesis §4.3): with `T <= (1 + epsilon) T*`, minimise the
@@ -73,11 +52,26 @@ pub struct Smoothing(pub SmoothingSettings);
 
 #[pymethods]
 impl Smoothing {
+    /// Every argument left out takes `SmoothingSettings::default()` (Rust).
     #[new]
-    #[pyo3(signature = (epsilon=0.02, *, weight_acceleration=1.0, weight_input=1.0, max_iterations=4))]
-    fn new(epsilon: f64, weight_acceleration: f64, weight_input: f64, max_iterations: i64) -> PyResult<Self> {
-        let max_iterations = count("max_iterations", max_iterations, 1)?;
-        Ok(Smoothing(SmoothingSettings { epsilon, weight_acceleration, weight_input, max_iterations }))
+    #[pyo3(signature = (epsilon=None, *, weight_acceleration=None, weight_input=None, max_iterations=None))]
+    fn new(
+        epsilon: Option<f64>,
+        weight_acceleration: Option<f64>,
+        weight_input: Option<f64>,
+        max_iterations: Option<i64>,
+    ) -> PyResult<Self> {
+        let d = SmoothingSettings::default();
+        let max_iterations = match max_iterations {
+            Some(m) => count("max_iterations", m, 1)?,
+            None => d.max_iterations,
+        };
+        Ok(Smoothing(SmoothingSettings {
+            epsilon: epsilon.unwrap_or(d.epsilon),
+            weight_acceleration: weight_acceleration.unwrap_or(d.weight_acceleration),
+            weight_input: weight_input.unwrap_or(d.weight_input),
+            max_iterations,
+        }))
     }
     /// Allowed relative increase of the traversal time (default 0.02, the thesis's 2 %).
     #[getter]
@@ -94,7 +88,7 @@ impl Smoothing {
     fn weight_input(&self) -> f64 {
         self.0.weight_input
     }
-    /// Convex solves at most where velocity-linear terms exist (default 4).
+    /// Convex solves at most where velocity-linear terms exist (default 2).
     #[getter]
     fn max_iterations(&self) -> usize {
         self.0.max_iterations
@@ -108,12 +102,9 @@ impl Smoothing {
     }
 }
 
-/// `smoothing=`: None/False (off), True (defaults), a float (epsilon) or a `Smoothing`.
-fn smoothing_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<SmoothingSettings>> {
-    let Some(obj) = obj else { return Ok(None) };
-    if obj.is_none() {
-        return Ok(None);
-    }
+/// `smoothing=`: False (off), True (defaults), a float (epsilon) or a `Smoothing`; `obj` is
+/// given.
+fn smoothing_arg(obj: &Bound<'_, PyAny>) -> PyResult<Option<SmoothingSettings>> {
     if let Ok(s) = obj.cast::<Smoothing>() {
         return Ok(Some(s.get().0));
     }
@@ -126,11 +117,9 @@ fn smoothing_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<SmoothingSet
     Err(input_err("smoothing: expected None, a bool, a float (epsilon) or pvc.Smoothing(...)"))
 }
 
-/// `refinement=`: None or True (the defaults: target 1e-3, 4 rounds, 20 000 intervals),
-/// False (solve on the grid given only), or a dict with any of `target`, `max_rounds`,
-/// `max_intervals`.
-fn refinement_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<RefinementSettings>> {
-    let Some(obj) = obj.filter(|o| !o.is_none()) else { return Ok(Some(RefinementSettings::default())) };
+/// `refinement=`: True (`RefinementSettings::default()`), False (solve on the grid given
+/// only), or a dict with any of `target`, `max_rounds`, `max_intervals`; `obj` is given.
+fn refinement_arg(obj: &Bound<'_, PyAny>) -> PyResult<Option<RefinementSettings>> {
     if let Ok(b) = obj.cast::<pyo3::types::PyBool>() {
         return Ok(b.is_true().then(RefinementSettings::default));
     }
@@ -159,12 +148,7 @@ fn refinement_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<RefinementS
 }
 
 fn backend_arg(name: &str) -> PyResult<Backend> {
-    match name {
-        "auto" => Ok(Backend::Auto),
-        "socp" => Ok(Backend::Socp),
-        "reachability" => Ok(Backend::Reachability),
-        other => Err(input_err(format!("backend: expected 'auto', 'socp' or 'reachability', got {other:?}"))),
-    }
+    name.parse().map_err(|e: UnknownName| input_err(format!("backend {name:?}: {e}")))
 }
 
 /// Flattens `*constraints` (each a `pvc.Constraint` or a list/tuple of them).
@@ -220,11 +204,11 @@ fn grid_arg(obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     Ok(s)
 }
 
-/// Largest grid a solve accepts from Python (memory: ~1 kB per interval and constraint row).
-pub const MAX_INTERVALS: i64 = 10_000_000;
+/// Largest grid a solve accepts (pvc-spec's limit, the same as a problem file's).
+pub const MAX_INTERVALS: i64 = pvc_spec::settings::MAX_INTERVALS as i64;
 
-/// Largest `dense_factor` (the check evaluates every row `N × dense_factor` times).
-pub const MAX_DENSE_FACTOR: i64 = 10_000;
+/// Largest `dense_factor` (pvc-spec's limit).
+pub const MAX_DENSE_FACTOR: i64 = pvc_spec::settings::MAX_DENSE_FACTOR as i64;
 
 /// A count in `1..=max`.
 fn capped(name: &str, v: i64, max: i64) -> PyResult<usize> {
@@ -234,33 +218,73 @@ fn capped(name: &str, v: i64, max: i64) -> PyResult<usize> {
     count(name, v, 1)
 }
 
-/// solve(path, *constraints, intervals=None, grid=None, s_dot_start=0.0, s_dot_end=0.0,
-///       smoothing=None, refinement=None, backend="auto", dense_factor=10, ...) -> Result
+/// The keyword settings of `solve`; each left out (None) keeps the base settings: the
+/// problem file's, or `SolveSettings::default()` (Rust).
+pub struct SettingArgs<'a, 'py> {
+    pub intervals: Option<i64>,
+    pub smoothing: Option<&'a Bound<'py, PyAny>>,
+    pub refinement: Option<&'a Bound<'py, PyAny>>,
+    pub backend: Option<&'a str>,
+    pub dense_factor: Option<i64>,
+    pub scp_tolerance: Option<f64>,
+    pub scp_max_iterations: Option<i64>,
+    pub max_clarabel_iterations: Option<i64>,
+    pub solver_tolerance: Option<f64>,
+    pub accept_almost_solved: Option<bool>,
+    pub feasibility_tolerance: Option<f64>,
+}
+
+impl SettingArgs<'_, '_> {
+    /// `base` with every given setting replaced.
+    fn apply(&self, mut st: SolveSettings) -> PyResult<SolveSettings> {
+        if let Some(n) = self.intervals {
+            st.intervals = capped("intervals", n, MAX_INTERVALS)?;
+        }
+        if let Some(o) = self.smoothing.filter(|o| !o.is_none()) {
+            st.smoothing = smoothing_arg(o)?;
+        }
+        if let Some(o) = self.refinement.filter(|o| !o.is_none()) {
+            st.refinement = refinement_arg(o)?;
+        }
+        if let Some(b) = self.backend {
+            st.backend = backend_arg(b)?;
+        }
+        if let Some(f) = self.dense_factor {
+            st.dense_factor = capped("dense_factor", f, MAX_DENSE_FACTOR)?;
+        }
+        st.scp_tolerance = self.scp_tolerance.unwrap_or(st.scp_tolerance);
+        if let Some(n) = self.scp_max_iterations {
+            st.scp_max_iterations = count("scp_max_iterations", n, 1)?;
+        }
+        if let Some(n) = self.max_clarabel_iterations {
+            st.max_clarabel_iterations = u32::try_from(count("max_clarabel_iterations", n, 1)?)
+                .map_err(|_| input_err("max_clarabel_iterations: too large"))?;
+        }
+        st.solver_tolerance = self.solver_tolerance.unwrap_or(st.solver_tolerance);
+        st.accept_almost_solved = self.accept_almost_solved.unwrap_or(st.accept_almost_solved);
+        st.feasibility_tolerance = self.feasibility_tolerance.unwrap_or(st.feasibility_tolerance);
+        Ok(st)
+    }
+}
+
+/// solve(path_or_problem, *constraints, intervals=None, grid=None, s_dot_start=None,
+///       s_dot_end=None, smoothing=None, refinement=None, backend=None, dense_factor=None, ...)
+///       -> Result
 ///
 /// The minimum-time speed profile along `path` (a pvc.Path) under every constraint given
-/// (models and limits, or lists of them; at least one). Units: SI and radians.
-///
-/// - intervals: grid intervals N, uniform in s (default 1000); or grid: the grid itself
-///   (strictly increasing); with neither, a GridConstraint's own grid.
-/// - s_dot_start, s_dot_end: boundary path speeds in 1/s (rest to rest by default).
-/// - smoothing: None/False (off), True, a float epsilon or pvc.Smoothing(...): the second
-///   stage with T <= (1 + epsilon) T* (thesis §4.3).
-/// - refinement: None/True (default: split intervals until the dense check is within 1e-3
-///   of the bound, at most 4 rounds and 20 000 intervals), False (off) or a dict with
-///   `target`, `max_rounds`, `max_intervals`.
-/// - backend: "auto", "socp" or "reachability"; dense_factor: sub-intervals of the check
-///   between grid points (default 10); scp_tolerance (1e-6), scp_max_iterations (30),
-///   max_clarabel_iterations (200), solver_tolerance (1e-8), accept_almost_solved (True),
-///   feasibility_tolerance (1e-6).
+/// (models and limits, or lists of them; at least one) — or of a `pvc.Problem` loaded from a
+/// problem file (then no constraints: the file's; the result is the CLI's, bit for bit).
+/// Units: SI and radians. Every keyword left out (None) takes the problem file's value, else
+/// the Rust default (`pvc_opt::SolveSettings::default()`); see pvc/_pvc.pyi.
 ///
 /// Releases the GIL. Raises pvc.InfeasibleError (where and which joint), pvc.ModelError,
 /// pvc.SolveError, pvc.InputError. Full reference: pvc/_pvc.pyi.
 #[pyfunction]
 #[pyo3(signature = (
-    path, *constraints, intervals=None, grid=None, s_dot_start=0.0, s_dot_end=0.0, smoothing=None,
-    refinement=None, backend="auto", dense_factor=10, scp_tolerance=1e-6, scp_max_iterations=30,
-    max_clarabel_iterations=200, solver_tolerance=1e-8, accept_almost_solved=true,
-    feasibility_tolerance=1e-6
+    path, *constraints, intervals=None, grid=None, s_dot_start=None, s_dot_end=None, smoothing=None,
+    refinement=None, backend=None, dense_factor=None, scp_tolerance=None, scp_max_iterations=None,
+    max_clarabel_iterations=None, solver_tolerance=None, accept_almost_solved=None,
+    feasibility_tolerance=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn solve(
@@ -269,22 +293,44 @@ pub fn solve(
     constraints: &Bound<'_, PyTuple>,
     intervals: Option<i64>,
     grid: Option<&Bound<'_, PyAny>>,
-    s_dot_start: f64,
-    s_dot_end: f64,
+    s_dot_start: Option<f64>,
+    s_dot_end: Option<f64>,
     smoothing: Option<&Bound<'_, PyAny>>,
     refinement: Option<&Bound<'_, PyAny>>,
-    backend: &str,
-    dense_factor: i64,
-    scp_tolerance: f64,
-    scp_max_iterations: i64,
-    max_clarabel_iterations: i64,
-    solver_tolerance: f64,
-    accept_almost_solved: bool,
-    feasibility_tolerance: f64,
+    backend: Option<&str>,
+    dense_factor: Option<i64>,
+    scp_tolerance: Option<f64>,
+    scp_max_iterations: Option<i64>,
+    max_clarabel_iterations: Option<i64>,
+    solver_tolerance: Option<f64>,
+    accept_almost_solved: Option<bool>,
+    feasibility_tolerance: Option<f64>,
 ) -> PyResult<SolveResult> {
+    let args = SettingArgs {
+        intervals,
+        smoothing,
+        refinement,
+        backend,
+        dense_factor,
+        scp_tolerance,
+        scp_max_iterations,
+        max_clarabel_iterations,
+        solver_tolerance,
+        accept_almost_solved,
+        feasibility_tolerance,
+    };
+    if let Ok(p) = path.cast::<Problem>() {
+        if !constraints.is_empty() || grid.is_some() || s_dot_start.is_some() || s_dot_end.is_some() {
+            return Err(input_err(
+                "solve(problem): the constraints, grid and boundary speeds are the problem file's; \
+                 only settings (intervals, smoothing, backend, …) may be given",
+            ));
+        }
+        return solve_problem(py, &p.get().spec, &args);
+    }
     let path = path
         .cast::<Path>()
-        .map_err(|_| input_err("path: expected a pvc.Path (pvc.Spline, pvc.Line)"))?
+        .map_err(|_| input_err("path: expected a pvc.Path (pvc.Spline, pvc.Line) or a pvc.Problem"))?
         .get()
         .inner
         .clone();
@@ -292,27 +338,15 @@ pub fn solve(
     if cs.is_empty() {
         return Err(input_err("solve: give at least one constraint (a model or a limit)"));
     }
-    let settings = SolveSettings {
-        intervals: capped("intervals", intervals.unwrap_or(1000), MAX_INTERVALS)?,
-        backend: backend_arg(backend)?,
-        scp_tolerance,
-        scp_max_iterations: count("scp_max_iterations", scp_max_iterations, 1)?,
-        dense_factor: capped("dense_factor", dense_factor, MAX_DENSE_FACTOR)?,
-        smoothing: smoothing_arg(smoothing)?,
-        max_clarabel_iterations: u32::try_from(count("max_clarabel_iterations", max_clarabel_iterations, 1)?)
-            .map_err(|_| input_err("max_clarabel_iterations: too large"))?,
-        solver_tolerance,
-        accept_almost_solved,
-        feasibility_tolerance,
-        refinement: refinement_arg(refinement)?,
-    };
+    let settings = args.apply(SolveSettings::default())?;
     let grid = match (grid, intervals) {
         (Some(_), Some(_)) => return Err(input_err("solve: give either intervals or grid, not both")),
         (Some(g), None) => Some(grid_arg(g)?),
         (None, Some(_)) => None,
         (None, None) => grid_intervals,
     };
-    let mut problem = Problem::new(path.clone()).boundary_speeds(s_dot_start, s_dot_end);
+    let shared: Arc<dyn PathEval + Send + Sync> = path.clone();
+    let mut problem = Problem_::new(shared).boundary_speeds(s_dot_start.unwrap_or(0.0), s_dot_end.unwrap_or(0.0));
     for c in &cs {
         problem = problem.with_shared(c.clone());
     }
@@ -330,6 +364,17 @@ pub fn solve(
     Ok(result)
 }
 
+/// Solves a loaded problem file exactly as `pvc-cli solve` does (its problem, its settings
+/// with the given ones replaced).
+fn solve_problem(py: Python<'_>, spec: &Arc<Spec>, args: &SettingArgs<'_, '_>) -> PyResult<SolveResult> {
+    let settings = args.apply(spec.settings)?;
+    let solution = py.detach(|| guarded("solving", || pvc_opt::solve(&spec.problem, &settings).map_err(solve_err)))?;
+    let path = Arc::new(spec.path.path.clone());
+    let mut result = SolveResult::new(py, solution, path, spec.lowered.constraints.clone())?;
+    result.spec = Some(spec.clone());
+    Ok(result)
+}
+
 /// A solved speed profile on the grid s_0 < ... < s_N: arrays s, b, v1 (1/s), v2 (1/s²) at the
 /// nodes, a per interval, tau / tau_normalized (N+1, inputs); T (s), status, backend,
 /// iterations, solve_time (s), dense_violation, collocation_violation, refinement;
@@ -337,10 +382,12 @@ pub fn solve(
 #[pyclass(frozen, module = "pvc", name = "Result")]
 pub struct SolveResult {
     pub solution: Arc<Solution>,
-    pub path: Arc<PathKind>,
+    pub path: Arc<JointPath>,
     pub constraints: Vec<Arc<dyn RConstraint>>,
     /// The `JointModels` solved with, if any (the default models of `simulate`).
     pub joint_models: Option<RJoint>,
+    /// The problem file solved, if it came from one (its `[simulate]` is `simulate`'s).
+    pub spec: Option<Arc<Spec>>,
     arrays: ResultArrays,
 }
 
@@ -358,7 +405,7 @@ impl SolveResult {
     pub fn new(
         py: Python<'_>,
         sol: Solution,
-        path: Arc<PathKind>,
+        path: Arc<JointPath>,
         constraints: Vec<Arc<dyn RConstraint>>,
     ) -> PyResult<Self> {
         let nj = sol.tau_joints.len();
@@ -379,7 +426,7 @@ impl SolveResult {
             tau: matrix(&sol.tau)?,
             tau_normalized: matrix(&sol.tau_normalized)?,
         };
-        Ok(Self { solution: Arc::new(sol), path, constraints, joint_models: None, arrays })
+        Ok(Self { solution: Arc::new(sol), path, constraints, joint_models: None, spec: None, arrays })
     }
 }
 
@@ -445,16 +492,12 @@ impl SolveResult {
     /// How the last convex solve ended: "solved" or an accepted "almost_solved".
     #[getter]
     fn status(&self) -> String {
-        snake(&format!("{:?}", self.solution.status))
+        self.solution.status.to_string()
     }
     /// Which backend solved it: "socp", "scp" or "reachability".
     #[getter]
     fn backend(&self) -> &'static str {
-        match self.solution.backend {
-            BackendUsed::Socp => "socp",
-            BackendUsed::Scp => "scp",
-            BackendUsed::Reachability => "reachability",
-        }
+        self.solution.backend.as_str()
     }
     /// Interior-point iterations summed over every Clarabel solve (0 for reachability).
     #[getter]
@@ -495,7 +538,7 @@ impl SolveResult {
     /// Where the largest dense violation is: `(s, kind, joint)`, or None.
     #[getter]
     fn worst_violation(&self) -> Option<(f64, &'static str, usize)> {
-        self.solution.check.worst.map(|(s, l)| (s, kind_name(l.kind), l.joint))
+        self.solution.check.worst.map(|(s, l)| (s, l.kind.as_str(), l.joint))
     }
     /// Per node, the row closest to its bound as `(kind, joint)`, or None where nothing binds.
     #[getter]
@@ -522,14 +565,11 @@ impl SolveResult {
         let d = pyo3::types::PyDict::new(py);
         d.set_item("target", rf.target)?;
         d.set_item("rounds", rf.rounds)?;
-        let (outcome, error) = match &rf.outcome {
-            RefinementOutcome::TargetMet => ("target_met", None),
-            RefinementOutcome::MaxRounds => ("max_rounds", None),
-            RefinementOutcome::MaxIntervals => ("max_intervals", None),
-            RefinementOutcome::NoDenseCheck => ("no_dense_check", None),
-            RefinementOutcome::SolveFailed { error } => ("solve_failed", Some(error.clone())),
+        let error = match &rf.outcome {
+            RefinementOutcome::SolveFailed { error } => Some(error.clone()),
+            _ => None,
         };
-        d.set_item("outcome", outcome)?;
+        d.set_item("outcome", rf.outcome.as_str())?;
         d.set_item("error", error)?;
         let history: Vec<(usize, f64, f64)> =
             rf.history.iter().map(|r| (r.intervals, r.dense_max, r.traversal_time)).collect();

@@ -23,6 +23,7 @@ use pvc_opt::{Problem, Solution, SolveError, SolveSettings};
 pub mod check;
 pub mod constraints;
 mod csv_table;
+pub mod defaults;
 pub mod error;
 pub mod locate;
 pub mod path;
@@ -154,6 +155,18 @@ impl Spec {
     /// Unit of the model's inputs (`-` for a kinematic-only problem).
     pub fn input_unit(&self) -> &str {
         self.inputs().map_or("-", |i| i.unit.as_str())
+    }
+
+    /// Runs `[simulate]` on `solution` (as `pvc-cli simulate` does, without its log), each
+    /// period handed to `sink`.
+    pub fn simulate<S: pvc_core::closed_loop::Sink>(
+        &self,
+        solution: &Solution,
+        sink: &mut S,
+    ) -> Result<pvc_core::closed_loop::RunMetrics, simulate::SimulateError> {
+        let setup = self.simulation(&SimOverrides::default())?;
+        let inputs = self.inputs().ok_or(simulate::SimulateError::NoModel)?;
+        Ok(setup.run(&self.path.path, inputs, &Nominal::of(solution), sink, &mut |_| {})?)
     }
 
     /// The closed loop's parts from `[simulate]`, with `overrides` applied.

@@ -291,6 +291,10 @@ pub struct SimulateSpec {
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PvcSpec {
+    /// `default` (pvc-core's `PvcSettings::default()`) or `thesis` (`PvcSettings::thesis`:
+    /// the Simulink PVC of §4.4); the other keys override it.
+    #[serde(default)]
+    pub preset: Option<String>,
     /// Sample time `h` (s), in (0, 1].
     #[serde(default)]
     pub h: Option<f64>,

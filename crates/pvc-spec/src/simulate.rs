@@ -11,7 +11,7 @@ use pvc_core::irb140::{pid_gains, Irb140Options};
 use pvc_core::kinematics::Irb140;
 use pvc_core::path::PathEval;
 use pvc_core::plant::JointPlant;
-use pvc_core::profile::Profile;
+use pvc_core::profile::{Profile, ProfileError};
 use pvc_core::pvc::{BoundsPolicy, Integrator, Interpolation, Pvc, PvcSettings, MAX_DOF};
 
 use pvc_log::NominalPoint;
@@ -157,6 +157,31 @@ impl<'a> Nominal<'a> {
     }
 }
 
+/// Why profile tables were refused, in words.
+pub fn profile_message(e: ProfileError) -> String {
+    match e {
+        ProfileError::TooShort => "profile tables: need at least 2 grid points".into(),
+        ProfileError::LengthMismatch => "profile tables: s, v1 and v2 differ in length".into(),
+        ProfileError::NonFinite(i) => format!("profile tables: non-finite value at index {i}"),
+        ProfileError::NotIncreasing(i) => format!("profile tables: s not strictly increasing at index {i}"),
+        ProfileError::NegativeSpeed(i) => format!("profile tables: negative v1 at index {i}"),
+    }
+}
+
+/// Why [`crate::Spec::simulate`] could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum SimulateError {
+    /// `[simulate]` or the model is not admissible.
+    #[error(transparent)]
+    Spec(#[from] SpecError),
+    /// The loop could not be built.
+    #[error(transparent)]
+    Setup(#[from] SetupError),
+    /// The problem has no dynamics model.
+    #[error("the problem has no dynamics model to simulate")]
+    NoModel,
+}
+
 /// Why a run could not start.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("simulation setup: {0}")]
@@ -203,7 +228,7 @@ pub fn setup(
     let kinematics = kinematics(&spec, n, ck)?;
     ck.optional("simulate.t_max", spec.t_max, |x| x > 0.0, "> 0 s")?;
     ck.optional("simulate.settle_time", spec.settle_time, |x| x >= 0.0, "≥ 0 s")?;
-    let pvc = pvc_settings(&spec.pvc, ck)?;
+    let pvc = pvc_settings(&spec.pvc, "simulate.pvc.", ck)?;
     if let Some(t) = spec.t_max {
         periods(t, pvc.h, ck)?;
     }
@@ -282,10 +307,15 @@ fn kinematics(spec: &SimulateSpec, n: usize, ck: &Checker<'_>) -> Result<Option<
     }
 }
 
-/// `[simulate.pvc]` over `PvcSettings::default()`, checked by `PvcSettings::validate`.
-pub fn pvc_settings(spec: &PvcSpec, ck: &Checker<'_>) -> Result<PvcSettings, SpecError> {
-    let mut s = PvcSettings::default();
-    let key = |k: &str| format!("simulate.pvc.{k}");
+/// `[simulate.pvc]` over its preset (`PvcSettings::default()` unless `thesis`), checked by
+/// `PvcSettings::validate`. Keys are named `prefix` + key (`simulate.pvc.` in a file).
+pub fn pvc_settings(spec: &PvcSpec, prefix: &str, ck: &Checker<'_>) -> Result<PvcSettings, SpecError> {
+    let key = |k: &str| format!("{prefix}{k}");
+    let mut s = match spec.preset.as_deref() {
+        None | Some("default") => PvcSettings::default(),
+        Some("thesis") => PvcSettings::thesis(0.0, 0.0),
+        Some(other) => return Err(ck.unknown_name(&key("preset"), other, &["default", "thesis"])),
+    };
     let number = |k: &str, x: Option<f64>, ok: fn(f64) -> bool, what: &str, field: &mut f64| {
         if let Some(x) = x {
             ck.scalar(&key(k), x, ok, what)?;
@@ -320,7 +350,7 @@ pub fn pvc_settings(spec: &PvcSpec, ck: &Checker<'_>) -> Result<PvcSettings, Spe
     if let Some(b) = spec.terminal_landing {
         s.terminal_landing = b;
     }
-    s.validate().map_err(|e| ck.error("simulate.pvc", e.to_string()))?;
+    s.validate().map_err(|e| ck.error(prefix.trim_end_matches('.'), e.to_string()))?;
     Ok(s)
 }
 
@@ -346,7 +376,7 @@ impl SimSetup {
             return Err(SetupError(format!("t_max = {t_max} s is more than {MAX_PERIODS:e} periods of h")));
         }
         let n = path.dof();
-        let profile = Profile::new(nominal.s, nominal.v1, nominal.v2).map_err(|e| err(&format!("profile {e:?}")))?;
+        let profile = Profile::new(nominal.s, nominal.v1, nominal.v2).map_err(|e| SetupError(profile_message(e)))?;
         let (s0, _) = profile.s_range();
         let (mut q0, mut dq, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         path.eval(s0, &mut q0, &mut dq, &mut ddq);

@@ -253,60 +253,103 @@ class Smoothing:
 
     def __init__(
         self,
-        epsilon: float = 0.02,
+        epsilon: Optional[float] = None,
         *,
-        weight_acceleration: float = 1.0,
-        weight_input: float = 1.0,
-        max_iterations: int = 4,
+        weight_acceleration: Optional[float] = None,
+        weight_input: Optional[float] = None,
+        max_iterations: Optional[int] = None,
     ) -> None:
-        """epsilon: allowed relative increase of T (default 2 %, the thesis's); weights of the
-        two roughness sums relative to their time-optimal values; max_iterations: convex
-        solves at most where velocity-linear terms exist."""
+        """epsilon: allowed relative increase of T; weights of the two roughness sums relative
+        to their time-optimal values; max_iterations: convex solves at most where
+        velocity-linear terms exist. Each left out takes the Rust default
+        (``pvc.defaults()["smoothing.time_slack"]`` 0.02, ``…weight_acceleration`` 1,
+        ``…weight_input`` 1, ``…max_iterations`` 2)."""
     epsilon: float
     weight_acceleration: float
     weight_input: float
     max_iterations: int
 
 def solve(
-    path: Path,
+    path: Union[Path, Problem],
     *constraints: Union[Constraint, Sequence[Constraint]],
     intervals: Optional[int] = None,
     grid: Optional[ArrayLike] = None,
-    s_dot_start: float = 0.0,
-    s_dot_end: float = 0.0,
+    s_dot_start: Optional[float] = None,
+    s_dot_end: Optional[float] = None,
     smoothing: Union[None, bool, float, Smoothing] = None,
     refinement: Union[None, bool, dict[str, float]] = None,
-    backend: str = "auto",
-    dense_factor: int = 10,
-    scp_tolerance: float = 1e-6,
-    scp_max_iterations: int = 30,
-    max_clarabel_iterations: int = 200,
-    solver_tolerance: float = 1e-8,
-    accept_almost_solved: bool = True,
-    feasibility_tolerance: float = 1e-6,
+    backend: Optional[str] = None,
+    dense_factor: Optional[int] = None,
+    scp_tolerance: Optional[float] = None,
+    scp_max_iterations: Optional[int] = None,
+    max_clarabel_iterations: Optional[int] = None,
+    solver_tolerance: Optional[float] = None,
+    accept_almost_solved: Optional[bool] = None,
+    feasibility_tolerance: Optional[float] = None,
 ) -> Result:
-    """The minimum-time speed profile along ``path`` under every constraint given.
+    """The minimum-time speed profile along ``path`` under every constraint given — or of a
+    :class:`Problem` loaded from a problem file (then no constraints, grid or boundary speeds:
+    the file's; the result is ``pvc-cli solve``'s, bit for bit).
+
+    Every keyword left out (None) takes the problem file's value, else the Rust default
+    (``pvc_opt::SolveSettings::default()``; ``pvc.defaults()`` lists them by the problem
+    format's keys: ``grid.intervals`` 1000, ``grid.dense_factor`` 10, ``grid.backend``
+    "auto", ``solver.scp_tolerance`` 1e-5, …).
 
     constraints: models and limits (or lists of them), at least one.
-    intervals: grid intervals N, uniform in s (default 1000). grid: the grid itself instead
-    (strictly increasing, inside the path's range, need not be uniform); with neither, a
+    intervals: grid intervals N, uniform in s. grid: the grid itself instead (strictly
+    increasing, inside the path's range, need not be uniform); with neither, a
     GridConstraint's own grid is used if one is given. refinement: after the first solve,
     split the intervals where the dense check finds the limits broken between nodes and
-    re-solve — None or True (default: target 1e-3 of the bound, at most 4 rounds and 20 000
+    re-solve — True (the defaults: target 1e-3 of the bound, at most 4 rounds and 20 000
     intervals), False (solve on the first grid only), or a dict with any of ``target``,
     ``max_rounds``, ``max_intervals``; so ``Result.s`` may be non-uniform and longer than
     ``intervals + 1``. s_dot_start / s_dot_end: boundary path speeds in 1/s (rest to rest by
-    default). smoothing: None/False (off), True (Smoothing()), a float (its epsilon) or a
-    Smoothing. backend: "auto" (the exact reachability sweep where no velocity-linear term
-    and no smoothing, else Clarabel), "socp" or "reachability". dense_factor: sub-intervals
-    per interval of the check between grid points. scp_tolerance: SCP stops when T changes
-    by at most this fraction; scp_max_iterations caps it. max_clarabel_iterations,
-    solver_tolerance: Clarabel's limits. accept_almost_solved: accept Clarabel's
-    AlmostSolved when the check proves the constraints hold. feasibility_tolerance: largest
-    relative violation at a collocation point for a result to be returned.
+    default). smoothing: False (off, the default), True (Smoothing()), a float (its
+    epsilon) or a Smoothing. backend: "auto" (the exact reachability sweep where no
+    velocity-linear term and no smoothing, else Clarabel), "socp" or "reachability".
+    dense_factor: sub-intervals per interval of the check between grid points.
+    scp_tolerance: SCP stops when T changes by at most this fraction; scp_max_iterations
+    caps it. max_clarabel_iterations, solver_tolerance: Clarabel's limits.
+    accept_almost_solved: accept Clarabel's AlmostSolved when the check proves the
+    constraints hold. feasibility_tolerance: largest relative violation at a collocation
+    point for a result to be returned.
 
     Releases the GIL while it runs. Raises InfeasibleError (where and which joint),
     ModelError (joint counts), SolveError (settings, solver status), InputError."""
+
+class Problem:
+    """A problem file read, validated and lowered by the library (docs/problem-format.md):
+    the object ``pvc-cli`` solves. Pass it to :func:`solve`."""
+
+    @property
+    def name(self) -> str:
+        """The problem's ``name``, else its file."""
+    @property
+    def file(self) -> str: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def path(self) -> Path: ...
+    @property
+    def intervals(self) -> int:
+        """Grid intervals N it is solved on (before refinement)."""
+    @property
+    def input_unit(self) -> str:
+        """Unit of the model's inputs (``"-"`` without a model)."""
+    @property
+    def constraints(self) -> list[str]:
+        """The ``kind`` of each ``[[constraint]]``, in file order."""
+
+def load_problem(file: Union[str, PathLike[str]]) -> Problem:
+    """Reads and validates a TOML problem file (relative paths inside it are relative to its
+    directory). Raises InputError, PathError or ModelError naming the file, line, column and
+    key (``constraint[1].input_max``), joints as ``q1…qn``."""
+
+def defaults() -> dict[str, Union[float, str, bool, None]]:
+    """Every default of the problem format by its dotted key (``"grid.intervals"``,
+    ``"simulate.pvc.h"``, …), read from the Rust ``Default``s: what an argument left out of
+    :func:`solve`, :class:`Smoothing`, :class:`Pvc` or :func:`simulate` takes."""
 
 class Result:
     """A solved speed profile on the grid ``s_0 < ... < s_N`` (N+1 nodes)."""
@@ -476,7 +519,8 @@ class Pvc:
     """The Path Velocity Controller (thesis ch. 3): tracks a profile ``v1(s), v2(s)``, slowing
     down along the path when the joints' limits would be broken.
 
-    Settings (keyword arguments, defaults of pvc-core's ``PvcSettings``):
+    Settings (keyword arguments; the defaults are pvc-core's ``PvcSettings::default()``, as
+    ``pvc.defaults()["simulate.pvc.*"]`` reports them, checked against these docs by the tests):
 
     - ``preset``: ``"default"`` or ``"thesis"`` (forward Euler, linear lookup, inverted bounds
       passed through, no terminal landing: the thesis's Simulink model);
@@ -491,28 +535,12 @@ class Pvc:
     - ``stall_steps`` (25), ``stall_speed`` (1e-6 1/s), ``accel_limit`` (1e6 1/s²),
       ``terminal_landing`` (True).
 
-    Unknown or out-of-range settings raise InputError / ControllerError.
+    Unknown settings or wrong types raise InputError; out-of-range values ControllerError
+    (the message names the key, as a problem file's ``[simulate.pvc]``).
     """
 
-    def __init__(
-        self,
-        result: Result,
-        *,
-        preset: str = "default",
-        h: float = 0.004,
-        alpha: float = 0.0,
-        k: float = 0.0,
-        sfeps: float = 1e-6,
-        beta1_tolerance: float = 1e-9,
-        bounds_policy: str = "decelerate",
-        integrator: str = "exact",
-        interpolation: str = "squared_speed",
-        beta_filter_time_constant: Optional[float] = None,
-        stall_steps: int = 25,
-        stall_speed: float = 1e-6,
-        accel_limit: float = 1e6,
-        terminal_landing: bool = True,
-    ) -> None: ...
+    def __init__(self, result: Result, **settings: object) -> None:
+        """``settings``: the keys above, each left out taking the Rust default."""
     @staticmethod
     def from_profile(s: ArrayLike, v1: ArrayLike, v2: ArrayLike, **settings: object) -> Pvc:
         """A PVC on tables ``s`` (strictly increasing), ``v1 >= 0`` (1/s), ``v2`` (1/s²)."""
@@ -549,14 +577,14 @@ def simulate(
     *,
     models: Optional[JointModels] = None,
     gain_factors: Optional[ArrayLike] = None,
-    noise_std: tuple[float, float] = (0.0, 0.0),
-    seed: int = 0,
+    noise_std: Optional[tuple[float, float]] = None,
+    seed: Optional[int] = None,
     kp: Optional[ArrayLike] = None,
     ki: Optional[ArrayLike] = None,
     kv: Optional[ArrayLike] = None,
     kinematics: Optional[str] = "auto",
     t_max: Optional[float] = None,
-    settle_time: float = 0.0,
+    settle_time: Optional[float] = None,
     record: bool = True,
     **settings: object,
 ) -> Run:
@@ -564,12 +592,16 @@ def simulate(
     (``K/((T s + 1) s)`` per joint, exact zero-order hold, inputs saturated at the models'
     bounds) on ``result``'s profile, from rest at ``f(s0)``, in Rust with the GIL released.
 
-    models: the controller's and plant's JointModels (default: those the result was solved
-    with). gain_factors: plant gain errors per joint (thesis Simulation 4: ``[0.8, 1, ...]``).
-    noise_std: measurement noise (rad, rad/s), seeded by ``seed``. kp, ki, kv: PID gains
-    (scalars or per joint; default the thesis's 20, 1, 0.5/0.3). kinematics: ``"auto"``
+    A result solved from a :class:`Problem` runs the file's ``[simulate]``: every keyword
+    given replaces its key, every one left out (None) keeps the file's value, else the Rust
+    default (``pvc.defaults()``). The loop is ``pvc-cli simulate``'s (pvc-spec).
+
+    models: the controller's and plant's JointModels (default: the problem's model, or those
+    the result was solved with). gain_factors: plant gain errors per joint (thesis Simulation 4: ``[0.8, 1, ...]``).
+    noise_std: measurement noise (rad, rad/s; default none), seeded by ``seed`` (default 0).
+    kp, ki, kv: PID gains (scalars or per joint; default the thesis's 20, 1, 0.5/0.3). kinematics: ``"auto"``
     (IRB140 TCP error for 6 joints), ``"irb140"`` or None. t_max: time limit in s (default
-    ``10 T + 1``). settle_time: s simulated after the end. record: keep per-period arrays
+    ``10 T + 1``). settle_time: s simulated after the end (default 0). record: keep per-period arrays
     (False: metrics only, faster). ``**settings``: the PVC's, as for :class:`Pvc`."""
 
 class Run:
@@ -604,7 +636,8 @@ class Run:
     def write_mcap(self, path: Union[str, PathLike[str]], *, command: str = "python") -> str:
         """Writes the run as MCAP in the CLI's layout (``/pvc/state``, ``/joints``,
         ``/tcp_error``, ``/profile/nominal``, ``/log``; JSON messages on jsonschema channels,
-        log times in simulated time) through the same writer as ``pvc-cli``. The file appears
+        log times in simulated time) with the same recorder as ``pvc-cli``: the same events
+        and the same ``summary`` keys (docs/mcap-layout.md). The file appears
         only when complete. Returns the path. Raises LogError."""
     def __len__(self) -> int: ...
     def __getattr__(self, name: str) -> FloatArray: ...

@@ -1,10 +1,10 @@
 //! Solves a named benchmark fixture at a given number of intervals and prints one JSON
 //! object: traversal time, status, iterations, solve time, collocation and dense violation.
 //! Used by `benches/compare_peers.py`; the fixtures are those of the criterion benches
-//! (`benches/lib.rs`, included here so both use the very same problem).
+//! (`benches/lib.rs`, this crate's library, so both use the very same problem).
 //!
 //! ```text
-//! cargo run --release -p pvc-opt --example solve_problem -- \
+//! cargo run --release -p pvc-benches --example solve_problem -- \
 //!     [--fixture limits|thesis-models] [--intervals N] [--backend socp|auto|reachability] \
 //!     [--repeat K] [--export problem.json] [--solver-tolerance TOL]
 //! ```
@@ -16,9 +16,7 @@
 //! grid, and this solve's result with its `b = ṡ²` at the grid nodes. Units: s, rad, rad/s,
 //! rad/s²; `s ∈ [0, 1]`.
 
-#[allow(dead_code)]
-#[path = "../../../benches/lib.rs"]
-mod fixtures;
+use pvc_benches as fixtures;
 
 use std::process::ExitCode;
 use std::time::{Duration, Instant};

@@ -1,10 +1,10 @@
 //! Times the reachability backend on the 6-axis benchmark fixture (spline through 8
-//! waypoints, joint velocity and acceleration limits, rest to rest; `benches/lib.rs`, included
-//! here so that the criterion benches, this example and `benches/compare_reach.py` share the
-//! very same problem) and prints one JSON object.
+//! waypoints, joint velocity and acceleration limits, rest to rest; `benches/lib.rs`, this
+//! crate's library, so that the criterion benches, this example and `benches/compare_reach.py`
+//! share the very same problem) and prints one JSON object.
 //!
 //! ```text
-//! cargo run --release -p pvc-opt --example reach_problem -- [--intervals N] [--repeat K] [--export FILE]
+//! cargo run --release -p pvc-benches --example reach_problem -- [--intervals N] [--repeat K] [--export FILE]
 //! ```
 //!
 //! Two times, each the minimum wall time over `K` runs, in seconds: `rows_time_s` builds the
@@ -16,9 +16,7 @@
 //! `solve_problem --export` (spline coefficients, limits, grid) with this result's `b = ṡ²`.
 //! Units: s, rad, rad/s, rad/s²; `s ∈ [0, 1]`.
 
-#[allow(dead_code)]
-#[path = "../../../benches/lib.rs"]
-mod fixtures;
+use pvc_benches as fixtures;
 
 use std::process::ExitCode;
 use std::time::{Duration, Instant};

@@ -1,0 +1,16 @@
+//! Example 02: `examples/02_irb140.toml` solved and simulated from Rust — the same problem file
+//! as `pvc-cli simulate examples/02_irb140.toml` and `python examples/02_irb140.py`, the same numbers.
+//!
+//! `cargo run --release -p pvc-spec --example 02_irb140`
+
+use pvc_core::closed_loop::NullSink;
+use pvc_spec::Spec;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let spec = Spec::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/02_irb140.toml").as_ref())?;
+    let solution = spec.solve()?;
+    println!("{}: T = {:.6} s ({} intervals)", spec.name(), solution.traversal_time, solution.intervals());
+    let run = spec.simulate(&solution, &mut NullSink)?;
+    println!("simulated: T = {:.4} s, T/T* = {:.4}", run.traversal_time, run.time_ratio.unwrap_or(f64::NAN));
+    Ok(())
+}
