@@ -97,11 +97,11 @@ def test_noise_is_seeded(irb140):
     "kwargs, error, words",
     [
         (dict(gain_factors=[1.0] * 5), pvc.InputError, "gain_factors: expected 6 values"),
-        (dict(gain_factors=[0.0] + [1.0] * 5), pvc.ControllerError, "joint 0"),
+        (dict(gain_factors=[0.0] + [1.0] * 5), pvc.ControllerError, "`simulate.plant.gain_factor`: q1: factor must be > 0"),
         (dict(kp=[1.0, 2.0]), pvc.InputError, "kp: expected 6 values"),
-        (dict(kv=np.nan), pvc.ControllerError, "joint 0"),
+        (dict(kv=np.nan), pvc.ControllerError, "`simulate.controller.kv`: q1 is NaN"),
         (dict(noise_std=(-1.0, 0.0)), pvc.ControllerError, "noise"),
-        (dict(kinematics="ur5"), pvc.InputError, "kinematics"),
+        (dict(kinematics="ur5"), pvc.ControllerError, "`ur5` is not one of `irb140`, `none`"),
         (dict(t_max=0.0), pvc.ControllerError, "t_max"),
         (dict(alpha=-5.0), pvc.ControllerError, "alpha"),
         (dict(models=pvc.JointModels([1.0, 1.0], 0.02, -1, 1)), pvc.InputError, "2 joints, the path has 6"),
@@ -121,5 +121,5 @@ def test_simulate_needs_joint_models():
         pvc.simulate(r)
     run = pvc.simulate(r, models=pvc.JointModels([1.0, 1.0], [0.02, 0.02], -1.0, 1.0), alpha=50.0)
     assert run.tcp_error_mm is None and run.metrics["max_tcp_error_mm"] is None
-    with pytest.raises(pvc.InputError, match="needs 6 joints"):
+    with pytest.raises(pvc.ControllerError, match="needs 6 joints"):
         pvc.simulate(r, models=pvc.JointModels([1.0, 1.0], 0.02, -1.0, 1.0), kinematics="irb140")

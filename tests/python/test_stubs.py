@@ -60,6 +60,14 @@ def _runtime_params(obj):
     return [(p.name, KINDS[p.kind], p.default) for p in sig.parameters.values() if p.name != "self"]
 
 
+def _agree(stub, runtime):
+    """Same names, kinds and defaults; pyo3 renders a default it cannot spell (a `Some(..)`)
+    as `...`, which then matches any stub default."""
+    if len(stub) != len(runtime):
+        return False
+    return all(s[:2] == r[:2] and (r[2] is Ellipsis or s[2] == r[2]) for s, r in zip(stub, runtime))
+
+
 # the calls whose signatures carry the defaults: they must be checkable
 REQUIRED = {"solve", "simulate", "load_problem", "defaults", "Smoothing", "Pvc"}
 
@@ -74,7 +82,7 @@ def test_every_stub_signature_is_the_runtime_signature():
         except (ValueError, TypeError):
             assert name not in REQUIRED, f"{name}: no runtime signature to check"
             continue
-        assert _params(fn) == runtime, f"{name}: stub {_params(fn)} != runtime {runtime}"
+        assert _agree(_params(fn), runtime), f"{name}: stub {_params(fn)} != runtime {runtime}"
         compared.add(name)
     assert REQUIRED <= compared, f"not compared: {REQUIRED - compared}"
 

@@ -3,12 +3,19 @@
 //! the figure (thesis figures 4.13–4.16, 4.25).
 
 use pvc_core::closed_loop::{Sink, StepRecord};
-use pvc_log::normalize;
+use pvc_log::{normalize, RunSummary};
 
 use crate::plot::{unit_limit_lines, Figure, Panel, Series as Line, Stroke};
 use crate::result::ResultFile;
-use crate::simulate::Run;
 use crate::solve_report::header_line;
+
+/// What a run produced, for the reports.
+pub struct Run {
+    /// The run's figures (also the MCAP `summary`).
+    pub summary: RunSummary,
+    /// Per-period series for the figure.
+    pub series: Series,
+}
 
 /// Per-period series kept for the figure.
 #[derive(Default)]

@@ -13,7 +13,7 @@ use pvc_spec::{Nominal, SimOverrides, SimSetup, Spec};
 
 use crate::error::CliError;
 use crate::result::ResultFile;
-use crate::sim_report::{run_figure, summary_text, Series};
+use crate::sim_report::{run_figure, summary_text, Run, Series};
 use crate::solve::{prepare, run_solver};
 
 /// Command-line overrides of the problem's `[simulate]` section, and where the profile comes
@@ -69,14 +69,6 @@ fn profile_result(spec: &Spec, o: &Overrides, quiet: bool) -> Result<ResultFile,
         return Err(bad(format!("profile covers s ∈ [{r0}, {rf}], the path s ∈ [{s0}, {sf}]")));
     }
     Ok(r)
-}
-
-/// What a run produced, for the reports.
-pub struct Run {
-    /// The run's figures (also the MCAP `summary`).
-    pub summary: RunSummary,
-    /// Per-period series for the figure.
-    pub series: Series,
 }
 
 /// `simulate`: the whole command. Returns the stdout text.

@@ -5,7 +5,6 @@
 //! [`Reason::as_str`]: crate::pvc::Reason::as_str
 
 use core::fmt;
-use core::str::FromStr;
 
 use crate::closed_loop::Outcome;
 use crate::integrator::Integrator;
@@ -33,7 +32,10 @@ impl fmt::Display for UnknownName {
     }
 }
 
-macro_rules! names {
+/// Implements `NAMES`, `as_str`, `Display` and `FromStr` for a field-less enum from
+/// `Variant => "name"` pairs (used for pvc-opt's enums too, so the pattern exists once).
+#[macro_export]
+macro_rules! enum_names {
     ($ty:ty, $what:literal, $($variant:ident => $name:literal),+ $(,)?) => {
         impl $ty {
             /// Every name, in declaration order.
@@ -47,29 +49,29 @@ macro_rules! names {
             }
         }
 
-        impl fmt::Display for $ty {
-            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        impl ::core::fmt::Display for $ty {
+            fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
                 f.write_str(self.as_str())
             }
         }
 
-        impl FromStr for $ty {
-            type Err = UnknownName;
+        impl ::core::str::FromStr for $ty {
+            type Err = $crate::names::UnknownName;
 
-            fn from_str(s: &str) -> Result<Self, UnknownName> {
+            fn from_str(s: &str) -> Result<Self, $crate::names::UnknownName> {
                 match s {
                     $($name => Ok(Self::$variant),)+
-                    _ => Err(UnknownName { what: $what, expected: Self::NAMES }),
+                    _ => Err($crate::names::UnknownName { what: $what, expected: Self::NAMES }),
                 }
             }
         }
     };
 }
 
-names!(BoundsPolicy, "bounds_policy", PassThrough => "pass_through", Decelerate => "decelerate", HardestJoint => "hardest_joint");
-names!(Integrator, "integrator", ForwardEuler => "forward_euler", ExactConstantAcceleration => "exact");
-names!(Interpolation, "interpolation", Linear => "linear", SquaredSpeed => "squared_speed");
-names!(Outcome, "outcome", ReachedEnd => "reached_end", TimeLimit => "time_limit", Stalled => "stalled");
+crate::enum_names!(BoundsPolicy, "bounds_policy", PassThrough => "pass_through", Decelerate => "decelerate", HardestJoint => "hardest_joint");
+crate::enum_names!(Integrator, "integrator", ForwardEuler => "forward_euler", ExactConstantAcceleration => "exact");
+crate::enum_names!(Interpolation, "interpolation", Linear => "linear", SquaredSpeed => "squared_speed");
+crate::enum_names!(Outcome, "outcome", ReachedEnd => "reached_end", TimeLimit => "time_limit", Stalled => "stalled");
 
 #[cfg(test)]
 mod tests {

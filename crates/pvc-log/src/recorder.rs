@@ -118,9 +118,10 @@ impl<'a, W: Write + Seek, S: Sink> Recorder<'a, W, S> {
     }
 
     /// The end of the run: its event (info when it reached `sf`, else an error naming why),
-    /// then the rest of the nominal profile. Returns why the run failed, if it did.
+    /// at the run's traversal time (or its last period, if later), then the rest of the
+    /// nominal profile. Returns why the run failed, if it did.
     pub fn end(&mut self, m: &RunMetrics, t_star: f64, sf: f64, t_max: f64) -> Option<String> {
-        let t_end = self.last_t;
+        let t_end = self.last_t.max(m.traversal_time);
         self.flush_nominal(t_end);
         let failure = match m.outcome {
             _ if m.reached_end() => {

@@ -53,10 +53,9 @@ pub struct JointModels {
     pub u_max: Vec<f64>,
 }
 
-/// ABB's maximum joint speeds of the IRB140 (rad/s), thesis §4.3 (6.28 is ABB's figure,
-/// not 2π).
-#[allow(clippy::approx_constant)]
-pub const IRB140_MAX_JOINT_SPEED: [f64; 6] = [3.49, 3.49, 4.53, 6.28, 6.28, 7.85];
+/// ABB's maximum joint speeds of the IRB140 (rad/s), thesis §4.3: pvc-core's
+/// [`pvc_core::irb140::MAX_JOINT_SPEED`], the one copy.
+pub const IRB140_MAX_JOINT_SPEED: [f64; 6] = pvc_core::irb140::MAX_JOINT_SPEED;
 
 impl JointModels {
     /// The IRB140 models of the thesis, input bounds ±5 % of [`IRB140_MAX_JOINT_SPEED`].
@@ -65,7 +64,7 @@ impl JointModels {
     /// results came from: `K5 = 1.0543` there against 1.062 in table 4.2, and `T_i` with the
     /// more digits of D.1 (they agree with table 4.2 to its precision).
     pub fn irb140() -> Self {
-        let u: Vec<f64> = IRB140_MAX_JOINT_SPEED.iter().map(|v| 0.05 * v).collect();
+        let u: Vec<f64> = IRB140_MAX_JOINT_SPEED.iter().map(|v| pvc_core::irb140::INPUT_LIMIT_FRACTION * v).collect();
         Self {
             k: vec![1.031, 1.077, 1.061, 1.051, 1.0543, 1.062],
             t: vec![0.019086, 0.020433, 0.019129, 0.017158, 0.017909, 0.017447],

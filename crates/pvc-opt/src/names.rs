@@ -2,45 +2,13 @@
 //! each once and equal to their serde names: `as_str` / `Display`, `FromStr`, `NAMES`.
 
 use std::fmt;
-use std::str::FromStr;
 
+use pvc_core::enum_names as names;
 pub use pvc_core::names::UnknownName;
 
+use crate::path::{Boundary, Parametrisation};
 use crate::rows::RowKind;
 use crate::{Backend, BackendUsed, RefinementOutcome, SolveStatus};
-
-macro_rules! names {
-    ($ty:ty, $what:literal, $($variant:ident => $name:literal),+ $(,)?) => {
-        impl $ty {
-            /// Every name, in declaration order (the serde names).
-            pub const NAMES: &'static [&'static str] = &[$($name),+];
-
-            /// The name as users type and read it (snake_case, as serde writes it).
-            pub fn as_str(self) -> &'static str {
-                match self {
-                    $(Self::$variant => $name),+
-                }
-            }
-        }
-
-        impl fmt::Display for $ty {
-            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-                f.write_str(self.as_str())
-            }
-        }
-
-        impl FromStr for $ty {
-            type Err = UnknownName;
-
-            fn from_str(s: &str) -> Result<Self, UnknownName> {
-                match s {
-                    $($name => Ok(Self::$variant),)+
-                    _ => Err(UnknownName { what: $what, expected: Self::NAMES }),
-                }
-            }
-        }
-    };
-}
 
 names!(Backend, "backend", Auto => "auto", Socp => "socp", Reachability => "reachability");
 names!(BackendUsed, "backend", Socp => "socp", Scp => "scp", Reachability => "reachability");
@@ -59,6 +27,32 @@ names!(SolveStatus, "solve status",
     InsufficientProgress => "insufficient_progress",
     CallbackTerminated => "callback_terminated",
 );
+
+names!(Parametrisation, "parametrisation", ChordLength => "chord_length", Uniform => "uniform");
+
+impl Boundary {
+    /// The names of the end conditions: `not_a_knot`, `natural`, `clamped` (slopes given
+    /// separately, zero when absent).
+    pub const NAMES: &'static [&'static str] = &["not_a_knot", "natural", "clamped"];
+
+    /// The end condition `name` for `dof` joints, with the clamped slopes `start`, `end`
+    /// (rad per unit of s; zero when `None`). Slopes with another condition are refused.
+    pub fn named(name: &str, start: Option<Vec<f64>>, end: Option<Vec<f64>>, dof: usize) -> Result<Self, UnknownName> {
+        let unknown = UnknownName { what: "spline boundary", expected: Self::NAMES };
+        match name {
+            "clamped" => Ok(Boundary::Clamped {
+                start: start.unwrap_or_else(|| vec![0.0; dof]),
+                end: end.unwrap_or_else(|| vec![0.0; dof]),
+            }),
+            _ if start.is_some() || end.is_some() => {
+                Err(UnknownName { what: "spline boundary with slopes", expected: &["clamped"] })
+            }
+            "not_a_knot" => Ok(Boundary::NotAKnot),
+            "natural" => Ok(Boundary::Natural),
+            _ => Err(unknown),
+        }
+    }
+}
 
 impl RefinementOutcome {
     /// The name of the outcome (`target_met`, `max_rounds`, `max_intervals`,

@@ -8,6 +8,7 @@ use std::sync::Arc;
 
 use numpy::{PyArray1, PyArrayMethods};
 use pvc_core::path::PathEval;
+use pvc_opt::names::UnknownName;
 use pvc_opt::path::{
     Boundary, CubicSpline, FitOptions, FitReport as RustFitReport, Line, Parametrisation, PathError as RustPathError,
     SplineOptions,
@@ -95,11 +96,7 @@ pub fn eval_many(path: &dyn PathEval, s: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64
 pub struct Spline;
 
 fn parametrisation(name: &str) -> PyResult<Parametrisation> {
-    match name {
-        "chord_length" => Ok(Parametrisation::ChordLength),
-        "uniform" => Ok(Parametrisation::Uniform),
-        other => Err(input_err(format!("parametrisation: expected 'chord_length' or 'uniform', got {other:?}"))),
-    }
+    name.parse().map_err(|e: UnknownName| input_err(format!("parametrisation {name:?}: {e}")))
 }
 
 fn boundary(
@@ -108,21 +105,9 @@ fn boundary(
     end: Option<&Bound<'_, PyAny>>,
     dof: usize,
 ) -> PyResult<Boundary> {
-    let slopes = |obj: Option<&Bound<'_, PyAny>>, what: &str| -> PyResult<Vec<f64>> {
-        match obj {
-            Some(o) => vector_n(o, what, dof),
-            None => Ok(vec![0.0; dof]),
-        }
-    };
-    if name != "clamped" && (start.is_some() || end.is_some()) {
-        return Err(input_err("start_slope/end_slope are only used with boundary='clamped'"));
-    }
-    match name {
-        "not_a_knot" => Ok(Boundary::NotAKnot),
-        "natural" => Ok(Boundary::Natural),
-        "clamped" => Ok(Boundary::Clamped { start: slopes(start, "start_slope")?, end: slopes(end, "end_slope")? }),
-        other => Err(input_err(format!("boundary: expected 'not_a_knot', 'natural' or 'clamped', got {other:?}"))),
-    }
+    let start = start.map(|o| vector_n(o, "start_slope", dof)).transpose()?;
+    let end = end.map(|o| vector_n(o, "end_slope", dof)).transpose()?;
+    Boundary::named(name, start, end, dof).map_err(|e| input_err(format!("boundary {name:?}: {e}")))
 }
 
 fn spline_object(py: Python<'_>, spline: CubicSpline) -> PyResult<Py<Spline>> {

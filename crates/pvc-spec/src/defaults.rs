@@ -63,8 +63,8 @@ pub fn defaults() -> Vec<(&'static str, Value)> {
         ("simulate.controller.ki", Number(pid.ki)),
         ("simulate.controller.kv", Number(pid.kv)),
         ("simulate.controller.kv (q4 and after)", Number(default_pid(3).kv)),
-        ("simulate.plant.gain_factor", Number(1.0)),
+        ("simulate.plant.gain_factor", Number(crate::simulate::DEFAULT_GAIN_FACTOR)),
         ("simulate.plant.seed", Number(pvc_core::irb140::Irb140Options::default().seed as f64)),
-        ("simulate.settle_time", Number(0.0)),
+        ("simulate.settle_time", Number(pvc_core::closed_loop::LoopSettings::default().settle_time)),
     ]
 }

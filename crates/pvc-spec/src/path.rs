@@ -71,9 +71,7 @@ pub fn build(spec: &PathSpec, ck: &Checker<'_>) -> Result<BuiltPath, SpecError> 
             let line = Line::new(start, end).map_err(|e| ck.error("path", e.to_string()))?;
             Ok(BuiltPath { path: JointPath::Line(line), note: "straight line".into() })
         }
-        PathSpec::Waypoints { points, parametrisation, boundary } => {
-            waypoints(points, parametrisation.as_deref(), boundary.as_deref(), ck)
-        }
+        PathSpec::Waypoints { .. } => waypoints(spec, ck),
         PathSpec::Csv { file, tolerance, max_knots } => {
             ck.scalar("path.tolerance", *tolerance, |x| x > 0.0, "> 0 rad")?;
             let file = ck.resolve(file);
@@ -97,27 +95,24 @@ pub fn build(spec: &PathSpec, ck: &Checker<'_>) -> Result<BuiltPath, SpecError> 
     }
 }
 
-fn waypoints(
-    points: &[Vec<f64>],
-    param: Option<&str>,
-    boundary: Option<&str>,
-    ck: &Checker<'_>,
-) -> Result<BuiltPath, SpecError> {
+fn waypoints(spec: &PathSpec, ck: &Checker<'_>) -> Result<BuiltPath, SpecError> {
+    let PathSpec::Waypoints { points, parametrisation, boundary, start_slope, end_slope } = spec else {
+        return Err(ck.error("path.kind", "is not waypoints"));
+    };
     let dof = points.first().map_or(0, |r| r.len());
     for (i, row) in points.iter().enumerate() {
         ck.joints(&format!("path.points[{}]", i + 1), row, dof)?;
     }
-    let parametrisation = match param {
-        None | Some("chord_length") => Parametrisation::ChordLength,
-        Some("uniform") => Parametrisation::Uniform,
-        Some(other) => return Err(ck.unknown_name("path.parametrisation", other, &["chord_length", "uniform"])),
-    };
-    let boundary = match boundary {
-        None | Some("not_a_knot") => Boundary::NotAKnot,
-        Some("natural") => Boundary::Natural,
-        Some("zero_slopes") => Boundary::zero_slopes(dof),
-        Some(other) => return Err(ck.unknown_name("path.boundary", other, &["not_a_knot", "natural", "zero_slopes"])),
-    };
+    for (key, slope) in [("path.start_slope", start_slope), ("path.end_slope", end_slope)] {
+        if let Some(v) = slope {
+            ck.joints(key, v, dof)?;
+        }
+    }
+    let param = parametrisation.as_deref().unwrap_or(Parametrisation::default().as_str());
+    let parametrisation = ck.name("path.parametrisation", param, Parametrisation::NAMES)?;
+    let name = boundary.as_deref().unwrap_or("not_a_knot");
+    let boundary = Boundary::named(name, start_slope.clone(), end_slope.clone(), dof)
+        .map_err(|e| ck.error("path.boundary", format!("`{name}`: {e}")))?;
     let flat: Vec<f64> = points.iter().flatten().copied().collect();
     let options = SplineOptions { parametrisation, boundary };
     let spline =

@@ -57,9 +57,15 @@ pub enum PathSpec {
         /// `chord_length` (default) or `uniform` placement of the waypoints on `s`.
         #[serde(default)]
         parametrisation: Option<String>,
-        /// `not_a_knot` (default), `natural` or `zero_slopes` end conditions.
+        /// `not_a_knot` (default), `natural` or `clamped` end conditions.
         #[serde(default)]
         boundary: Option<String>,
+        /// `f'(0)` of a `clamped` spline (rad per unit of s); default zero.
+        #[serde(default)]
+        start_slope: Option<Vec<f64>>,
+        /// `f'(1)` of a `clamped` spline (rad per unit of s); default zero.
+        #[serde(default)]
+        end_slope: Option<Vec<f64>>,
     },
     /// A smoothing spline fitted to a dense recording (CSV, header `q1..qn`, rad).
     Csv {

@@ -27,6 +27,9 @@ use crate::schema::{PvcSpec, SimulateSpec};
 /// Most control periods a run may take (`t_max / h`), against runs that would never end.
 pub const MAX_PERIODS: f64 = 5e7;
 
+/// The plant's gain factor where none is given: the exact model.
+pub const DEFAULT_GAIN_FACTOR: f64 = 1.0;
+
 /// The default time limit of a run (s): 10 × the nominal traversal time + 1 s.
 pub fn default_t_max(nominal_traversal_time: f64) -> f64 {
     10.0 * nominal_traversal_time + 1.0
@@ -232,7 +235,14 @@ pub fn setup(
     if let Some(t) = spec.t_max {
         periods(t, pvc.h, ck)?;
     }
-    Ok(SimSetup { pvc, pid, plant, kinematics, t_max: spec.t_max, settle_time: spec.settle_time.unwrap_or(0.0) })
+    Ok(SimSetup {
+        pvc,
+        pid,
+        plant,
+        kinematics,
+        t_max: spec.t_max,
+        settle_time: spec.settle_time.unwrap_or(LoopSettings::default().settle_time),
+    })
 }
 
 fn periods(t_max: f64, h: f64, ck: &Checker<'_>) -> Result<(), SpecError> {
@@ -271,7 +281,8 @@ fn plant(
     ck: &Checker<'_>,
 ) -> Result<PlantSetup, SpecError> {
     let p = &spec.plant;
-    let mut gain_factor = ck.per_joint("simulate.plant.gain_factor", p.gain_factor.as_deref(), n, |_| 1.0)?;
+    let mut gain_factor =
+        ck.per_joint("simulate.plant.gain_factor", p.gain_factor.as_deref(), n, |_| DEFAULT_GAIN_FACTOR)?;
     for &(j, f) in &o.gain_factors {
         if j == 0 || j > n {
             return Err(ck.error("simulate.plant.gain_factor", format!("joint {j} does not exist (q1…q{n})")));
