@@ -320,7 +320,7 @@ pub fn units() -> BTreeMap<String, String> {
 /// What a run log records about where it came from (the `pvc` metadata record).
 #[derive(Clone, Debug, Default)]
 pub struct RunInfo {
-    /// The command that produced the log (e.g. `pvc-cli simulate examples/irb140.toml`).
+    /// The command that produced the log (e.g. `pvc-cli simulate examples/02_irb140.toml`).
     pub command: String,
     /// Path of the problem file, as given.
     pub problem_file: String,
