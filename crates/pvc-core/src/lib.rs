@@ -17,6 +17,7 @@ pub mod follower;
 pub mod integrator;
 pub mod irb140;
 pub mod kinematics;
+pub mod names;
 pub mod path;
 pub mod plan;
 pub mod plant;

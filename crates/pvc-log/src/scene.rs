@@ -12,6 +12,8 @@
 //! times in s of the run's time base. The JSON schemas name Foxglove's schemas and describe
 //! the subset of their fields pvc writes (the field names and nesting are Foxglove's).
 
+use std::io::{Seek, Write};
+
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
@@ -134,7 +136,7 @@ struct SceneUpdateMsg {
     entities: Vec<SceneEntity>,
 }
 
-fn time(log: &McapLog, topic: &str, t: f64) -> Result<Time, LogError> {
+fn time<W: Write + Seek>(log: &McapLog<W>, topic: &str, t: f64) -> Result<Time, LogError> {
     match seconds_to_ns(t) {
         Some(ns) => Ok(Time { sec: ns / 1_000_000_000, nsec: (ns % 1_000_000_000) as u32 }),
         None => Err(LogError::BadTime { path: log.path().to_path_buf(), topic: topic.to_string(), time: t }),
@@ -219,7 +221,7 @@ pub struct SceneChannels {
 
 impl SceneChannels {
     /// Adds [`TOPIC_TF`] and [`TOPIC_TOOL_PATH`] to `log`.
-    pub fn add(log: &mut McapLog) -> Result<Self, LogError> {
+    pub fn add<W: Write + Seek>(log: &mut McapLog<W>) -> Result<Self, LogError> {
         let none = Default::default();
         let tf = log.add_channel(TOPIC_TF, "foxglove.FrameTransforms", &frame_transforms_schema(), &none)?;
         let tool_path = log.add_channel(TOPIC_TOOL_PATH, "foxglove.SceneUpdate", &scene_update_schema(), &none)?;
@@ -227,7 +229,12 @@ impl SceneChannels {
     }
 
     /// Writes the frames at time `t` (s) as one `foxglove.FrameTransforms` message.
-    pub fn transforms(&self, log: &mut McapLog, t: f64, frames: &[FrameTransform]) -> Result<(), LogError> {
+    pub fn transforms<W: Write + Seek>(
+        &self,
+        log: &mut McapLog<W>,
+        t: f64,
+        frames: &[FrameTransform],
+    ) -> Result<(), LogError> {
         let timestamp = time(log, TOPIC_TF, t)?;
         let transforms = frames
             .iter()
@@ -243,7 +250,12 @@ impl SceneChannels {
     }
 
     /// Writes `path` at time `t` (s) as a `foxglove.SceneUpdate` with one line-strip entity.
-    pub fn tool_path(&self, log: &mut McapLog, t: f64, path: &ToolPath<'_>) -> Result<(), LogError> {
+    pub fn tool_path<W: Write + Seek>(
+        &self,
+        log: &mut McapLog<W>,
+        t: f64,
+        path: &ToolPath<'_>,
+    ) -> Result<(), LogError> {
         let timestamp = time(log, TOPIC_TOOL_PATH, t)?;
         let [r, g, b, a] = path.color;
         let identity = Pose {
@@ -280,7 +292,7 @@ mod tests {
     fn frames_and_tool_paths_read_back_with_the_mcap_crate() {
         let dir = tempfile::tempdir().unwrap();
         let file = dir.path().join("scene.mcap");
-        let mut log = McapLog::create(&file).unwrap();
+        let mut log = McapLog::new(crate::LogFile::create(&file).unwrap(), &file).unwrap();
         let scene = SceneChannels::add(&mut log).unwrap();
         let (s, c) = (0.5f64.sin(), 0.5f64.cos());
         let frames = vec![
@@ -310,7 +322,7 @@ mod tests {
         };
         scene.tool_path(&mut log, 0.0, &path).unwrap();
         assert!(scene.transforms(&mut log, f64::NAN, &frames).is_err(), "a bad time is an error");
-        log.finish().unwrap();
+        log.finish().unwrap().commit().unwrap();
 
         let bytes = std::fs::read(&file).unwrap();
         let (mut tf, mut scenes) = (Vec::new(), Vec::new());

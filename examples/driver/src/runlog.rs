@@ -5,7 +5,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use pvc_log::{Channel, LogError, McapLog};
+use pvc_log::{Channel, LogError, LogFile, McapLog};
 use serde::Serialize;
 use serde_json::json;
 
@@ -44,7 +44,7 @@ pub struct PeriodRecord {
 
 /// An open driver log.
 pub struct DriverLog {
-    log: McapLog,
+    log: McapLog<LogFile>,
     period: Channel,
     summary: Channel,
 }
@@ -56,7 +56,7 @@ fn schema(title: &str) -> serde_json::Value {
 impl DriverLog {
     /// Creates the log at `path`.
     pub fn create(path: &Path) -> Result<Self, LogError> {
-        let mut log = McapLog::create(path)?;
+        let mut log = McapLog::new(LogFile::create(path)?, path)?;
         let none = BTreeMap::new();
         let period = log.add_channel("/driver/period", "pvc.DriverPeriod", &schema("driver period"), &none)?;
         let summary = log.add_channel("/driver/summary", "pvc.DriverSummary", &schema("driver summary"), &none)?;
@@ -71,6 +71,6 @@ impl DriverLog {
     /// Writes the summary and finishes the file.
     pub fn finish<T: Serialize>(mut self, t: f64, summary: &T) -> Result<PathBuf, LogError> {
         self.log.write(self.summary, t, summary)?;
-        self.log.finish()
+        self.log.finish()?.commit()
     }
 }
