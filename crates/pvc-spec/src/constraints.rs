@@ -42,6 +42,11 @@ pub enum Dynamics {
         /// `D`.
         damping: Vec<f64>,
     },
+    /// A rigid-body robot from its URDF (`M(q) q̈ + C(q, q̇) q̇ + g(q) + friction = τ`, N·m / N).
+    Robot {
+        /// The URDF model with its tool frame.
+        model: Arc<pvc_opt::robot::RobotModel>,
+    },
 }
 
 /// The lowered constraint list.
@@ -53,6 +58,9 @@ pub struct Lowered {
     pub inputs: Option<Inputs>,
     /// The dynamics model, if there is one.
     pub dynamics: Option<Dynamics>,
+    /// The joint acceleration limits `(min, max)` (rad/s²), if a constraint gives them: the
+    /// input bounds of a kinematic-only (double-integrator) simulation.
+    pub accelerations: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 /// Lowers every constraint for a path of `n` joints.
@@ -101,7 +109,8 @@ fn lower_one(
         }
         ConstraintSpec::AccelerationLimits { max, min } => {
             let (lo, hi) = ck.limits(&k("max"), &k("min"), max, min.as_deref(), n)?;
-            out.constraints.push(Arc::new(AccelerationLimits::new(lo, hi).map_err(model_err)?));
+            out.constraints.push(Arc::new(AccelerationLimits::new(lo.clone(), hi.clone()).map_err(model_err)?));
+            out.accelerations = Some((lo, hi));
             Ok(false)
         }
         ConstraintSpec::JointModels { preset, gain, time_constant, input_max, input_min } => {

@@ -269,6 +269,7 @@ pub fn joint_parameters(d: &Dynamics) -> Option<(Vec<f64>, Vec<f64>)> {
             let t = (0..n).map(|i| diag(mass, i) / diag(damping, i)).collect();
             Some((k, t))
         }
+        Dynamics::Robot { .. } => None,
     }
 }
 
