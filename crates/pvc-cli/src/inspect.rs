@@ -11,6 +11,9 @@ pub fn run(file: &Path, json: bool) -> Result<String, CliError> {
         let source = std::io::Error::new(std::io::ErrorKind::NotFound, "no such file");
         return Err(CliError::Read { what: "MCAP log", file: file.to_path_buf(), source });
     }
+    if crate::plan::is_plan(file) {
+        return crate::plan::inspect(file, json);
+    }
     let info = pvc_log::inspect(file)?;
     if json {
         let v = serde_json::to_string_pretty(&info)

@@ -4,7 +4,8 @@
 //!   plots and an MCAP log;
 //! - `simulate PROBLEM.toml`: the Path Velocity Controller in closed loop with the thesis's
 //!   controller and a simulated robot (pvc-core), logged to MCAP;
-//! - `inspect run.mcap`: what a log holds.
+//! - `solve … --plan out.plan`: the plan file a robot driver follows;
+//! - `inspect run.mcap` / `inspect x.plan`: what a log holds, or a plan checked and summarised.
 //!
 //! Errors print one line on stderr and exit non-zero (codes in `error.rs`); bad input leaves
 //! no output file behind. The problem format is docs/problem-format.md (`solve --help`).
@@ -17,6 +18,7 @@ use clap::{Parser, Subcommand};
 mod error;
 mod inspect;
 mod output;
+mod plan;
 mod plot;
 mod progress;
 mod result;
@@ -63,6 +65,9 @@ enum Command {
         /// Log the nominal profile to an MCAP file (the directory must exist).
         #[arg(long, value_name = "RUN.mcap")]
         mcap: Option<PathBuf>,
+        /// Write the plan file a robot driver follows (docs/plan-format.md).
+        #[arg(long, value_name = "OUT.plan")]
+        plan: Option<PathBuf>,
         /// Grid intervals N (overrides grid.intervals).
         #[arg(long, value_name = "N")]
         intervals: Option<usize>,
@@ -110,9 +115,10 @@ enum Command {
         #[arg(long, value_name = "N")]
         intervals: Option<usize>,
     },
-    /// Show what an MCAP log holds: topics, counts, time span, summary figures, errors.
+    /// Show what an MCAP log holds (topics, counts, time span, summary figures, errors), or
+    /// validate and summarise a plan file (told apart by content, not name).
     Inspect {
-        /// The MCAP file.
+        /// The MCAP log or plan file.
         log: PathBuf,
     },
 }
@@ -120,8 +126,8 @@ enum Command {
 fn run(cli: Cli) -> Result<String, error::CliError> {
     let (quiet, json) = (cli.quiet, cli.json);
     match cli.command {
-        Command::Solve { problem, output, csv, plot, mcap, intervals } => {
-            let out = solve::Outputs { json: output, csv, plot, mcap, intervals };
+        Command::Solve { problem, output, csv, plot, mcap, plan, intervals } => {
+            let out = solve::Outputs { json: output, csv, plot, mcap, plan, intervals };
             solve::run(&problem, &out, quiet, json)
         }
         Command::Simulate {

@@ -25,6 +25,8 @@ pub struct Outputs {
     pub plot: Option<PathBuf>,
     /// `--mcap run.mcap`.
     pub mcap: Option<PathBuf>,
+    /// `--plan out.plan`.
+    pub plan: Option<PathBuf>,
     /// `--intervals N`.
     pub intervals: Option<usize>,
 }
@@ -65,8 +67,13 @@ pub fn run(file: &Path, out: &Outputs, quiet: bool, json: bool) -> Result<String
     if let Some(dir) = &out.plot {
         crate::output::check_plot_dir(dir)?;
     }
+    let plan_model = crate::plan::prepare(&spec, out.plan.as_deref())?;
     let sol = run_solver(&spec, quiet)?;
     let result = ResultFile::from_solution(&sol, &file.display().to_string(), spec.input_unit());
+    if let (Some(p), Some(model)) = (&out.plan, &plan_model) {
+        let bytes = crate::plan::bytes(&spec, &sol, model, p)?;
+        crate::output::write_atomic(p, &bytes)?;
+    }
     write_outputs(&spec, &sol, &result, out)?;
     if json {
         return serde_json::to_string_pretty(&summary_json(&spec, &result))

@@ -27,6 +27,7 @@ pub mod defaults;
 pub mod error;
 pub mod locate;
 pub mod path;
+pub mod plan;
 pub mod schema;
 pub mod settings;
 pub mod simulate;

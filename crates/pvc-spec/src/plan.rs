@@ -1,0 +1,118 @@
+//! A problem's plan file (docs/plan-format.md): which model the plan carries, chosen once
+//! here for every face (`pvc-cli solve --plan`, Python's `Result.write_plan`, the driver
+//! example), and the bytes written by pvc-opt's one writer.
+//!
+//! A plan carries the model the online side bounds and feeds forward with: the thesis's
+//! joint models `K u = T q̈ + q̇` (`joint_models`, or a diagonal `linear` model `m q̈ + d q̇ = τ`
+//! as `K = 1/d`, `T = m/d` with `u = τ` in its own unit, as the simulation reads it) or, for
+//! a kinematic-only problem, the joint acceleration limits (`acceleration_limits`, a double
+//! integrator). A coupled `linear` model or a URDF robot has no plan representation yet and
+//! is refused before any solve.
+
+use std::sync::Arc;
+
+use pvc_core::path::PathEval;
+use pvc_opt::models::{AccelerationLimits, JointModels};
+use pvc_opt::plan_writer::{write_plan, PlanPath, PlanWriteError};
+use pvc_opt::{Problem, Solution};
+
+use crate::constraints::{Dynamics, Inputs, Lowered};
+use crate::path::JointPath;
+use crate::simulate::joint_parameters;
+use crate::{Spec, SpecError};
+
+/// The model block of a plan, owned.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlanModel {
+    /// The thesis's joint models with their input limits (rad/s).
+    JointModels(JointModels),
+    /// Joint acceleration limits (rad/s²), for a problem without a dynamics model.
+    JointAcceleration(AccelerationLimits),
+}
+
+/// Why a problem's model cannot go into a plan (the message names the model).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum PlanModelError {
+    /// The problem's dynamics model has no plan representation.
+    #[error(
+        "a plan carries joint models (joint_models, or a diagonal linear model) or, without a \
+         model, acceleration limits; this problem's `{0}` model cannot be written to a plan"
+    )]
+    Unsupported(&'static str),
+    /// Neither a dynamics model nor acceleration limits.
+    #[error(
+        "a plan needs a joint_models constraint or, for a kinematic-only problem, an \
+         acceleration_limits constraint (the online side's bounds); this problem has neither"
+    )]
+    NoModel,
+}
+
+impl Dynamics {
+    /// The model's name in the problem format (`kind = "…"`).
+    fn kind_name(&self) -> &'static str {
+        match self {
+            Dynamics::JointModels { .. } => "joint_models",
+            Dynamics::Linear { .. } => "linear",
+            Dynamics::Robot { .. } => "robot",
+        }
+    }
+}
+
+impl PlanModel {
+    /// The plan model of lowered constraints: the joint models if the problem has them, else
+    /// the acceleration limits of a kinematic-only problem.
+    pub fn of(lowered: &Lowered) -> Result<Self, PlanModelError> {
+        match (&lowered.dynamics, &lowered.inputs, &lowered.accelerations) {
+            (Some(d), Some(Inputs { min, max, .. }), _) => match joint_parameters(d) {
+                Some((k, t)) => Ok(Self::JointModels(JointModels { k, t, u_min: min.clone(), u_max: max.clone() })),
+                None => Err(PlanModelError::Unsupported(d.kind_name())),
+            },
+            (Some(d), None, _) => Err(PlanModelError::Unsupported(d.kind_name())),
+            (None, _, Some((lo, hi))) => {
+                Ok(Self::JointAcceleration(AccelerationLimits { qdd_min: lo.clone(), qdd_max: hi.clone() }))
+            }
+            (None, _, None) => Err(PlanModelError::NoModel),
+        }
+    }
+
+    fn writer_model(&self) -> pvc_opt::plan_writer::PlanModel<'_> {
+        match self {
+            Self::JointModels(m) => pvc_opt::plan_writer::PlanModel::JointModels(m),
+            Self::JointAcceleration(a) => pvc_opt::plan_writer::PlanModel::JointAcceleration(a),
+        }
+    }
+}
+
+/// The plan bytes of `solution`, solved for `path` (the solver's problem was built on it),
+/// carrying `model`. The one call every face writes plans with.
+pub fn plan_bytes(path: &JointPath, solution: &Solution, model: &PlanModel) -> Result<Vec<u8>, PlanWriteError> {
+    let problem = Problem::new(Arc::new(path.clone()) as Arc<dyn PathEval + Send + Sync>);
+    let plan_path = match path {
+        JointPath::Line(l) => PlanPath::Line(l),
+        JointPath::Spline(s) => PlanPath::Spline(s),
+    };
+    write_plan(solution, &problem, plan_path, model.writer_model())
+}
+
+impl Spec {
+    /// The model this problem's plan carries; the error is located at the model's
+    /// constraint. Checked before solving, so that `--plan` on a problem it cannot serve
+    /// fails before any work.
+    pub fn plan_model(&self) -> Result<PlanModel, SpecError> {
+        PlanModel::of(&self.lowered).map_err(|e| {
+            let at = self
+                .tables
+                .constraints
+                .iter()
+                .position(|c| !matches!(c.kind(), "velocity_limits" | "acceleration_limits" | "user_rows"));
+            let key = at.map_or_else(|| "constraint".to_string(), |i| format!("constraint[{}].kind", i + 1));
+            self.locator.error(&key, e.to_string())
+        })
+    }
+
+    /// The plan file's bytes for `solution` (a solve of this problem) carrying `model`
+    /// (from [`Spec::plan_model`]).
+    pub fn plan_bytes(&self, solution: &Solution, model: &PlanModel) -> Result<Vec<u8>, PlanWriteError> {
+        plan_bytes(&self.path.path, solution, model)
+    }
+}
