@@ -6,26 +6,13 @@
 use std::io::Read;
 use std::path::Path;
 
-use pvc_core::plan::format::{self, ModelKind, HEADER_LEN, MAGIC};
-use pvc_core::plan::{Plan, PlanSummary};
-use pvc_core::MAX_DOF;
+use pvc_core::plan::format::MAGIC;
+use pvc_core::plan::PlanSummary;
 use pvc_opt::Solution;
 use pvc_spec::plan::PlanModel;
 use pvc_spec::Spec;
 
 use crate::error::CliError;
-
-/// Largest plan file `inspect` reads (bytes): the format's largest (docs/plan-format.md's
-/// limits on joints, segments and profile points).
-pub fn max_plan_bytes() -> u64 {
-    let values = format::payload_values(
-        MAX_DOF,
-        format::MAX_SEGMENTS as usize,
-        format::MAX_PROFILE_POINTS as usize,
-        ModelKind::JointModels,
-    );
-    values.map_or(u64::MAX, |v| (HEADER_LEN + 8 * v) as u64)
-}
 
 /// Before solving: the model the plan will carry, when `--plan` is given (a model a plan
 /// cannot carry is a located error naming it).
@@ -48,17 +35,13 @@ pub fn is_plan(file: &Path) -> bool {
 
 /// `inspect x.plan`: validates the plan (every check of pvc-core's loader) and summarises it.
 pub fn inspect(file: &Path, json: bool) -> Result<String, CliError> {
-    let read = |source| CliError::Read { what: "plan file", file: file.to_path_buf(), source };
-    let size = std::fs::metadata(file).map_err(read)?.len();
-    let limit = max_plan_bytes();
-    if size > limit {
-        let message = format!("{size} bytes; a plan file has at most {limit} (docs/plan-format.md)");
-        return Err(CliError::Result { file: file.to_path_buf(), message });
-    }
-    let bytes = std::fs::read(file).map_err(read)?;
-    let plan = Plan::parse(&bytes)
-        .map_err(|e| CliError::Result { file: file.to_path_buf(), message: format!("invalid plan: {e}") })?;
-    let summary = plan.summary();
+    use pvc_spec::plan::ReadPlanError;
+    let bad = |message: String| CliError::Result { file: file.to_path_buf(), message };
+    let (_, summary) = pvc_spec::plan::read_plan_file(file).map_err(|e| match e {
+        ReadPlanError::Read { file, source } => CliError::Read { what: "plan file", file, source },
+        ReadPlanError::TooLarge { size, limit, .. } => bad(format!("{size} bytes; a plan file has at most {limit}")),
+        ReadPlanError::Invalid { error, .. } => bad(format!("invalid plan: {error}")),
+    })?;
     if json {
         return serde_json::to_string_pretty(&summary_json(&summary))
             .map_err(|e| CliError::Write { file: "stdout".into(), message: e.to_string() });

@@ -161,8 +161,9 @@ impl PyOutput {
     fn v2(&self) -> f64 {
         self.0.v2
     }
-    /// Why `σ̈` is what it is: "nominal", "saturated_low", "saturated_high",
-    /// "bounds_inverted", "scaling", "stopping", "stopped", "off", "stalled", "invalid_input".
+    /// Why `σ̈` is what it is, one of pvc-core's `Reason` names ("nominal", "saturated_low",
+    /// "saturated_high", "bounds_inverted", "scaling", "stopping", "stopped", "off",
+    /// "stalled", "invalid_input", "fault_stop", "paused").
     #[getter]
     fn reason(&self) -> &'static str {
         reason_name(self.0.reason)
@@ -322,6 +323,36 @@ impl PyPvc {
     /// Sets the state `(σ, σ̇, γ)` (clamped to the admissible ranges by the PVC).
     fn set_state(&mut self, sigma: f64, sigma_dot: f64, gamma: f64) {
         self.pvc.set_state(sigma, sigma_dot, gamma);
+    }
+
+    /// Sets the speed override `κ ∈ [0, 1]` (clamped, NaN → 0), reached at the PVC's
+    /// override rate; `κ = 0` brakes to rest on the path and holds there ("paused").
+    fn set_speed_override(&mut self, kappa: f64) {
+        self.pvc.set_speed_override(kappa);
+    }
+    /// The speed override `κ` the speed scale ramps to.
+    #[getter]
+    fn speed_override(&self) -> f64 {
+        self.pvc.speed_override()
+    }
+    /// The speed scale in effect now, in [0, 1] (0 once a fault stop has ramped down).
+    #[getter]
+    fn speed_scale(&self) -> f64 {
+        self.pvc.speed_scale()
+    }
+    /// Latches a fault stop ("fault_stop"): brake along the path to rest within the bounds.
+    fn fault_stop(&mut self) {
+        self.pvc.fault_stop();
+    }
+    /// Clears a latched fault stop (an invalid input latches one): the speed scale ramps back
+    /// to the override from where the PVC is. The next invalid input latches it again.
+    fn clear_fault(&mut self) {
+        self.pvc.clear_fault();
+    }
+    /// Whether a fault stop is latched.
+    #[getter]
+    fn faulted(&self) -> bool {
+        self.pvc.faulted()
     }
 
     /// `σ` (unit of s).

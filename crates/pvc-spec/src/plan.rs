@@ -116,3 +116,59 @@ impl Spec {
         plan_bytes(&self.path.path, solution, model)
     }
 }
+
+/// Largest plan file read (bytes): the largest the format allows (docs/plan-format.md's
+/// limits on joints, segments and profile points), checked before reading.
+pub fn max_plan_bytes() -> u64 {
+    use pvc_core::plan::format::{payload_values, ModelKind, HEADER_LEN, MAX_PROFILE_POINTS, MAX_SEGMENTS};
+    let values =
+        payload_values(pvc_core::MAX_DOF, MAX_SEGMENTS as usize, MAX_PROFILE_POINTS as usize, ModelKind::JointModels);
+    values.map_or(u64::MAX, |v| (HEADER_LEN + 8 * v) as u64)
+}
+
+/// Why a plan file could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum ReadPlanError {
+    /// The file could not be read.
+    #[error("cannot read plan file {}: {source}", file.display())]
+    Read {
+        /// The file.
+        file: std::path::PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// Larger than any plan can be.
+    #[error("plan file {}: {size} bytes; a plan file has at most {limit} (docs/plan-format.md)", file.display())]
+    TooLarge {
+        /// The file.
+        file: std::path::PathBuf,
+        /// Its size (bytes).
+        size: u64,
+        /// [`max_plan_bytes`].
+        limit: u64,
+    },
+    /// Refused by pvc-core's loader (corrupted, truncated, wrong version, bad value).
+    #[error("plan file {}: invalid plan: {error}", file.display())]
+    Invalid {
+        /// The file.
+        file: std::path::PathBuf,
+        /// The loader's reason.
+        error: pvc_core::plan::PlanError,
+    },
+}
+
+/// Reads `file` (size checked before reading) and validates it with pvc-core's loader;
+/// returns the bytes and the plan's header.
+pub fn read_plan_file(file: &std::path::Path) -> Result<(Vec<u8>, pvc_core::plan::PlanSummary), ReadPlanError> {
+    let read = |source| ReadPlanError::Read { file: file.to_path_buf(), source };
+    let size = std::fs::metadata(file).map_err(read)?.len();
+    let limit = max_plan_bytes();
+    if size > limit {
+        return Err(ReadPlanError::TooLarge { file: file.to_path_buf(), size, limit });
+    }
+    let bytes = std::fs::read(file).map_err(read)?;
+    let summary = pvc_core::plan::Plan::parse(&bytes)
+        .map_err(|error| ReadPlanError::Invalid { file: file.to_path_buf(), error })?
+        .summary();
+    Ok((bytes, summary))
+}

@@ -23,17 +23,18 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Solve a problem and write its plan file.
+    /// Solve a problem file and write its plan, as `pvc-cli solve PROBLEM --plan OUT` does.
     Plan {
         /// Output plan file.
         #[arg(long)]
         out: PathBuf,
-        /// Use the IRB140 example's recording (e.g. examples/irb140_path.csv) instead of the short line.
+        /// Problem file (e.g. examples/02_irb140.toml); default the built-in short line
+        /// (examples/driver/line.toml).
         #[arg(long)]
-        irb140: Option<PathBuf>,
-        /// Grid intervals.
-        #[arg(long, default_value_t = 200)]
-        intervals: usize,
+        problem: Option<PathBuf>,
+        /// Grid intervals (overrides the problem's grid.intervals).
+        #[arg(long)]
+        intervals: Option<usize>,
     },
     /// The simulated robot: prints `listening ADDR`, then streams its state to whoever says hello.
     Robot {
@@ -103,13 +104,13 @@ fn check_fraction(name: &str, x: f64) -> Result<(), AnyError> {
 
 fn run(cli: Cli) -> Result<ExitCode, AnyError> {
     match cli.command {
-        Command::Plan { out, irb140, intervals } => {
-            let bytes = match irb140 {
-                Some(csv) => plans::irb140_example(&csv, intervals)?.plan()?,
-                None => plans::line_plan(intervals)?,
+        Command::Plan { out, problem, intervals } => {
+            let bytes = match problem {
+                Some(file) => plans::problem_plan(&file, intervals)?,
+                None => plans::spec_plan(plans::line_spec()?, intervals)?,
             };
             std::fs::write(&out, &bytes).map_err(|e| format!("{}: {e}", out.display()))?;
-            println!("{}", Plan::parse(&bytes)?.summary());
+            let _ = writeln!(std::io::stdout(), "{}", Plan::parse(&bytes)?.summary());
             Ok(ExitCode::SUCCESS)
         }
         Command::Robot { plan, bind, drop, noise_q, noise_qd, seed } => {

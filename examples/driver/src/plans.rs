@@ -1,31 +1,49 @@
-//! The plans the example drives, solved by pvc-opt and written by its plan writer: a short
-//! 6-axis line for the IRB140's joint models (a few seconds, for tests) and the IRB140
-//! example's recorded path (`examples/irb140_path.csv`, fitted at 1 mrad; as
-//! `examples/irb140.toml` without the smoothing stage).
+//! The plans the example drives. A problem file is solved and written exactly as
+//! `pvc-cli solve PROBLEM --plan out.plan` does (pvc-spec's plan path, the one every face
+//! uses): the short 6-axis line of `line.toml` for the IRB140's joint models (a few seconds,
+//! for tests) or any problem file (e.g. `examples/02_irb140.toml`). [`irb140_example`] is the
+//! IRB140 example's recorded path solved on pvc-opt directly (fitted at 1 mrad, without the
+//! smoothing stage), for the test against `pvc_core::irb140::standard_loop`.
 
 use std::path::Path;
 use std::sync::Arc;
 
 use pvc_opt::models::JointModels;
-use pvc_opt::path::{CubicSpline, FitOptions, Line};
-use pvc_opt::plan_writer::{write_plan, PlanModel, PlanPath};
+use pvc_opt::path::{CubicSpline, FitOptions};
 use pvc_opt::{solve, Problem, Solution, SolveSettings};
+use pvc_spec::plan::{plan_bytes, PlanModel};
+use pvc_spec::{JointPath, Spec};
 
-/// Start of the short line (rad): the IRB140 example path's first configuration, rounded.
-pub const LINE_START: [f64; 6] = [0.0, 0.2, 0.1, 0.0, 0.5, 0.0];
-/// End of the short line (rad).
-pub const LINE_END: [f64; 6] = [0.25, 0.35, -0.05, 0.3, 0.3, 0.4];
+/// The short line's problem file (`examples/driver/line.toml`), built in.
+pub const LINE_PROBLEM: &str = include_str!("../line.toml");
 
 /// Why a plan could not be made.
 pub type PlanResult<T> = Result<T, Box<dyn std::error::Error + Send + Sync>>;
 
-/// The short line's problem, solution and plan bytes (`intervals` grid intervals).
+/// Solves `spec` (on `intervals` grid intervals if given) and writes its plan, as
+/// `pvc-cli solve --plan` does.
+pub fn spec_plan(mut spec: Spec, intervals: Option<usize>) -> PlanResult<Vec<u8>> {
+    if let Some(n) = intervals {
+        spec.set_intervals(n)?;
+    }
+    let model = spec.plan_model()?;
+    let solution = spec.solve()?;
+    Ok(spec.plan_bytes(&solution, &model)?)
+}
+
+/// The plan of a problem file.
+pub fn problem_plan(file: &Path, intervals: Option<usize>) -> PlanResult<Vec<u8>> {
+    spec_plan(Spec::load(file)?, intervals)
+}
+
+/// The short line's problem.
+pub fn line_spec() -> PlanResult<Spec> {
+    Ok(Spec::parse(LINE_PROBLEM, Path::new("examples/driver/line.toml"))?)
+}
+
+/// The short line's plan bytes (`intervals` grid intervals).
 pub fn line_plan(intervals: usize) -> PlanResult<Vec<u8>> {
-    let line = Line::new(&LINE_START, &LINE_END)?;
-    let models = JointModels::irb140();
-    let problem = Problem::new(Arc::new(line.clone())).with(models.clone());
-    let solution = solve(&problem, &SolveSettings { intervals, ..SolveSettings::default() })?;
-    Ok(write_plan(&solution, &problem, PlanPath::Line(&line), PlanModel::JointModels(&models))?)
+    spec_plan(line_spec()?, Some(intervals))
 }
 
 /// The IRB140 example: its path, models, problem and time-optimal solution.
@@ -61,7 +79,7 @@ pub fn irb140_example(csv: &Path, intervals: usize) -> PlanResult<Irb140Example>
 impl Irb140Example {
     /// The plan bytes.
     pub fn plan(&self) -> PlanResult<Vec<u8>> {
-        let (path, model) = (PlanPath::Spline(&self.path), PlanModel::JointModels(&self.models));
-        Ok(write_plan(&self.solution, &self.problem, path, model)?)
+        let model = PlanModel::JointModels(self.models.clone());
+        Ok(plan_bytes(&JointPath::Spline(self.path.clone()), &self.solution, &model)?)
     }
 }
