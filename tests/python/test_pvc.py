@@ -133,3 +133,44 @@ def test_bad_step_arguments_and_profiles_raise(result):
         pvc.Pvc.from_profile([0.0, 0.0], [0.0, 1.0], [0.0, 0.0])
     with pytest.raises(pvc.InputError, match="differ in length"):
         pvc.Pvc.from_profile([0.0, 1.0], [0.0, 1.0, 2.0], [0.0, 0.0])
+
+
+def test_an_invalid_input_latches_a_fault_stop_until_cleared(result):
+    p = pvc.Pvc(result, h=H)
+    for _ in range(200):
+        p.step(ZERO2, ZERO2, -INF2, INF2)
+    moving = p.sigma_dot
+    assert moving > 0 and not p.faulted
+    assert p.step(np.array([np.nan, 0.0]), ZERO2, -np.ones(2), np.ones(2)).reason == "invalid_input"
+    assert p.faulted
+    # later good inputs do not restart it: the speed scale ramps to 0 and the PVC brakes to
+    # rest on the path (σ̈ ≤ 0 throughout), short of the end
+    outs = [p.step(ZERO2, ZERO2, -INF2, INF2) for _ in range(1000)]
+    assert {o.reason for o in outs} == {"fault_stop"}
+    assert max(o.sigma_ddot for o in outs) <= 0.0
+    assert p.sigma_dot == 0.0 and p.speed_scale == 0.0 and not p.finished
+    held = p.sigma
+    assert p.step(ZERO2, ZERO2, -INF2, INF2).sigma == held
+    p.clear_fault()
+    assert not p.faulted
+    run_free(p)
+    assert p.finished and p.sigma == 1.0
+
+
+def test_the_speed_override_scales_the_profile_and_zero_pauses_on_the_path(result):
+    p = pvc.Pvc(result, h=H)
+    p.set_speed_override(0.5)
+    assert p.speed_override == 0.5
+    outs = [p.step(ZERO2, ZERO2, -INF2, INF2) for _ in range(400)]
+    # after the ramp (rate 2/s: 0.25 s), σ̇ tracks κ γ v1(σ) at the end of each period
+    late = outs[200:]
+    err = max(abs(b.sigma_dot - 0.5 * b.gamma * b.v1) for b in late)
+    assert err < 1e-3 * max(b.v1 for b in late)
+    assert p.speed_scale == 0.5
+    p.set_speed_override(0.0)
+    outs = [p.step(ZERO2, ZERO2, -INF2, INF2) for _ in range(400)]
+    assert p.sigma_dot == 0.0 and outs[-1].reason == "paused" and not p.finished
+    assert outs[-1].sigma == outs[-2].sigma  # held on the path
+    p.set_speed_override(1.0)
+    run_free(p)
+    assert p.finished and p.sigma == 1.0

@@ -10,6 +10,7 @@ pub mod arrays;
 pub mod errors;
 pub mod models;
 pub mod paths;
+pub mod plan;
 pub mod problem;
 pub mod pvc;
 pub mod simulate;
@@ -32,6 +33,7 @@ fn _pvc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     models::register(m)?;
     solve::register(m)?;
     pvc::register(m)?;
+    plan::register(m)?;
     simulate::register(m)?;
     Ok(())
 }

@@ -580,6 +580,14 @@ impl SolveResult {
     fn roughness(&self) -> (f64, f64) {
         self.solution.roughness()
     }
+    /// The plan file's bytes (docs/plan-format.md), as `pvc-cli solve --plan` writes them.
+    fn plan_bytes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyBytes>> {
+        Ok(pyo3::types::PyBytes::new(py, &crate::plan::plan_bytes(self)?))
+    }
+    /// Writes the plan file to `path` (atomically).
+    fn write_plan(&self, path: std::path::PathBuf) -> PyResult<()> {
+        crate::plan::write_plan(self, &path)
+    }
     /// The trajectory sampled every `dt` seconds (see `Trajectory`).
     fn trajectory(&self, py: Python<'_>, dt: f64) -> PyResult<Trajectory> {
         let sol = self.solution.clone();

@@ -341,6 +341,40 @@ class Problem:
     def constraints(self) -> list[str]:
         """The ``kind`` of each ``[[constraint]]``, in file order."""
 
+class Plan:
+    """A plan file checked by pvc-core's loader (magic, version, both CRC-32s, sizes, every
+    value): its header. Made by :func:`load_plan`."""
+
+    @property
+    def version(self) -> int: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def segments(self) -> int:
+        """Cubic segments of the path."""
+    @property
+    def profile_points(self) -> int:
+        """Profile grid points ``N + 1``."""
+    @property
+    def model(self) -> str:
+        """``"joint_models"`` or ``"joint_acceleration"``."""
+    @property
+    def traversal_time(self) -> float:
+        """``T`` of the profile, s."""
+    @property
+    def time_optimal(self) -> float:
+        """``T*`` before smoothing, s."""
+    @property
+    def s_range(self) -> tuple[float, float]: ...
+    def to_bytes(self) -> bytes: ...
+    def __len__(self) -> int:
+        """File length in bytes."""
+
+def load_plan(path: Union[str, PathLike[str]]) -> Plan:
+    """Reads and validates a plan file (at most the format's largest size, checked before
+    reading). Raises InputError with the loader's reason (truncated, corrupted, wrong
+    version, a bad value) naming the file."""
+
 def load_problem(file: Union[str, PathLike[str]]) -> Problem:
     """Reads and validates a TOML problem file (relative paths inside it are relative to its
     directory). Raises InputError, PathError or ModelError naming the file, line, column and
@@ -441,6 +475,14 @@ class Result:
         """The time-domain trajectory sampled every ``dt`` seconds (exact within the
         discretisation: ``s_ddot`` constant on each interval). Raises InputError for a bad
         ``dt``."""
+    def plan_bytes(self) -> bytes:
+        """The plan file a robot driver follows (docs/plan-format.md): path, profile tables,
+        model and limits. For a result of a problem file the bytes are ``pvc-cli solve
+        --plan``'s; otherwise the plan carries the :class:`JointModels` solved with. Raises
+        ModelError for a model a plan cannot carry (a coupled ``linear`` model, a URDF robot)."""
+    def write_plan(self, path: Union[str, PathLike[str]]) -> None:
+        """Writes :meth:`plan_bytes` to ``path`` atomically (nothing left on failure; a
+        missing directory raises InputError)."""
 
 class Trajectory:
     """A trajectory sampled at ``t = 0, dt, 2 dt, ...`` and at exactly ``T``."""
@@ -512,7 +554,7 @@ class PvcOutput:
     def reason(self) -> str:
         """One of :data:`REASONS`: ``"nominal"``, ``"saturated_low"``, ``"saturated_high"``,
         ``"bounds_inverted"``, ``"scaling"``, ``"stopping"``, ``"stopped"``, ``"off"``,
-        ``"stalled"``, ``"invalid_input"``."""
+        ``"stalled"``, ``"invalid_input"``, ``"fault_stop"``, ``"paused"``."""
     def to_dict(self) -> dict[str, Union[float, bool, int, str, None]]: ...
 
 class Pvc:
@@ -547,10 +589,31 @@ class Pvc:
     def step(self, beta1: ArrayLike, beta2: ArrayLike, tau_min: ArrayLike, tau_max: ArrayLike) -> PvcOutput:
         """One control period: from the controller's ``β1, β2`` (``τ = β1 σ̈ + β2`` per joint,
         eq. 3.2) and the input limits, returns the output and advances ``σ, σ̇, γ`` by ``h``.
-        Non-finite values never raise: the step reports ``"invalid_input"`` and holds."""
+        Non-finite values never raise: the step reports ``"invalid_input"``, holds the last
+        usable bounds and latches a fault stop (``faulted``; later steps report
+        ``"fault_stop"``, braking along the path to rest) until :meth:`clear_fault`."""
     def reset(self) -> None:
         """Back to ``σ = s0``, ``σ̇ = 0``, ``γ = 1``, enabled."""
     def set_state(self, sigma: float, sigma_dot: float, gamma: float) -> None: ...
+    def set_speed_override(self, kappa: float) -> None:
+        """The speed override ``κ`` in [0, 1] (clamped, NaN → 0), reached at the PVC's
+        override rate with ``σ̇, σ̈`` within the bounds; ``κ = 0`` brakes to rest on the path
+        and holds there (reason ``"paused"``): pause is ``set_speed_override(0)``, resume
+        ``set_speed_override(1)``."""
+    @property
+    def speed_override(self) -> float:
+        """The override ``κ`` the speed scale ramps to."""
+    @property
+    def speed_scale(self) -> float:
+        """The speed scale in effect now, in [0, 1] (0 once a fault stop has ramped down)."""
+    def fault_stop(self) -> None:
+        """Latches a fault stop (e.g. on stale measurements)."""
+    def clear_fault(self) -> None:
+        """Clears a latched fault stop: the scale ramps back to the override from where the
+        PVC is. The next invalid input latches it again."""
+    @property
+    def faulted(self) -> bool:
+        """Whether a fault stop is latched."""
     @property
     def sigma(self) -> float: ...
     @property
