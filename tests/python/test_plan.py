@@ -16,6 +16,8 @@ PROBLEMS = [
     ("examples/driver/line.toml", "joint_models"),
     ("examples/01_thesis_2axis.toml", "joint_models"),
     ("examples/03_six_axis_waypoints.toml", "joint_acceleration"),
+    # the fitted recording with smoothing: the problem of crates/pvc-cli/tests/plan_follower.rs
+    ("examples/02_irb140.toml", "joint_models"),
 ]
 
 
