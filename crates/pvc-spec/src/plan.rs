@@ -172,3 +172,30 @@ pub fn read_plan_file(file: &std::path::Path) -> Result<(Vec<u8>, pvc_core::plan
         .summary();
     Ok((bytes, summary))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_largest_plan_is_the_format_limits_in_bytes() {
+        // header 64 B; breaks m + 1, coefficients 4 m n, profile 3 P, joint models 4 n values
+        let (m, n, p) = (1_000_000u64, 12u64, 1_000_000u64);
+        assert_eq!(max_plan_bytes(), 64 + 8 * ((m + 1) + 4 * m * n + 3 * p + 4 * n));
+    }
+
+    #[test]
+    fn a_file_larger_than_any_plan_is_refused_before_reading() {
+        let file = tempfile::NamedTempFile::new().unwrap();
+        file.as_file().set_len(max_plan_bytes() + 1).unwrap(); // sparse: nothing is written
+        let e = read_plan_file(file.path()).unwrap_err();
+        assert!(matches!(e, ReadPlanError::TooLarge { size, .. } if size == max_plan_bytes() + 1), "{e}");
+    }
+
+    #[test]
+    fn an_empty_file_is_refused_by_the_loader() {
+        let file = tempfile::NamedTempFile::new().unwrap();
+        let e = read_plan_file(file.path()).unwrap_err();
+        assert!(matches!(e, ReadPlanError::Invalid { error: pvc_core::plan::PlanError::Truncated { .. }, .. }), "{e}");
+    }
+}
