@@ -2,11 +2,12 @@
 //! against the path's joints; and what the simulation needs to know of the dynamics model.
 //!
 //! A new kind is one variant in `schema.rs`, one arm here and its section of
-//! docs/problem-format.md.
+//! docs/problem-format.md. The kinds of a `[robot]` (`urdf_*`, `tool_*`) lower in `robot.rs`.
 
 use std::sync::Arc;
 
 use pvc_opt::models::{AccelerationLimits, JointModels, LinearDynamics, VelocityLimits};
+use pvc_opt::robot::RobotModel;
 use pvc_opt::rows::{Constraint, RowKind};
 
 use crate::check::Checker;
@@ -63,20 +64,33 @@ pub struct Lowered {
     pub accelerations: Option<(Vec<f64>, Vec<f64>)>,
 }
 
-/// Lowers every constraint for a path of `n` joints.
-pub fn lower(specs: &[ConstraintSpec], n: usize, ck: &Checker<'_>) -> Result<Lowered, SpecError> {
+/// Lowers every constraint for a path of `n` joints (`robot`: the `[robot]` model, which the
+/// `urdf_*` and `tool_*` kinds need).
+pub fn lower(
+    specs: &[ConstraintSpec],
+    n: usize,
+    robot: Option<&Arc<RobotModel>>,
+    ck: &Checker<'_>,
+) -> Result<Lowered, SpecError> {
     if specs.is_empty() {
         return Err(ck.error(
             "constraint",
             "the problem has no constraint; add at least one [[constraint]] table with a kind \
-             (velocity_limits, acceleration_limits, joint_models, linear, user_rows)",
+             (velocity_limits, acceleration_limits, joint_models, linear, user_rows; with [robot]: \
+             urdf_torque, urdf_velocity_limits, urdf_joint_ranges, tool_speed, tool_acceleration)",
         ));
     }
     let mut out = Lowered::default();
     let mut model_at: Option<usize> = None;
     for (i, spec) in specs.iter().enumerate() {
         let key = format!("constraint[{}]", i + 1);
-        let model = lower_one(spec, n, &key, ck, &mut out)?;
+        let model = match (spec.needs_robot(), robot) {
+            (true, Some(robot)) => crate::robot::lower(spec, robot, &key, ck, &mut out)?,
+            (true, None) => {
+                return Err(ck.error(&format!("{key}.kind"), format!("`{}` needs a [robot] table", spec.kind())))
+            }
+            (false, _) => lower_one(spec, n, &key, ck, &mut out)?,
+        };
         if model {
             if let Some(first) = model_at {
                 let m = format!(
@@ -165,7 +179,8 @@ fn lower_one(
             }
             out.constraints.push(Arc::new(rows));
             Ok(false)
-        } // Extension point (lane B): `urdf_torque` and `tool_speed` lower here.
+        }
+        _ => Err(ck.error(&k("kind"), format!("`{}` needs a [robot] table", spec.kind()))),
     }
 }
 

@@ -7,6 +7,7 @@ use std::path::Path;
 use pvc_core::closed_loop::HintedPath;
 use pvc_core::path::PathEval;
 use pvc_opt::path::{Boundary, CubicSpline, FitOptions, Line, Parametrisation, SplineOptions};
+use pvc_opt::robot::RobotModel;
 
 use crate::check::Checker;
 use crate::error::{read_text, SpecError};
@@ -62,9 +63,26 @@ pub struct BuiltPath {
     pub note: String,
 }
 
-/// Builds the `[path]` table (reading the CSV recording if there is one).
-pub fn build(spec: &PathSpec, ck: &Checker<'_>) -> Result<BuiltPath, SpecError> {
+/// IK points of a `tool_line` path when `waypoints` is not given.
+pub const DEFAULT_TOOL_LINE_WAYPOINTS: usize = 41;
+
+/// Builds the `[path]` table (reading the CSV recording if there is one; a `tool_line` runs
+/// the `robot`'s tool).
+pub fn build(spec: &PathSpec, robot: Option<&RobotModel>, ck: &Checker<'_>) -> Result<BuiltPath, SpecError> {
     match spec {
+        PathSpec::ToolLine { start, end_position, waypoints } => {
+            let robot = robot.ok_or_else(|| ck.error("path.kind", "`tool_line` needs a [robot] table"))?;
+            ck.joints("path.start", start, robot.dof())?;
+            ck.finite("path.end_position", end_position)?;
+            let k = waypoints.unwrap_or(DEFAULT_TOOL_LINE_WAYPOINTS);
+            ck.count("path.waypoints", k, 2, pvc_opt::robot::MAX_LINE_WAYPOINTS)?;
+            let spline = robot.tool_line_path(start, *end_position, k).map_err(|e| ck.error("path", e.to_string()))?;
+            let mut ws = robot.workspace();
+            robot.set_configuration(&mut ws, start);
+            let length = (nalgebra::Vector3::from(*end_position) - robot.tool_position(&ws)).norm();
+            let note = format!("tool line of {length:.4} m by inverse kinematics at {k} points");
+            Ok(BuiltPath { path: JointPath::Spline(spline), note })
+        }
         PathSpec::Line { start, end } => {
             ck.finite("path.start", start)?;
             ck.joints("path.end", end, start.len())?;

@@ -17,6 +17,10 @@ pub struct ProblemFile {
     /// Free text naming the problem (printed in summaries and logs).
     #[serde(default)]
     pub name: Option<String>,
+    /// A robot from its URDF with a tool frame: the model of the `urdf_*` and `tool_*`
+    /// constraints and of a `tool_line` path.
+    #[serde(default)]
+    pub robot: Option<RobotSpec>,
     /// The geometric path `q = f(s)`.
     pub path: PathSpec,
     /// The constraints, each a `[[constraint]]` table with a `kind`; at least one.
@@ -37,6 +41,22 @@ pub struct ProblemFile {
     /// The closed-loop simulation.
     #[serde(default)]
     pub simulate: SimulateSpec,
+}
+
+/// `[robot]`: a URDF file and the tool frame on it.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSpec {
+    /// URDF file, relative to the problem file's directory.
+    pub urdf: PathBuf,
+    /// Name of the link the tool is fixed to (the end of the planned chain).
+    pub tool: String,
+    /// Offset of the tool point from the tool link's origin, in the link's frame (m); default 0.
+    #[serde(default)]
+    pub tool_offset: Option<[f64; 3]>,
+    /// Orientation of the tool frame in the tool link's frame, roll-pitch-yaw (rad); default 0.
+    #[serde(default)]
+    pub tool_rpy: Option<[f64; 3]>,
 }
 
 /// The path: a straight line, a spline through waypoints, or a fit to a recorded CSV.
@@ -76,6 +96,18 @@ pub enum PathSpec {
         /// Cap on the spline's breakpoints (count, both ends included); default pvc-opt's.
         #[serde(default)]
         max_knots: Option<usize>,
+    },
+    /// The `[robot]`'s tool point on a straight line (a welding seam) at a fixed orientation:
+    /// inverse kinematics at equally spaced points from `start`, then the C2 spline through
+    /// them, `s ∈ [0, 1]`.
+    ToolLine {
+        /// Joint configuration at `s = 0` (rad); fixes the tool's start point and orientation.
+        start: Vec<f64>,
+        /// Tool point at `s = 1`, root frame (m).
+        end_position: [f64; 3],
+        /// IK points along the line, both ends included; default 41.
+        #[serde(default)]
+        waypoints: Option<usize>,
     },
 }
 
@@ -149,9 +181,39 @@ pub enum ConstraintSpec {
         #[serde(default)]
         row_kind: Option<RowKind>,
     },
-    // Extension point (lane B): `UrdfTorque { urdf, … }` (a robot model from a URDF with its
-    // torque limits) and `ToolSpeed { … }` (tool limits from its forward kinematics) are
-    // added here, lowered in `constraints.rs`, and documented in docs/problem-format.md.
+    /// The `[robot]`'s rigid-body dynamics `M(q) q̈ + C(q, q̇) q̇ + g(q) + D q̇ + F_c sign(q̇) = τ`
+    /// (damping `D` and Coulomb friction `F_c` from the URDF's `<dynamics>`) with torque
+    /// limits `|τ_i| ≤ τmax_i`, `τmax` from `<limit effort>`.
+    UrdfTorque {
+        /// Factor on the URDF's effort limits (dimensionless, > 0); default 1.
+        #[serde(default)]
+        scale: Option<f64>,
+        /// Torque limits replacing the URDF's (N·m, or N for a prismatic joint), one per joint.
+        #[serde(default)]
+        max: Option<Vec<f64>>,
+    },
+    /// Joint speed limits from the `[robot]`'s `<limit velocity>` (rad/s, or m/s).
+    UrdfVelocityLimits {
+        /// Factor on the URDF's limits (dimensionless, > 0); default 1.
+        #[serde(default)]
+        scale: Option<f64>,
+    },
+    /// The path stays inside the `[robot]`'s joint ranges `<limit lower upper>` (rad, or m).
+    UrdfJointRanges {},
+    /// The tool point's linear speed `|J_v(q) q̇| ≤ max`.
+    ToolSpeed {
+        /// `max > 0` (m/s).
+        max: f64,
+    },
+    /// The tool point's linear acceleration, per root axis or as a norm, at most `max`.
+    ToolAcceleration {
+        /// `max > 0` (m/s²).
+        max: f64,
+        /// `per_axis` (default): `|p̈_x|, |p̈_y|, |p̈_z| ≤ max`; `norm`: `|p̈| ≤ max` (as a
+        /// conservative polytope inside the ball, pvc-opt's `ToolAccelerationLimit::norm`).
+        #[serde(default)]
+        bound: Option<String>,
+    },
 }
 
 impl ConstraintSpec {
@@ -163,7 +225,24 @@ impl ConstraintSpec {
             ConstraintSpec::JointModels { .. } => "joint_models",
             ConstraintSpec::Linear { .. } => "linear",
             ConstraintSpec::UserRows { .. } => "user_rows",
+            ConstraintSpec::UrdfTorque { .. } => "urdf_torque",
+            ConstraintSpec::UrdfVelocityLimits { .. } => "urdf_velocity_limits",
+            ConstraintSpec::UrdfJointRanges {} => "urdf_joint_ranges",
+            ConstraintSpec::ToolSpeed { .. } => "tool_speed",
+            ConstraintSpec::ToolAcceleration { .. } => "tool_acceleration",
         }
+    }
+
+    /// Whether the kind needs the `[robot]` table.
+    pub fn needs_robot(&self) -> bool {
+        matches!(
+            self,
+            ConstraintSpec::UrdfTorque { .. }
+                | ConstraintSpec::UrdfVelocityLimits { .. }
+                | ConstraintSpec::UrdfJointRanges {}
+                | ConstraintSpec::ToolSpeed { .. }
+                | ConstraintSpec::ToolAcceleration { .. }
+        )
     }
 }
 
