@@ -12,6 +12,7 @@ pub mod models;
 pub mod paths;
 pub mod problem;
 pub mod pvc;
+pub mod robot;
 pub mod simulate;
 pub mod solve;
 
@@ -33,5 +34,6 @@ fn _pvc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     solve::register(m)?;
     pvc::register(m)?;
     simulate::register(m)?;
+    robot::register(m)?;
     Ok(())
 }

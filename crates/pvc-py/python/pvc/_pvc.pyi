@@ -210,6 +210,80 @@ class AccelerationLimits(Constraint):
     def __init__(self, qdd_max: ArrayLike, qdd_min: Optional[ArrayLike] = None) -> None:
         """``qdd_max``: shape ``(n,)``, rad/s²; ``qdd_min`` defaults to ``-qdd_max``."""
 
+class RobotError(ModelError):
+    """A URDF that cannot be read or describes an impossible robot; the message names the link or joint."""
+
+class Robot:
+    """A rigid-body robot from a URDF: the serial chain from the root link to a tool frame.
+    Units: SI and radians, root frame, gravity ``(0, 0, -9.81)`` m/s². Every ``q``, ``qd``,
+    ``qdd``, ``tau`` has shape ``(dof,)``."""
+
+    @staticmethod
+    def from_urdf(
+        path: Union[str, PathLike[str]],
+        tool: str,
+        tool_offset: Optional[Sequence[float]] = None,
+        tool_rpy: Optional[Sequence[float]] = None,
+    ) -> Robot:
+        """Loads a URDF file with the tool at link ``tool``, offset by ``tool_offset`` (m) and
+        rotated by ``tool_rpy`` (rad, roll-pitch-yaw) in that link's frame. Raises
+        :class:`RobotError` naming the link or joint of a bad model."""
+    @property
+    def dof(self) -> int:
+        """Joints of the chain to the tool."""
+    @property
+    def joint_names(self) -> list[str]:
+        """The URDF names of the chain's joints, ``q1…qn`` in order."""
+    @property
+    def locked_joints(self) -> list[str]:
+        """Moving joints off the chain, held at 0 and merged into their links."""
+    def rnea(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, gravity: bool = True) -> FloatArray:
+        """Inverse dynamics ``M(q) q̈ + C(q, q̇) q̇ (+ g(q))`` (N·m or N), without friction."""
+    def gravity(self, q: ArrayLike) -> FloatArray:
+        """Gravity torques ``g(q)`` (N·m or N)."""
+    def mass_matrix(self, q: ArrayLike) -> FloatArray:
+        """The joint-space mass matrix ``M(q)``, shape ``(n, n)`` (kg·m² or kg)."""
+    def tool_pose(self, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """Forward kinematics of the tool frame: ``(position (3,) m, rotation (3, 3))``, root frame."""
+    def jacobian(self, q: ArrayLike) -> FloatArray:
+        """The tool Jacobian, shape ``(6, n)``: linear rows (tool-point velocity) first, then
+        angular, root axes."""
+    def tool_bias_acceleration(self, q: ArrayLike, qd: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """``J̇ q̇``, the tool's acceleration at ``q̈ = 0``: ``(linear (3,) m/s², angular (3,) rad/s²)``."""
+    def forward_dynamics(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> FloatArray:
+        """Joint accelerations (rad/s²) under ``tau``, with the URDF's damping and Coulomb friction."""
+    def tool_line_path(self, q_start: ArrayLike, end: Sequence[float], waypoints: int = 41) -> Path:
+        """A path whose tool point runs straight from its position at ``q_start`` to ``end``
+        (m, root frame) at ``q_start``'s orientation: inverse kinematics at ``waypoints``
+        points, then the C2 spline through them, ``s`` in ``[0, 1]``."""
+    def velocity_limits(self) -> VelocityLimits:
+        """Joint speed limits from the URDF's ``<limit velocity>``."""
+
+class TorqueLimits(Constraint):
+    """``|τ_i| <= tau_max_i`` by inverse dynamics, with the URDF's damping and Coulomb friction."""
+
+    def __init__(self, robot: Robot, tau_max: Optional[ArrayLike] = None, scale: float = 1.0) -> None:
+        """``tau_max`` (N·m or N, one per joint), else the URDF's ``<limit effort>`` times ``scale``."""
+
+class ToolSpeedLimit(Constraint):
+    """The tool point's linear speed ``|J_v q̇| <= v_max``."""
+
+    def __init__(self, robot: Robot, v_max: float) -> None:
+        """``v_max`` in m/s, > 0."""
+
+class ToolAccelerationLimit(Constraint):
+    """The tool point's linear acceleration at most ``a_max``, per root axis or as a norm."""
+
+    def __init__(self, robot: Robot, a_max: float, norm: bool = False) -> None:
+        """``a_max`` in m/s², > 0; ``norm=True``: ``|p̈| <= a_max`` as a conservative polytope
+        inside the ball (pvc-opt's ``ToolAccelerationLimit::norm``)."""
+
+class JointRanges(Constraint):
+    """The path stays inside the URDF's joint ranges ``<limit lower upper>`` (rad or m)."""
+
+    def __init__(self, robot: Robot) -> None:
+        """The ranges of ``robot``'s chain joints (continuous joints have none)."""
+
 class GridConstraint(Constraint):
     """The generic form, for a user's own dynamics (pinocchio, Drake, by hand): the
     coefficients of ``lo <= m s_ddot + c s_dot² + d s_dot + g <= hi`` given on a grid.
