@@ -2,22 +2,21 @@
 
 Pinocchio (`pin` on PyPI) and `example-robot-data` (its URDFs: Panda, UR5, Kinova, xArm 7,
 Unitree Z1, SO-101, a double pendulum with continuous joints) are test-only dependencies.
-pvc's model is evaluated by the Rust example `robot_eval` (JSON in, JSON out); Pinocchio's
+pvc's model is evaluated through the Python binding (`pvc.Robot.from_urdf`); Pinocchio's
 model is built from the same file with the joints that are not on pvc's chain to the tool
-locked at 0 (pvc merges them; it lists them as "locked"). At seeded random q, q̇, q̈ both must
+locked at 0 (pvc merges them; `Robot.locked_joints` lists them). At seeded random q, q̇, q̈ both must
 give the same inverse dynamics (RNEA with gravity), gravity torques, mass matrix, tool pose,
 tool Jacobian (LOCAL_WORLD_ALIGNED: tool-point velocity, root axes), tool classical
 acceleration at q̈ = 0 (J̇ q̇) and forward dynamics (Pinocchio's ABA, with the URDF's damping
 and friction as Pinocchio read them), to 1e-9 relative to the largest entry of each quantity.
 """
 import importlib.metadata
-import json
-import os
-import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
+
+import pvc
 
 pin = pytest.importorskip("pinocchio")
 
@@ -43,25 +42,6 @@ def _robots_dir() -> Path:
     except importlib.metadata.PackageNotFoundError:
         pytest.skip("example-robot-data is not installed")
     return Path(dist.locate_file("cmeel.prefix/share/example-robot-data/robots"))
-
-
-def _robot_eval() -> Path:
-    target = Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
-    exe = target / "debug" / "examples" / "robot_eval"
-    if not exe.exists():
-        built = subprocess.run(
-            ["cargo", "build", "-q", "-p", "pvc-opt", "--example", "robot_eval"], cwd=REPO, capture_output=True, text=True
-        )
-        if built.returncode != 0:
-            pytest.skip(f"cannot build robot_eval: {built.stderr[-500:]}")
-    return exe
-
-
-def _pvc(urdf: Path, tool: str, states: list) -> dict:
-    request = json.dumps({"urdf": str(urdf), "tool": tool, "states": states})
-    done = subprocess.run([str(_robot_eval())], input=request, capture_output=True, text=True, timeout=300)
-    assert done.returncode == 0, done.stderr
-    return json.loads(done.stdout)
 
 
 def _pinocchio(urdf: Path, locked: list):
@@ -92,42 +72,37 @@ def _close(ours, theirs, what: str):
 def test_dynamics_and_kinematics_equal_pinocchio(relpath, tool):
     urdf = _robots_dir() / relpath
     assert urdf.exists(), urdf
-    probe = _pvc(urdf, tool, [])
-    names, n = probe["joints"], len(probe["joints"])
-    model, data = _pinocchio(urdf, probe["locked"])
+    robot = pvc.Robot.from_urdf(urdf, tool=tool)
+    names, n = robot.joint_names, robot.dof
+    model, data = _pinocchio(urdf, robot.locked_joints)
     assert list(model.names[1:]) == names, "same chain, same joint order"
     fid = model.getFrameId(tool, pin.BODY)
     rng = np.random.default_rng(12)
-    states = [
-        {
-            "q": rng.uniform(-np.pi, np.pi, n).tolist(),
-            "qd": rng.uniform(-2, 2, n).tolist(),
-            "qdd": rng.uniform(-5, 5, n).tolist(),
-            "tau_in": rng.uniform(-10, 10, n).tolist(),
-        }
-        for _ in range(STATES)
-    ]
-    ours = _pvc(urdf, tool, states)["states"]
-    for state, mine in zip(states, ours):
-        q, qd, qdd = _pin_q(model, state["q"]), np.array(state["qd"]), np.array(state["qdd"])
-        _close(mine["tau"], pin.rnea(model, data, q, qd, qdd), "RNEA")
-        _close(mine["gravity"], pin.computeGeneralizedGravity(model, data, q), "gravity")
+    for _ in range(STATES):
+        q_pvc = rng.uniform(-np.pi, np.pi, n)
+        qd, qdd, tau_in = rng.uniform(-2, 2, n), rng.uniform(-5, 5, n), rng.uniform(-10, 10, n)
+        q = _pin_q(model, q_pvc)
+        _close(robot.rnea(q_pvc, qd, qdd), pin.rnea(model, data, q, qd, qdd), "RNEA")
+        _close(robot.gravity(q_pvc), pin.computeGeneralizedGravity(model, data, q), "gravity")
         m = pin.crba(model, data, q)
         m = np.triu(m) + np.triu(m, 1).T
-        _close(np.reshape(mine["mass"], (n, n)), m, "mass matrix")
+        _close(robot.mass_matrix(q_pvc), m, "mass matrix")
         pin.framesForwardKinematics(model, data, q)
         pose = data.oMf[fid]
-        _close(mine["position"], pose.translation, "tool position")
-        _close(np.reshape(mine["rotation"], (3, 3)), pose.rotation, "tool rotation")
+        position, rotation = robot.tool_pose(q_pvc)
+        _close(position, pose.translation, "tool position")
+        _close(rotation, pose.rotation, "tool rotation")
         jac = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
-        _close(np.reshape(mine["jacobian"], (6, n)), jac, "tool Jacobian")
+        _close(robot.jacobian(q_pvc), jac, "tool Jacobian")
         pin.forwardKinematics(model, data, q, qd, np.zeros(n))
         acc = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
-        _close(mine["bias_linear"], acc.linear, "tool J̇q̇ (linear)")
-        _close(mine["bias_angular"], acc.angular, "tool J̇q̇ (angular)")
+        bias_linear, bias_angular = robot.tool_bias_acceleration(q_pvc, qd)
+        _close(bias_linear, acc.linear, "tool J̇q̇ (linear)")
+        _close(bias_angular, acc.angular, "tool J̇q̇ (angular)")
         # ABA has no friction: subtract the URDF's <dynamics> as Pinocchio read them
         friction = model.damping * qd + model.friction * np.sign(qd)
-        _close(mine["forward"], pin.aba(model, data, q, qd, np.array(state["tau_in"]) - friction), "forward dynamics")
+        _close(robot.forward_dynamics(q_pvc, qd, tau_in), pin.aba(model, data, q, qd, tau_in - friction),
+               "forward dynamics")
 
 
 def test_torque_limited_time_agrees_with_toppra():
@@ -154,17 +129,12 @@ def test_torque_limited_time_agrees_with_toppra():
     grid = np.linspace(0.0, 1.0, n + 1)
     toppra.setup_logging("WARNING")
 
+    robot = pvc.Robot.from_urdf(urdf, tool="tool0")
+    spline = pvc.Spline.through_waypoints(waypoints, parametrisation="uniform")
+
     def times(with_velocity: bool):
-        request = {"waypoints": waypoints.tolist(), "intervals": n, "velocity_limits": with_velocity}
-        done = subprocess.run(
-            [str(_robot_eval())],
-            input=json.dumps({"urdf": str(urdf), "tool": "tool0", "states": [], "solve": request}),
-            capture_output=True,
-            text=True,
-            timeout=600,
-        )
-        assert done.returncode == 0, done.stderr
-        ours = json.loads(done.stdout)["solve"]
+        limits = [pvc.TorqueLimits(robot)] + ([robot.velocity_limits()] if with_velocity else [])
+        ours = pvc.solve(spline, limits, intervals=n, backend="reachability", refinement=False)
         constraints = [
             ta_constraint.JointTorqueConstraint(
                 lambda q, v, a: pin.rnea(model, data, q, v, a),
@@ -176,8 +146,8 @@ def test_torque_limited_time_agrees_with_toppra():
         if with_velocity:
             constraints.append(ta_constraint.JointVelocityConstraint(np.column_stack([-qd_max, qd_max])))
         _, sd, _ = ta_algo.TOPPRA(constraints, path, gridpoints=grid, solver_wrapper="seidel").compute_parameterization(0, 0)
-        assert np.allclose(ours["s"], grid, atol=1e-15)
-        return ours["traversal_time"], float(np.sum(2.0 * np.diff(grid) / (sd[:-1] + sd[1:])))
+        assert np.allclose(ours.s, grid, atol=1e-15)
+        return ours.T, float(np.sum(2.0 * np.diff(grid) / (sd[:-1] + sd[1:])))
 
     ours, theirs = times(False)
     assert abs(ours - theirs) <= 1e-6 * theirs, (ours, theirs)

@@ -27,6 +27,11 @@ pyo3::create_exception!(
     "A URDF that cannot be read or describes an impossible robot; the message names the link or joint."
 );
 
+/// A float64 array of shape `(k,)`.
+type Vector<'py> = Bound<'py, PyArray1<f64>>;
+/// A float64 array of shape `(k, m)`.
+type Matrix2<'py> = Bound<'py, PyArray2<f64>>;
+
 fn robot_err(e: RustRobotError) -> PyErr {
     RobotError::new_err(e.to_string())
 }
@@ -129,11 +134,7 @@ impl Robot {
     }
 
     /// The tool frame in the root frame: `(position (3,) m, rotation (3, 3))`.
-    fn tool_pose<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>)> {
+    fn tool_pose<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<(Vector<'py>, Matrix2<'py>)> {
         let pose = self.at(q, |m, ws| Ok(m.tool_pose(ws)))?;
         let rotation: Vec<f64> = (0..9).map(|k| pose.r[(k / 3, k % 3)]).collect();
         Ok((to_py1(py, pose.p.as_slice().to_vec()), to_py2(py, rotation, 3)?))
@@ -157,7 +158,7 @@ impl Robot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    ) -> PyResult<(Vector<'py>, Vector<'py>)> {
         let qd = self.joint_vector(qd, "qd")?;
         let (lin, ang) = self.at(q, |m, ws| Ok(m.tool_bias_acceleration(ws, &qd)))?;
         Ok((to_py1(py, lin.as_slice().to_vec()), to_py1(py, ang.as_slice().to_vec())))
