@@ -139,3 +139,21 @@ fn a_tool_line_without_a_robot_is_refused() {
     let text = "[path]\nkind = \"tool_line\"\nstart = [0.0, 0.0]\nend_position = [0.5, 0.0, 0.0]\n\n[[constraint]]\nkind = \"velocity_limits\"\nmax = [1.0, 1.0]\n";
     assert!(error(text).contains("`path.kind`: `tool_line` needs a [robot] table"));
 }
+
+#[test]
+fn a_tool_line_whose_rotation_error_is_a_rounding_error_reaches_its_end() {
+    // inverse kinematics once turned this seam into NaN (acos of a cosine rounded above 1)
+    let end = [0.46, 0.205, 0.374];
+    let text = format!(
+        "[robot]\nurdf = \"robots/irb140.urdf\"\ntool = \"tool0\"\n[path]\nkind = \"tool_line\"\n\
+         start = [-0.4, 0.4, 0.3, 0.0, 0.8708, 0.0]\nend_position = {end:?}\n\n[[constraint]]\nkind = \"tool_speed\"\nmax = 0.1\n"
+    );
+    let spec = parse(&text).unwrap();
+    let model = RobotModel::from_urdf_file(examples().join("robots/irb140.urdf"), &ToolFrame::link("tool0")).unwrap();
+    let (mut q, mut dq, mut ddq) = (vec![0.0; 6], vec![0.0; 6], vec![0.0; 6]);
+    spec.path.path.eval(1.0, &mut q, &mut dq, &mut ddq);
+    let mut ws = model.workspace();
+    model.set_configuration(&mut ws, &q);
+    let p = model.tool_position(&ws);
+    assert!((p - nalgebra::Vector3::from(end)).norm() < 1e-9, "tool at s = 1: {p:?}");
+}

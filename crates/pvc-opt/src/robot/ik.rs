@@ -2,7 +2,7 @@
 //! §5): to turn Cartesian waypoints (a weld seam) into joint waypoints for a path. Offline,
 //! local (it converges to the solution near the start configuration), not real-time.
 
-use nalgebra::{DMatrix, DVector, Rotation3, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 use super::model::RobotModel;
 use super::spatial::Placement;
@@ -34,7 +34,7 @@ impl RobotModel {
             self.set_configuration(&mut ws, q);
             let pose = self.tool_pose(&ws);
             let dp: Vector3<f64> = target.p - pose.p;
-            let dr = Rotation3::from_matrix_unchecked(target.r * pose.r.transpose()).scaled_axis();
+            let dr = rotation_error(&(target.r * pose.r.transpose()));
             if dp.norm() <= tol && dr.norm() <= tol {
                 return Ok(());
             }
@@ -48,9 +48,21 @@ impl RobotModel {
         }
         self.set_configuration(&mut ws, q);
         let pose = self.tool_pose(&ws);
-        let angle = Rotation3::from_matrix_unchecked(target.r * pose.r.transpose()).angle();
+        let angle = rotation_error(&(target.r * pose.r.transpose())).norm();
         Err(IkError { position: (target.p - pose.p).norm(), angle })
     }
+}
+
+/// The rotation `r` as axis × angle (rad), robust to rounding: nalgebra's `scaled_axis` takes
+/// `acos` of an unclamped `(tr r − 1)/2`, which is NaN for a rotation a rounding error from
+/// the identity.
+fn rotation_error(r: &Matrix3<f64>) -> Vector3<f64> {
+    let skew = Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)]); // 2 sin θ · axis
+    let two_sin = skew.norm();
+    if two_sin <= f64::EPSILON {
+        return Vector3::zeros();
+    }
+    skew * ((0.5 * two_sin).atan2(0.5 * (r.trace() - 1.0)) / two_sin)
 }
 
 /// Most waypoints of [`RobotModel::tool_line_path`].
