@@ -13,6 +13,7 @@ pub mod paths;
 pub mod plan;
 pub mod problem;
 pub mod pvc;
+pub mod robot;
 pub mod simulate;
 pub mod solve;
 
@@ -35,5 +36,6 @@ fn _pvc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     pvc::register(m)?;
     plan::register(m)?;
     simulate::register(m)?;
+    robot::register(m)?;
     Ok(())
 }
