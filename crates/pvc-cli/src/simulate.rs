@@ -105,7 +105,7 @@ pub fn run(file: &Path, o: &Overrides, out: &SimOutputs, quiet: bool, json: bool
 }
 
 fn simulate(spec: &Spec, setup: &SimSetup, r: &ResultFile, mcap: Option<&Path>, quiet: bool) -> Result<Run, CliError> {
-    let inputs = spec.inputs().ok_or_else(|| CliError::Simulation("the problem has no dynamics model".into()))?;
+    let inputs = &setup.inputs;
     let (tau, tau_normalized) = r.flat_inputs();
     let nominal = Nominal {
         s: &r.s,
@@ -126,7 +126,7 @@ fn simulate(spec: &Spec, setup: &SimSetup, r: &ResultFile, mcap: Option<&Path>, 
     rec.started(nominal.traversal_time, nominal.t_star(), &setup.pvc);
     let mut progress = crate::progress::Progress::bar(1000, "simulating", quiet);
     let (s0, sf) = (nominal.s[0], nominal.sf());
-    let metrics = setup.run(&spec.path.path, inputs, &nominal, &mut rec, &mut |sigma| {
+    let metrics = setup.run(&spec.path.path, &nominal, &mut rec, &mut |sigma| {
         progress.update((1000.0 * ((sigma - s0) / (sf - s0)).clamp(0.0, 1.0)) as u64)
     });
     progress.finish();

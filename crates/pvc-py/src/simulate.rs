@@ -12,6 +12,7 @@ use pvc_log::{Recorder, RunInfo, RunLog, RunSummary};
 use pvc_opt::models::JointModels as RJoint;
 use pvc_opt::solution::Solution;
 use pvc_spec::check::Checker;
+use pvc_spec::constraints::Lowered;
 use pvc_spec::simulate::setup;
 use pvc_spec::{Dynamics, Inputs, JointPath, Nominal, SimOverrides, SimSetup, Spec};
 use pyo3::prelude::*;
@@ -89,20 +90,23 @@ pub fn simulate(
     };
     spec.t_max = t_max.or(spec.t_max);
     spec.settle_time = settle_time.or(spec.settle_time);
-    let (dynamics, inputs) = model_of(&result, models, n)?;
+    let lowered = model_of(&result, models, n)?;
     let ck = Checker::arguments();
-    let setup = setup(&spec, &SimOverrides::default(), Some(&dynamics), n, &ck).map_err(controller_err)?;
+    let setup = setup(&spec, &SimOverrides::default(), &lowered, n, &ck).map_err(controller_err)?;
     let (path, sol) = (result.path.clone(), result.solution.clone());
-    let rec = py.detach(|| guarded("simulating", || run_loop(&path, &sol, &setup, &inputs, record)))?;
+    let rec = py.detach(|| guarded("simulating", || run_loop(&path, &sol, &setup, record)))?;
+    let inputs = setup.inputs.clone();
     Run::new(py, rec, setup, inputs, sol, result.spec.clone())
 }
 
-/// The controller's and plant's model, and its input limits: `models=`, else the problem
-/// file's, else the `JointModels` the result was solved with.
-fn model_of(r: &SolveResult, models: Option<PyRef<'_, JointModels>>, n: usize) -> PyResult<(Dynamics, Inputs)> {
-    let joint = |m: &RJoint| {
-        let d = Dynamics::JointModels { gain: m.k.clone(), time_constant: m.t.clone() };
-        (d, Inputs { min: m.u_min.clone(), max: m.u_max.clone(), unit: "rad/s".into() })
+/// The controller's and plant's model, its input and acceleration limits: `models=`, else
+/// the problem file's constraints (any model pvc-spec simulates), else the `JointModels` the
+/// result was solved with.
+fn model_of(r: &SolveResult, models: Option<PyRef<'_, JointModels>>, n: usize) -> PyResult<Lowered> {
+    let joint = |m: &RJoint| Lowered {
+        dynamics: Some(Dynamics::JointModels { gain: m.k.clone(), time_constant: m.t.clone() }),
+        inputs: Some(Inputs { min: m.u_min.clone(), max: m.u_max.clone(), unit: "rad/s".into() }),
+        ..Lowered::default()
     };
     if let Some(m) = models {
         if m.0.k.len() != n {
@@ -111,9 +115,7 @@ fn model_of(r: &SolveResult, models: Option<PyRef<'_, JointModels>>, n: usize) -
         return Ok(joint(&m.0));
     }
     if let Some(spec) = &r.spec {
-        if let (Some(d), Some(i)) = (&spec.lowered.dynamics, spec.inputs()) {
-            return Ok((d.clone(), i.clone()));
-        }
+        return Ok(spec.lowered.clone());
     }
     r.joint_models.as_ref().map(joint).ok_or_else(|| {
         input_err("simulate: the result was not solved with pvc.JointModels; pass models=pvc.JointModels(...) for the controller and plant")
@@ -130,14 +132,14 @@ fn controller_err(e: impl std::fmt::Display) -> PyErr {
     ControllerError::new_err(e.to_string())
 }
 
-fn run_loop(path: &JointPath, sol: &Solution, setup: &SimSetup, inputs: &Inputs, record: bool) -> PyResult<Recorded> {
+fn run_loop(path: &JointPath, sol: &Solution, setup: &SimSetup, record: bool) -> PyResult<Recorded> {
     let nominal = Nominal::of(sol);
     let mut records = Vec::new();
     let metrics = if record {
         let mut sink = |r: &StepRecord| records.push(*r);
-        setup.run(path, inputs, &nominal, &mut sink, &mut |_| {})
+        setup.run(path, &nominal, &mut sink, &mut |_| {})
     } else {
-        setup.run(path, inputs, &nominal, &mut NullSink, &mut |_| {})
+        setup.run(path, &nominal, &mut NullSink, &mut |_| {})
     };
     Ok(Recorded { records, metrics: metrics.map_err(controller_err)? })
 }

@@ -30,6 +30,8 @@ pub mod path;
 pub mod schema;
 pub mod settings;
 pub mod simulate;
+pub mod simulate_plants;
+pub mod simulate_robot;
 pub mod user_rows;
 
 pub use constraints::{Dynamics, Inputs};
@@ -165,14 +167,13 @@ impl Spec {
         sink: &mut S,
     ) -> Result<pvc_core::closed_loop::RunMetrics, simulate::SimulateError> {
         let setup = self.simulation(&SimOverrides::default())?;
-        let inputs = self.inputs().ok_or(simulate::SimulateError::NoModel)?;
-        Ok(setup.run(&self.path.path, inputs, &Nominal::of(solution), sink, &mut |_| {})?)
+        Ok(setup.run(&self.path.path, &Nominal::of(solution), sink, &mut |_| {})?)
     }
 
     /// The closed loop's parts from `[simulate]`, with `overrides` applied.
     pub fn simulation(&self, overrides: &SimOverrides) -> Result<SimSetup, SpecError> {
         let ck = Checker::new(&self.locator);
-        simulate::setup(&self.tables.simulate, overrides, self.lowered.dynamics.as_ref(), self.dof(), &ck)
+        simulate::setup(&self.tables.simulate, overrides, &self.lowered, self.dof(), &ck)
     }
 }
 

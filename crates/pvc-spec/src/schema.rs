@@ -356,6 +356,11 @@ pub struct ControllerSpec {
     /// `K^V` (input unit per rad/s).
     #[serde(default)]
     pub kv: Option<Vec<f64>>,
+    /// Bandwidth `ω` (rad/s) of the computed-torque controllers (kinematic-only, linear and
+    /// URDF models): critically damped feedback `K_P = ω²`, `K_V = 2ω`; default
+    /// `pvc_core::controller_computed_torque::DEFAULT_BANDWIDTH`.
+    #[serde(default)]
+    pub bandwidth: Option<f64>,
 }
 
 /// The simulated robot: the model with errors and noise.
@@ -375,4 +380,18 @@ pub struct PlantSpec {
     /// Seed of the noise generator (integer); default 0.
     #[serde(default)]
     pub seed: Option<u64>,
+    /// Factor on the plant's masses (dimensionless, 1 = exact): `M` of a linear model, every
+    /// link's mass and inertia of a URDF robot.
+    #[serde(default)]
+    pub mass_factor: Option<f64>,
+    /// A payload the planner did not know (kg), a point mass at the URDF robot's tool frame.
+    #[serde(default)]
+    pub payload_mass: Option<f64>,
+    /// Factor on the URDF's viscous and Coulomb friction in the plant (dimensionless).
+    #[serde(default)]
+    pub friction_factor: Option<f64>,
+    /// RK4 sub-steps per control period of the URDF robot's plant; default
+    /// `pvc_core::plant_rigid_body::DEFAULT_SUBSTEPS`.
+    #[serde(default)]
+    pub substeps: Option<u32>,
 }

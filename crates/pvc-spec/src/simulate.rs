@@ -7,7 +7,7 @@
 
 use pvc_core::closed_loop::{ClosedLoop, LoopSettings, RunMetrics, Sink};
 use pvc_core::controller::{PidGains, ThesisController};
-use pvc_core::irb140::{pid_gains, Irb140Options};
+use pvc_core::irb140::pid_gains;
 use pvc_core::kinematics::Irb140;
 use pvc_core::path::PathEval;
 use pvc_core::plant::JointPlant;
@@ -19,10 +19,11 @@ use pvc_opt::trajectory::TimeLaw;
 use pvc_opt::Solution;
 
 use crate::check::Checker;
-use crate::constraints::{Dynamics, Inputs};
+use crate::constraints::{Dynamics, Inputs, Lowered};
 use crate::error::SpecError;
 use crate::path::JointPath;
 use crate::schema::{PvcSpec, SimulateSpec};
+use crate::simulate_plants::{drive, run_model, run_robot, JointPlantSetup, LoopParts, PlantSetup};
 
 /// Most control periods a run may take (`t_max / h`), against runs that would never end.
 pub const MAX_PERIODS: f64 = 5e7;
@@ -61,30 +62,32 @@ pub struct SimOverrides {
     pub gain_factors: Vec<(usize, f64)>,
 }
 
-/// The plant: the thesis's joint models `K_i/((T_i s + 1) s)` with model errors and noise.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PlantSetup {
-    /// Model gains `K_i` (the controller's; the plant's are times `gain_factor`).
-    pub gain: Vec<f64>,
-    /// Time constants `T_i` (s), > 0.
-    pub time_constant: Vec<f64>,
-    /// Factors on the plant's gains (dimensionless).
-    pub gain_factor: Vec<f64>,
-    /// Measurement noise: standard deviations of positions (rad) and velocities (rad/s), seed.
-    pub noise: Option<(Vec<f64>, Vec<f64>, u64)>,
+/// Where the tool error of a run comes from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ToolKinematics {
+    /// No tool error.
+    None,
+    /// The IRB140's forward kinematics (6 joints).
+    Irb140(Irb140),
+    /// The URDF robot's tool frame.
+    Urdf,
 }
 
-/// Everything a closed-loop run needs besides the path, the profile and the inputs.
-#[derive(Clone, Debug, PartialEq)]
+/// Everything a closed-loop run needs besides the path and the profile.
+#[derive(Clone, Debug)]
 pub struct SimSetup {
     /// The PVC's settings.
     pub pvc: PvcSettings,
-    /// PID gains per joint.
+    /// PID gains per joint (the thesis's controller of joint models).
     pub pid: Vec<PidGains>,
+    /// Bandwidth `ω` (rad/s) of the computed-torque controllers (the other models).
+    pub bandwidth: f64,
     /// The plant.
     pub plant: PlantSetup,
-    /// Forward kinematics for the TCP error, if any.
-    pub kinematics: Option<Irb140>,
+    /// The input bounds the PVC keeps (`τ`, or `q̈` of a kinematic-only problem) and unit.
+    pub inputs: Inputs,
+    /// Forward kinematics for the tool error.
+    pub kinematics: ToolKinematics,
     /// Time limit (s); `None`: [`default_t_max`] of the nominal profile.
     pub t_max: Option<f64>,
     /// Simulated time after the end (s).
@@ -202,11 +205,12 @@ fn apply(spec: &SimulateSpec, o: &SimOverrides) -> SimulateSpec {
     s
 }
 
-/// Lowers `[simulate]` (with `overrides`) for a path of `n` joints and its dynamics model.
+/// Lowers `[simulate]` (with `overrides`) for a path of `n` joints and the problem's lowered
+/// constraints (its dynamics model, input and acceleration limits).
 pub fn setup(
     spec: &SimulateSpec,
     overrides: &SimOverrides,
-    dynamics: Option<&Dynamics>,
+    lowered: &Lowered,
     n: usize,
     ck: &Checker<'_>,
 ) -> Result<SimSetup, SpecError> {
@@ -214,21 +218,14 @@ pub fn setup(
     if n > MAX_DOF {
         return Err(ck.error("path", format!("has {n} joints; the PVC simulates at most {MAX_DOF}")));
     }
-    let Some((gain, time_constant)) = dynamics.and_then(joint_parameters) else {
-        let m = "simulate needs a joint_models constraint or a linear one with diagonal, positive M and D \
-                 (a kinematic-only or coupled model has no plant yet)";
-        return Err(ck.error("constraint", m));
-    };
-    if let Some(j) = time_constant.iter().position(|&t| t <= 0.0) {
-        return Err(ck.error("constraint", format!("q{}: the plant needs a time constant T > 0 s", j + 1)));
-    }
+    let (plant, inputs) = crate::simulate_plants::plant(&spec, overrides, lowered, n, ck)?;
+    let bandwidth = crate::simulate_plants::bandwidth(&spec, &plant, ck)?;
     let c = &spec.controller;
     let kp = ck.per_joint("simulate.controller.kp", c.kp.as_deref(), n, |j| default_pid(j).kp)?;
     let ki = ck.per_joint("simulate.controller.ki", c.ki.as_deref(), n, |j| default_pid(j).ki)?;
     let kv = ck.per_joint("simulate.controller.kv", c.kv.as_deref(), n, |j| default_pid(j).kv)?;
     let pid = (0..n).map(|j| PidGains { kp: kp[j], ki: ki[j], kv: kv[j] }).collect();
-    let plant = plant(&spec, overrides, gain, time_constant, n, ck)?;
-    let kinematics = kinematics(&spec, n, ck)?;
+    let kinematics = kinematics(&spec, &plant, n, ck)?;
     ck.optional("simulate.t_max", spec.t_max, |x| x > 0.0, "> 0 s")?;
     ck.optional("simulate.settle_time", spec.settle_time, |x| x >= 0.0, "≥ 0 s")?;
     let pvc = pvc_settings(&spec.pvc, "simulate.pvc.", ck)?;
@@ -238,7 +235,9 @@ pub fn setup(
     Ok(SimSetup {
         pvc,
         pid,
+        bandwidth,
         plant,
+        inputs,
         kinematics,
         t_max: spec.t_max,
         settle_time: spec.settle_time.unwrap_or(LoopSettings::default().settle_time),
@@ -273,49 +272,35 @@ pub fn joint_parameters(d: &Dynamics) -> Option<(Vec<f64>, Vec<f64>)> {
     }
 }
 
-fn plant(
+fn kinematics(
     spec: &SimulateSpec,
-    o: &SimOverrides,
-    gain: Vec<f64>,
-    time_constant: Vec<f64>,
+    plant: &PlantSetup,
     n: usize,
     ck: &Checker<'_>,
-) -> Result<PlantSetup, SpecError> {
-    let p = &spec.plant;
-    let mut gain_factor =
-        ck.per_joint("simulate.plant.gain_factor", p.gain_factor.as_deref(), n, |_| DEFAULT_GAIN_FACTOR)?;
-    for &(j, f) in &o.gain_factors {
-        if j == 0 || j > n {
-            return Err(ck.error("simulate.plant.gain_factor", format!("joint {j} does not exist (q1…q{n})")));
-        }
-        gain_factor[j - 1] = f;
-    }
-    if let Some(j) = gain_factor.iter().position(|&f| f <= 0.0) {
-        return Err(ck.error("simulate.plant.gain_factor", format!("q{}: factor must be > 0", j + 1)));
-    }
-    let nq = ck.per_joint("simulate.plant.noise_position", p.noise_position.as_deref(), n, |_| 0.0)?;
-    let nqd = ck.per_joint("simulate.plant.noise_velocity", p.noise_velocity.as_deref(), n, |_| 0.0)?;
-    for (key, v) in [("simulate.plant.noise_position", &nq), ("simulate.plant.noise_velocity", &nqd)] {
-        if let Some(j) = v.iter().position(|&x| x < 0.0) {
-            return Err(ck.error(key, format!("q{}: a standard deviation must be ≥ 0", j + 1)));
-        }
-    }
-    let seed = p.seed.unwrap_or(Irb140Options::default().seed);
-    let noise = nq.iter().chain(&nqd).any(|&x| x > 0.0).then_some((nq, nqd, seed));
-    Ok(PlantSetup { gain, time_constant, gain_factor, noise })
-}
-
-fn kinematics(spec: &SimulateSpec, n: usize, ck: &Checker<'_>) -> Result<Option<Irb140>, SpecError> {
+) -> Result<ToolKinematics, SpecError> {
     if let Some(tool) = &spec.tool {
         ck.finite("simulate.tool", tool)?;
     }
+    if let PlantSetup::Robot { .. } = plant {
+        return match spec.kinematics.as_deref() {
+            None | Some("urdf") => match spec.tool {
+                None => Ok(ToolKinematics::Urdf),
+                Some(_) => {
+                    Err(ck.error("simulate.tool", "a URDF robot's tool is its tool frame ([robot] in the problem)"))
+                }
+            },
+            Some("none") => Ok(ToolKinematics::None),
+            Some(other) => Err(ck.unknown_name("simulate.kinematics", other, &["urdf", "none"])),
+        };
+    }
     let irb140 = Irb140 { tool: spec.tool.unwrap_or(Irb140::default().tool) };
     match spec.kinematics.as_deref() {
-        None => Ok((n == 6).then_some(irb140)),
-        Some("none") => Ok(None),
-        Some("irb140") if n == 6 => Ok(Some(irb140)),
+        None if n == 6 => Ok(ToolKinematics::Irb140(irb140)),
+        None | Some("none") => Ok(ToolKinematics::None),
+        Some("irb140") if n == 6 => Ok(ToolKinematics::Irb140(irb140)),
         Some("irb140") => Err(ck.error("simulate.kinematics", format!("irb140 needs 6 joints, the path has {n}"))),
-        Some(other) => Err(ck.unknown_name("simulate.kinematics", other, &["irb140", "none"])),
+        Some("urdf") => Err(ck.error("simulate.kinematics", "urdf needs a URDF robot in the problem")),
+        Some(other) => Err(ck.unknown_name("simulate.kinematics", other, &["irb140", "urdf", "none"])),
     }
 }
 
@@ -372,27 +357,60 @@ impl SimSetup {
         self.t_max.unwrap_or_else(|| default_t_max(nominal.traversal_time))
     }
 
-    /// Runs the closed loop PVC → thesis controller → plant from rest at `f(s0)`, each period
-    /// handed to `sink`; `progress(σ)` after each period. Returns the run's metrics.
+    /// Runs the closed loop PVC → controller → plant of the model (see
+    /// [`crate::simulate_plants`]) from rest at `f(s0)`, each period handed to `sink`;
+    /// `progress(σ)` after each period. Returns the run's metrics.
     pub fn run<S: Sink>(
         &self,
         path: &JointPath,
-        inputs: &Inputs,
         nominal: &Nominal<'_>,
         sink: &mut S,
         progress: &mut dyn FnMut(f64),
     ) -> Result<RunMetrics, SetupError> {
-        let err = |e: &dyn std::fmt::Display| SetupError(e.to_string());
         let t_max = self.time_limit(nominal);
         if t_max / self.pvc.h > MAX_PERIODS {
             return Err(SetupError(format!("t_max = {t_max} s is more than {MAX_PERIODS:e} periods of h")));
         }
-        let n = path.dof();
         let profile = Profile::new(nominal.s, nominal.v1, nominal.v2).map_err(|e| SetupError(profile_message(e)))?;
+        let settings = LoopSettings {
+            t_max,
+            settle_time: self.settle_time,
+            t_star: Some(nominal.t_star()),
+            ..LoopSettings::default()
+        };
+        let irb140 = match self.kinematics {
+            ToolKinematics::Irb140(k) => Some(k),
+            _ => None,
+        };
+        let parts =
+            LoopParts { path, profile, pvc: self.pvc, inputs: &self.inputs, bandwidth: self.bandwidth, settings };
+        match &self.plant {
+            PlantSetup::JointModels(p) => self.run_joint_models(p, path, profile, irb140, settings, sink, progress),
+            PlantSetup::Robot { .. } => {
+                run_robot(&self.plant, parts, self.kinematics == ToolKinematics::Urdf, sink, progress)
+            }
+            other => run_model(other, parts, irb140, sink, progress),
+        }
+    }
+
+    /// The thesis's loop: PVC → thesis controller → joint models.
+    #[allow(clippy::too_many_arguments)]
+    fn run_joint_models<S: Sink>(
+        &self,
+        p: &JointPlantSetup,
+        path: &JointPath,
+        profile: Profile<'_>,
+        kinematics: Option<Irb140>,
+        settings: LoopSettings,
+        sink: &mut S,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<RunMetrics, SetupError> {
+        let err = |e: &dyn std::fmt::Display| SetupError(e.to_string());
+        let n = path.dof();
         let (s0, _) = profile.s_range();
         let (mut q0, mut dq, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         path.eval(s0, &mut q0, &mut dq, &mut ddq);
-        let p = &self.plant;
+        let inputs = &self.inputs;
         let controller = ThesisController::new(&p.gain, &p.time_constant, &self.pid).map_err(|e| err(&e))?;
         let mut plant = JointPlant::new(&p.gain, &p.time_constant, &q0)
             .and_then(|pl| pl.with_gain_factors(&p.gain_factor))
@@ -402,16 +420,8 @@ impl SimSetup {
             plant = plant.with_noise(nq, nqd, *seed).map_err(|e| err(&e))?;
         }
         let pvc = Pvc::new(self.pvc, profile.s_range()).map_err(|e| err(&e))?;
-        let t_star = nominal.t_star();
-        let settings =
-            LoopSettings { t_max, settle_time: self.settle_time, t_star: Some(t_star), ..LoopSettings::default() };
-        let mut cl =
-            ClosedLoop::new(pvc, profile, path, controller, plant, self.kinematics, &inputs.min, &inputs.max, settings)
-                .map_err(|e| err(&e))?;
-        while !cl.done() {
-            cl.step(sink);
-            progress(cl.pvc().sigma());
-        }
-        Ok(*cl.metrics())
+        let cl = ClosedLoop::new(pvc, profile, path, controller, plant, kinematics, &inputs.min, &inputs.max, settings)
+            .map_err(|e| err(&e))?;
+        Ok(drive(cl, sink, progress))
     }
 }
