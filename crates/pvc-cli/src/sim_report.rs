@@ -34,6 +34,8 @@ pub struct Series {
     pub tau_normalized: Vec<Vec<f64>>,
     /// Input limits, to normalise the inputs (set before the run).
     pub limits: (Vec<f64>, Vec<f64>),
+    /// The 3D scene of a URDF robot's run (logged with `--mcap`).
+    pub scene: Option<pvc_spec::simulate_scene::Scene>,
 }
 
 impl Sink for Series {
@@ -49,6 +51,9 @@ impl Sink for Series {
         let (lo, hi) = &self.limits;
         let n = rec.dof.min(lo.len());
         self.tau_normalized.push((0..n).map(|j| normalize(rec.tau[j], lo[j], hi[j])).collect());
+        if let Some(scene) = self.scene.as_mut() {
+            scene.record(rec);
+        }
     }
 }
 

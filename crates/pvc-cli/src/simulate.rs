@@ -121,7 +121,8 @@ fn simulate(spec: &Spec, setup: &SimSetup, r: &ResultFile, mcap: Option<&Path>, 
         Some(p) => Some(crate::output::run_log(p, &spec.run_info(&crate::command_line()))?),
         None => None,
     };
-    let series = Series { limits: (inputs.min.clone(), inputs.max.clone()), ..Series::default() };
+    let scene = log.as_ref().and_then(|_| pvc_spec::simulate_scene::Scene::of(setup));
+    let series = Series { limits: (inputs.min.clone(), inputs.max.clone()), scene, ..Series::default() };
     let mut rec = Recorder::new(log.as_mut(), nominal.points(), &inputs.min, &inputs.max, series);
     rec.started(nominal.traversal_time, nominal.t_star(), &setup.pvc);
     let mut progress = crate::progress::Progress::bar(1000, "simulating", quiet);
@@ -144,6 +145,9 @@ fn simulate(spec: &Spec, setup: &SimSetup, r: &ResultFile, mcap: Option<&Path>, 
         return Err(CliError::Log(e));
     }
     if let Some(mut log) = log {
+        if let Some(scene) = &series.scene {
+            scene.write(&mut log, &spec.path.path, &nominal)?;
+        }
         log.summary(summary.entries())?;
         log.finish()?;
     }

@@ -379,6 +379,11 @@ impl<W: Write + Seek> RunLog<W> {
         self.log.path()
     }
 
+    /// The MCAP log underneath, for channels of other modules (the 3D scene of `scene.rs`).
+    pub fn mcap(&mut self) -> &mut McapLog<W> {
+        &mut self.log
+    }
+
     fn channel(&mut self, topic: &'static str) -> Result<Channel, LogError> {
         if let Some(c) = self.channels.get(topic) {
             return Ok(*c);

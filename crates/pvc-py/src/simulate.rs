@@ -1,7 +1,8 @@
-//! `pvc.simulate(result, ...)` → `pvc.Run`: the closed loop PVC → thesis controller (β-form,
-//! eq. 4.6–4.10) → thesis plant (`K/((T s + 1) s)` per joint, exact zero-order hold), composed
-//! by pvc-spec (the CLI's loop) and run with the GIL released; and `Run.write_mcap(path)`,
-//! which logs the run with pvc-log's recorder, as `pvc-cli simulate --mcap` does.
+//! `pvc.simulate(result, ...)` → `pvc.Run`: the closed loop of the problem's model as pvc-spec
+//! composes it (the CLI's loop: thesis joint models with their PID controller, double
+//! integrators of a kinematic-only problem, a coupled linear model, a URDF robot, each in
+//! β-form), run with the GIL released; and `Run.write_mcap(path)`, which logs the run with
+//! pvc-log's recorder (and a URDF robot's 3D topics), as `pvc-cli simulate --mcap` does.
 
 use std::sync::Arc;
 
@@ -14,6 +15,7 @@ use pvc_opt::solution::Solution;
 use pvc_spec::check::Checker;
 use pvc_spec::constraints::Lowered;
 use pvc_spec::simulate::setup;
+use pvc_spec::simulate_scene::Scene;
 use pvc_spec::{Dynamics, Inputs, JointPath, Nominal, SimOverrides, SimSetup, Spec};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -200,6 +202,10 @@ impl Run {
         let (_, limiting, error) = rec.into_parts();
         if let Some(e) = error {
             return Err(e);
+        }
+        if let (Some(mut scene), Some(spec)) = (Scene::of(&self.setup), &self.spec) {
+            self.records.iter().for_each(|r| scene.record(r));
+            scene.write(&mut log, &spec.path.path, &nominal)?;
         }
         let t_star = nominal.t_star();
         let summary =

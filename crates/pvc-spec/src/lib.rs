@@ -32,6 +32,7 @@ pub mod settings;
 pub mod simulate;
 pub mod simulate_plants;
 pub mod simulate_robot;
+pub mod simulate_scene;
 pub mod user_rows;
 
 pub use constraints::{Dynamics, Inputs};

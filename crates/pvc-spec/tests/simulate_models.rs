@@ -86,7 +86,8 @@ fn keys_that_do_not_fit_the_model_are_refused_by_name() {
     assert!(e.contains("`simulate.plant.payload_mass`") && e.contains("URDF robot"), "{e}");
     let e = refused(&with("[simulate.controller]\nki = [1.0]"));
     assert!(e.contains("`simulate.controller.ki`") && e.contains("bandwidth"), "{e}");
-    let no_accel = kin.replace("[[constraint]]\nkind = \"acceleration_limits\"\nmax = [2.0, 3.0, 4.0]        # rad/s²", "");
+    let no_accel =
+        kin.replace("[[constraint]]\nkind = \"acceleration_limits\"\nmax = [2.0, 3.0, 4.0]        # rad/s²", "");
     let e = refused(&Spec::parse(&no_accel, Path::new("p.toml")).unwrap());
     assert!(e.contains("`constraint`") && e.contains("acceleration_limits"), "{e}");
     let lin = problem("sim_linear.toml");
