@@ -28,6 +28,7 @@ pub fn defaults() -> Vec<(&'static str, Value)> {
     let r = RefinementSettings::default();
     let m = SmoothingSettings::default();
     let p = PvcSettings::default();
+    let robot = crate::simulate_robot::RobotErrors::default();
     let pid = default_pid(0);
     vec![
         ("grid.intervals", Number(s.intervals as f64)),
@@ -63,7 +64,12 @@ pub fn defaults() -> Vec<(&'static str, Value)> {
         ("simulate.controller.ki", Number(pid.ki)),
         ("simulate.controller.kv", Number(pid.kv)),
         ("simulate.controller.kv (q4 and after)", Number(default_pid(3).kv)),
+        ("simulate.controller.bandwidth", Number(pvc_core::controller_computed_torque::DEFAULT_BANDWIDTH)),
         ("simulate.plant.gain_factor", Number(crate::simulate::DEFAULT_GAIN_FACTOR)),
+        ("simulate.plant.mass_factor", Number(robot.mass_factor)),
+        ("simulate.plant.payload_mass", Number(robot.payload_mass)),
+        ("simulate.plant.friction_factor", Number(robot.friction_factor)),
+        ("simulate.plant.substeps", Number(pvc_core::plant_rigid_body::DEFAULT_SUBSTEPS as f64)),
         ("simulate.plant.seed", Number(pvc_core::irb140::Irb140Options::default().seed as f64)),
         ("simulate.settle_time", Number(pvc_core::closed_loop::LoopSettings::default().settle_time)),
     ]

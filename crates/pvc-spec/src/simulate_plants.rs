@@ -187,7 +187,7 @@ fn gain_factors(spec: &SimulateSpec, o: &SimOverrides, n: usize, ck: &Checker<'_
 
 fn mass_factor(spec: &SimulateSpec, ck: &Checker<'_>) -> Result<f64, SpecError> {
     ck.optional("simulate.plant.mass_factor", spec.plant.mass_factor, |x| x > 0.0, "> 0")?;
-    Ok(spec.plant.mass_factor.unwrap_or(1.0))
+    Ok(spec.plant.mass_factor.unwrap_or(RobotErrors::default().mass_factor))
 }
 
 fn robot_errors(spec: &SimulateSpec, ck: &Checker<'_>) -> Result<RobotErrors, SpecError> {
