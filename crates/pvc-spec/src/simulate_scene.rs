@@ -96,7 +96,7 @@ impl Scene {
 
 impl Sink for Scene {
     fn record(&mut self, r: &StepRecord) {
-        if r.k % self.every == 0 {
+        if r.k.is_multiple_of(self.every) {
             self.samples.push((r.t, r.q[..r.dof].to_vec()));
         }
     }
