@@ -1,6 +1,7 @@
-//! `pvc-cli simulate`: solve (or read a result), run the closed loop PVC → thesis controller
-//! → plant (with model errors and noise) as pvc-spec composes it, log every period to MCAP
-//! with pvc-log's recorder, print the run's figures.
+//! `pvc-cli simulate`: solve (or read a result), run the closed loop PVC → controller → plant
+//! of the problem's model (with model errors and noise) as pvc-spec composes it, log every
+//! period to MCAP with pvc-log's recorder (and a URDF robot's 3D topics), print the run's
+//! figures.
 //!
 //! Everything is checked and solved before the MCAP file is opened, so bad input writes
 //! nothing. Once the run has started, the log is always finished: a run that fails (time

@@ -1,6 +1,7 @@
-//! `[simulate]` lowered into the closed loop's parts — PVC settings, the thesis controller's
-//! PID gains, the plant with its model errors and noise, the kinematics for the TCP error —
-//! and the run itself ([`SimSetup::run`]), so that the CLI and Python simulate the same loop.
+//! `[simulate]` lowered into the closed loop's parts — PVC settings, the controller's gains,
+//! the plant of the problem's model with its model errors and noise
+//! ([`crate::simulate_plants`]), the kinematics for the TCP error — and the run itself
+//! ([`SimSetup::run`]), so that the CLI and Python simulate the same loop.
 //!
 //! Defaults are the Rust library's: `PvcSettings::default()`, pvc-core's
 //! `irb140::pid_gains()` (the thesis's §4.5), `Irb140Options::default().seed`.
@@ -183,9 +184,6 @@ pub enum SimulateError {
     /// The loop could not be built.
     #[error(transparent)]
     Setup(#[from] SetupError),
-    /// The problem has no dynamics model.
-    #[error("the problem has no dynamics model to simulate")]
-    NoModel,
 }
 
 /// Why a run could not start.
