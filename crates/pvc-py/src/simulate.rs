@@ -30,17 +30,20 @@ use crate::solve::SolveResult;
 ///          kp=None, ki=None, kv=None, kinematics="auto", t_max=None, settle_time=None,
 ///          record=True, **pvc_settings) -> Run
 ///
-/// The closed loop PVC -> thesis controller (eq. 4.6-4.10) -> thesis plant (K/((T s + 1) s)
-/// per joint, exact zero-order hold, inputs saturated at the models' bounds) on `result`'s
-/// profile, from rest at f(s0), run in Rust (pvc-spec, the loop `pvc-cli simulate` runs) with
-/// the GIL released. A result solved from a `pvc.Problem` takes the file's `[simulate]`;
-/// every keyword given replaces its key, every one left out takes the file's value, else the
-/// Rust default.
+/// The closed loop PVC -> controller -> plant of the model on `result`'s profile, from rest at
+/// f(s0), run in Rust (pvc-spec, the loop `pvc-cli simulate` runs) with the GIL released:
+/// the thesis's joint models (PID + feed-forward, K/((T s + 1) s) per joint, exact ZOH); for a
+/// result solved from a problem file also a kinematic-only problem (double integrators within
+/// the acceleration limits), a coupled linear M, D (exact ZOH, computed torque) or a URDF
+/// robot (RK4 rigid body, computed torque); docs/problem-format.md, "[simulate]". A result
+/// solved from a `pvc.Problem` takes the file's `[simulate]`; every keyword given replaces its
+/// key, every one left out takes the file's value, else the Rust default.
 ///
 /// - models: the controller's and plant's pvc.JointModels (default: those solved with).
-/// - gain_factors: plant gain errors per joint (thesis Simulation 4: [0.8, 1, 1, 1, 1, 1]).
+/// - gain_factors: plant gain errors per joint of joint models or double integrators
+///   (thesis Simulation 4: [0.8, 1, 1, 1, 1, 1]).
 /// - noise_std: measurement noise (rad, rad/s), seeded by `seed`.
-/// - kp, ki, kv: PID gains, scalars or per joint (default the thesis's §4.5).
+/// - kp, ki, kv: PID gains of joint models, scalars or per joint (default the thesis's §4.5).
 /// - kinematics: "auto" (IRB140 TCP error for 6 joints), "irb140" or None.
 /// - t_max: time limit in s (default 10 T + 1); settle_time: s simulated after the end.
 /// - record: keep the per-period arrays (False: metrics only).
