@@ -298,7 +298,7 @@ fn kinematics(
         Some("irb140") if n == 6 => Ok(ToolKinematics::Irb140(irb140)),
         Some("irb140") => Err(ck.error("simulate.kinematics", format!("irb140 needs 6 joints, the path has {n}"))),
         Some("urdf") => Err(ck.error("simulate.kinematics", "urdf needs a URDF robot in the problem")),
-        Some(other) => Err(ck.unknown_name("simulate.kinematics", other, &["irb140", "urdf", "none"])),
+        Some(other) => Err(ck.unknown_name("simulate.kinematics", other, &["irb140", "none"])),
     }
 }
 
