@@ -119,7 +119,7 @@ fn simulate(spec: &Spec, setup: &SimSetup, r: &ResultFile, mcap: Option<&Path>, 
         time_optimal: r.time_optimal,
     };
     let mut log = match mcap {
-        Some(p) => Some(crate::output::run_log(p, &spec.run_info(&crate::command_line()))?),
+        Some(p) => Some(crate::output::run_log(p, &setup.run_info(spec, &crate::command_line()))?),
         None => None,
     };
     let scene = log.as_ref().and_then(|_| pvc_spec::simulate_scene::Scene::of(setup));

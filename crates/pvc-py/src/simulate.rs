@@ -185,7 +185,7 @@ impl Run {
     /// Logs the run with pvc-log's recorder, exactly as `pvc-cli simulate --mcap` does.
     fn log(&self, path: &std::path::Path, command: &str) -> Result<std::path::PathBuf, pvc_log::LogError> {
         let info = match &self.spec {
-            Some(spec) => spec.run_info(command),
+            Some(spec) => self.setup.run_info(spec, command),
             None => RunInfo {
                 command: command.to_string(),
                 joints: self.solution.dof,

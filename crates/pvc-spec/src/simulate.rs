@@ -350,6 +350,12 @@ pub fn pvc_settings(spec: &PvcSpec, prefix: &str, ck: &Checker<'_>) -> Result<Pv
 }
 
 impl SimSetup {
+    /// The `pvc` metadata of a run log of `spec` with this setup: the inputs' unit is the
+    /// plant's (`rad/s²` for the double integrators of a kinematic-only problem).
+    pub fn run_info(&self, spec: &crate::Spec, command: &str) -> pvc_log::RunInfo {
+        pvc_log::RunInfo { input_unit: self.inputs.unit.clone(), ..spec.run_info(command) }
+    }
+
     /// The time limit of a run on `nominal` (s).
     pub fn time_limit(&self, nominal: &Nominal<'_>) -> f64 {
         self.t_max.unwrap_or_else(|| default_t_max(nominal.traversal_time))
