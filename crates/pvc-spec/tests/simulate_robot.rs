@@ -4,6 +4,7 @@
 //! weight's torque `m g × r` about the first joint's vertical axis is zero, about the others not.
 
 #[path = "urdf_problem/mod.rs"]
+#[allow(dead_code)] // shared with simulate_models.rs and the example; this file needs only the model
 mod urdf_problem;
 
 use pvc_core::controller::{Controller, PathPoint};
