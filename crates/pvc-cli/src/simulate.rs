@@ -1,6 +1,7 @@
-//! `pvc-cli simulate`: solve (or read a result), run the closed loop PVC → thesis controller
-//! → plant (with model errors and noise) as pvc-spec composes it, log every period to MCAP
-//! with pvc-log's recorder, print the run's figures.
+//! `pvc-cli simulate`: solve (or read a result), run the closed loop PVC → controller → plant
+//! of the problem's model (with model errors and noise) as pvc-spec composes it, log every
+//! period to MCAP with pvc-log's recorder (and a URDF robot's 3D topics), print the run's
+//! figures.
 //!
 //! Everything is checked and solved before the MCAP file is opened, so bad input writes
 //! nothing. Once the run has started, the log is always finished: a run that fails (time
@@ -105,7 +106,7 @@ pub fn run(file: &Path, o: &Overrides, out: &SimOutputs, quiet: bool, json: bool
 }
 
 fn simulate(spec: &Spec, setup: &SimSetup, r: &ResultFile, mcap: Option<&Path>, quiet: bool) -> Result<Run, CliError> {
-    let inputs = spec.inputs().ok_or_else(|| CliError::Simulation("the problem has no dynamics model".into()))?;
+    let inputs = &setup.inputs;
     let (tau, tau_normalized) = r.flat_inputs();
     let nominal = Nominal {
         s: &r.s,
@@ -118,15 +119,16 @@ fn simulate(spec: &Spec, setup: &SimSetup, r: &ResultFile, mcap: Option<&Path>, 
         time_optimal: r.time_optimal,
     };
     let mut log = match mcap {
-        Some(p) => Some(crate::output::run_log(p, &spec.run_info(&crate::command_line()))?),
+        Some(p) => Some(crate::output::run_log(p, &setup.run_info(spec, &crate::command_line()))?),
         None => None,
     };
-    let series = Series { limits: (inputs.min.clone(), inputs.max.clone()), ..Series::default() };
+    let scene = log.as_ref().and_then(|_| pvc_spec::simulate_scene::Scene::of(setup));
+    let series = Series { limits: (inputs.min.clone(), inputs.max.clone()), scene, ..Series::default() };
     let mut rec = Recorder::new(log.as_mut(), nominal.points(), &inputs.min, &inputs.max, series);
     rec.started(nominal.traversal_time, nominal.t_star(), &setup.pvc);
     let mut progress = crate::progress::Progress::bar(1000, "simulating", quiet);
     let (s0, sf) = (nominal.s[0], nominal.sf());
-    let metrics = setup.run(&spec.path.path, inputs, &nominal, &mut rec, &mut |sigma| {
+    let metrics = setup.run(&spec.path.path, &nominal, &mut rec, &mut |sigma| {
         progress.update((1000.0 * ((sigma - s0) / (sf - s0)).clamp(0.0, 1.0)) as u64)
     });
     progress.finish();
@@ -144,6 +146,9 @@ fn simulate(spec: &Spec, setup: &SimSetup, r: &ResultFile, mcap: Option<&Path>, 
         return Err(CliError::Log(e));
     }
     if let Some(mut log) = log {
+        if let Some(scene) = &series.scene {
+            scene.write(&mut log, &spec.path.path, &nominal)?;
+        }
         log.summary(summary.entries())?;
         log.finish()?;
     }

@@ -1,7 +1,8 @@
-//! `pvc.simulate(result, ...)` → `pvc.Run`: the closed loop PVC → thesis controller (β-form,
-//! eq. 4.6–4.10) → thesis plant (`K/((T s + 1) s)` per joint, exact zero-order hold), composed
-//! by pvc-spec (the CLI's loop) and run with the GIL released; and `Run.write_mcap(path)`,
-//! which logs the run with pvc-log's recorder, as `pvc-cli simulate --mcap` does.
+//! `pvc.simulate(result, ...)` → `pvc.Run`: the closed loop of the problem's model as pvc-spec
+//! composes it (the CLI's loop: thesis joint models with their PID controller, double
+//! integrators of a kinematic-only problem, a coupled linear model, a URDF robot, each in
+//! β-form), run with the GIL released; and `Run.write_mcap(path)`, which logs the run with
+//! pvc-log's recorder (and a URDF robot's 3D topics), as `pvc-cli simulate --mcap` does.
 
 use std::sync::Arc;
 
@@ -12,7 +13,9 @@ use pvc_log::{Recorder, RunInfo, RunLog, RunSummary};
 use pvc_opt::models::JointModels as RJoint;
 use pvc_opt::solution::Solution;
 use pvc_spec::check::Checker;
+use pvc_spec::constraints::Lowered;
 use pvc_spec::simulate::setup;
+use pvc_spec::simulate_scene::Scene;
 use pvc_spec::{Dynamics, Inputs, JointPath, Nominal, SimOverrides, SimSetup, Spec};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -27,17 +30,20 @@ use crate::solve::SolveResult;
 ///          kp=None, ki=None, kv=None, kinematics="auto", t_max=None, settle_time=None,
 ///          record=True, **pvc_settings) -> Run
 ///
-/// The closed loop PVC -> thesis controller (eq. 4.6-4.10) -> thesis plant (K/((T s + 1) s)
-/// per joint, exact zero-order hold, inputs saturated at the models' bounds) on `result`'s
-/// profile, from rest at f(s0), run in Rust (pvc-spec, the loop `pvc-cli simulate` runs) with
-/// the GIL released. A result solved from a `pvc.Problem` takes the file's `[simulate]`;
-/// every keyword given replaces its key, every one left out takes the file's value, else the
-/// Rust default.
+/// The closed loop PVC -> controller -> plant of the model on `result`'s profile, from rest at
+/// f(s0), run in Rust (pvc-spec, the loop `pvc-cli simulate` runs) with the GIL released:
+/// the thesis's joint models (PID + feed-forward, K/((T s + 1) s) per joint, exact ZOH); for a
+/// result solved from a problem file also a kinematic-only problem (double integrators within
+/// the acceleration limits), a coupled linear M, D (exact ZOH, computed torque) or a URDF
+/// robot (RK4 rigid body, computed torque); docs/problem-format.md, "[simulate]". A result
+/// solved from a `pvc.Problem` takes the file's `[simulate]`; every keyword given replaces its
+/// key, every one left out takes the file's value, else the Rust default.
 ///
 /// - models: the controller's and plant's pvc.JointModels (default: those solved with).
-/// - gain_factors: plant gain errors per joint (thesis Simulation 4: [0.8, 1, 1, 1, 1, 1]).
+/// - gain_factors: plant gain errors per joint of joint models or double integrators
+///   (thesis Simulation 4: [0.8, 1, 1, 1, 1, 1]).
 /// - noise_std: measurement noise (rad, rad/s), seeded by `seed`.
-/// - kp, ki, kv: PID gains, scalars or per joint (default the thesis's §4.5).
+/// - kp, ki, kv: PID gains of joint models, scalars or per joint (default the thesis's §4.5).
 /// - kinematics: "auto" (IRB140 TCP error for 6 joints), "irb140" or None.
 /// - t_max: time limit in s (default 10 T + 1); settle_time: s simulated after the end.
 /// - record: keep the per-period arrays (False: metrics only).
@@ -89,20 +95,23 @@ pub fn simulate(
     };
     spec.t_max = t_max.or(spec.t_max);
     spec.settle_time = settle_time.or(spec.settle_time);
-    let (dynamics, inputs) = model_of(&result, models, n)?;
+    let lowered = model_of(&result, models, n)?;
     let ck = Checker::arguments();
-    let setup = setup(&spec, &SimOverrides::default(), Some(&dynamics), n, &ck).map_err(controller_err)?;
+    let setup = setup(&spec, &SimOverrides::default(), &lowered, n, &ck).map_err(controller_err)?;
     let (path, sol) = (result.path.clone(), result.solution.clone());
-    let rec = py.detach(|| guarded("simulating", || run_loop(&path, &sol, &setup, &inputs, record)))?;
+    let rec = py.detach(|| guarded("simulating", || run_loop(&path, &sol, &setup, record)))?;
+    let inputs = setup.inputs.clone();
     Run::new(py, rec, setup, inputs, sol, result.spec.clone())
 }
 
-/// The controller's and plant's model, and its input limits: `models=`, else the problem
-/// file's, else the `JointModels` the result was solved with.
-fn model_of(r: &SolveResult, models: Option<PyRef<'_, JointModels>>, n: usize) -> PyResult<(Dynamics, Inputs)> {
-    let joint = |m: &RJoint| {
-        let d = Dynamics::JointModels { gain: m.k.clone(), time_constant: m.t.clone() };
-        (d, Inputs { min: m.u_min.clone(), max: m.u_max.clone(), unit: "rad/s".into() })
+/// The controller's and plant's model, its input and acceleration limits: `models=`, else
+/// the problem file's constraints (any model pvc-spec simulates), else the `JointModels` the
+/// result was solved with.
+fn model_of(r: &SolveResult, models: Option<PyRef<'_, JointModels>>, n: usize) -> PyResult<Lowered> {
+    let joint = |m: &RJoint| Lowered {
+        dynamics: Some(Dynamics::JointModels { gain: m.k.clone(), time_constant: m.t.clone() }),
+        inputs: Some(Inputs { min: m.u_min.clone(), max: m.u_max.clone(), unit: "rad/s".into() }),
+        ..Lowered::default()
     };
     if let Some(m) = models {
         if m.0.k.len() != n {
@@ -111,9 +120,7 @@ fn model_of(r: &SolveResult, models: Option<PyRef<'_, JointModels>>, n: usize) -
         return Ok(joint(&m.0));
     }
     if let Some(spec) = &r.spec {
-        if let (Some(d), Some(i)) = (&spec.lowered.dynamics, spec.inputs()) {
-            return Ok((d.clone(), i.clone()));
-        }
+        return Ok(spec.lowered.clone());
     }
     r.joint_models.as_ref().map(joint).ok_or_else(|| {
         input_err("simulate: the result was not solved with pvc.JointModels; pass models=pvc.JointModels(...) for the controller and plant")
@@ -130,14 +137,14 @@ fn controller_err(e: impl std::fmt::Display) -> PyErr {
     ControllerError::new_err(e.to_string())
 }
 
-fn run_loop(path: &JointPath, sol: &Solution, setup: &SimSetup, inputs: &Inputs, record: bool) -> PyResult<Recorded> {
+fn run_loop(path: &JointPath, sol: &Solution, setup: &SimSetup, record: bool) -> PyResult<Recorded> {
     let nominal = Nominal::of(sol);
     let mut records = Vec::new();
     let metrics = if record {
         let mut sink = |r: &StepRecord| records.push(*r);
-        setup.run(path, inputs, &nominal, &mut sink, &mut |_| {})
+        setup.run(path, &nominal, &mut sink, &mut |_| {})
     } else {
-        setup.run(path, inputs, &nominal, &mut NullSink, &mut |_| {})
+        setup.run(path, &nominal, &mut NullSink, &mut |_| {})
     };
     Ok(Recorded { records, metrics: metrics.map_err(controller_err)? })
 }
@@ -178,7 +185,7 @@ impl Run {
     /// Logs the run with pvc-log's recorder, exactly as `pvc-cli simulate --mcap` does.
     fn log(&self, path: &std::path::Path, command: &str) -> Result<std::path::PathBuf, pvc_log::LogError> {
         let info = match &self.spec {
-            Some(spec) => spec.run_info(command),
+            Some(spec) => self.setup.run_info(spec, command),
             None => RunInfo {
                 command: command.to_string(),
                 joints: self.solution.dof,
@@ -198,6 +205,10 @@ impl Run {
         let (_, limiting, error) = rec.into_parts();
         if let Some(e) = error {
             return Err(e);
+        }
+        if let (Some(mut scene), Some(spec)) = (Scene::of(&self.setup), &self.spec) {
+            self.records.iter().for_each(|r| scene.record(r));
+            scene.write(&mut log, &spec.path.path, &nominal)?;
         }
         let t_star = nominal.t_star();
         let summary =
