@@ -16,6 +16,7 @@ use pvc_core::follower::{Follower, FollowerSettings, FollowerState, Measurement}
 use pvc_core::path::PathEval;
 use pvc_core::plan::Plan;
 use pvc_core::plant::{JointPlant, Plant};
+use pvc_spec::simulate_plants::PlantSetup;
 use pvc_spec::{Nominal, SimOverrides, Spec};
 use serde_json::Value;
 
@@ -51,7 +52,6 @@ fn a_cli_plan_followed_reproduces_cli_simulate_bit_for_bit() {
     // the reference: simulate's loop on the result's profile, every period recorded
     let spec = Spec::load(Path::new(PROBLEM)).unwrap();
     let setup = spec.simulation(&SimOverrides::default()).unwrap();
-    let inputs = spec.inputs().unwrap();
     let (s, b, v1, v2) = (floats(&result, "s"), floats(&result, "b"), floats(&result, "v1"), floats(&result, "v2"));
     let nominal = Nominal {
         s: &s,
@@ -64,7 +64,7 @@ fn a_cli_plan_followed_reproduces_cli_simulate_bit_for_bit() {
         time_optimal: result["time_optimal"].as_f64().unwrap(),
     };
     let mut reference: Vec<StepRecord> = Vec::new();
-    let metrics = setup.run(&spec.path.path, inputs, &nominal, &mut |r: &StepRecord| reference.push(*r), &mut |_| {});
+    let metrics = setup.run(&spec.path.path, &nominal, &mut |r: &StepRecord| reference.push(*r), &mut |_| {});
     let metrics = metrics.unwrap();
     assert!(metrics.reached_end(), "{metrics:?}");
     assert_eq!(summary["steps"].as_u64(), Some(metrics.steps), "the reference is the CLI's run");
@@ -83,7 +83,7 @@ fn a_cli_plan_followed_reproduces_cli_simulate_bit_for_bit() {
     let view = plan.decode(&mut storage).unwrap();
     let (ps, pv1, pv2) = view.profile.tables();
     assert_eq!((bits(ps), bits(pv1), bits(pv2)), (bits(&s), bits(&v1), bits(&v2)), "the plan's profile");
-    let p = &setup.plant;
+    let PlantSetup::JointModels(p) = &setup.plant else { panic!("02_irb140 simulates the thesis's joint models") };
     let controller = ThesisController::new(&p.gain, &p.time_constant, &setup.pid).unwrap();
     let settings = FollowerSettings { pvc: setup.pvc, ..FollowerSettings::default() };
     let mut follower = Follower::with_controller(view, settings, controller).unwrap();
