@@ -1,23 +1,18 @@
 //! The CLI's one error type: every failure becomes one clear message and a non-zero exit.
 //!
-//! Exit codes: 2 bad input (files, format, values), 3 infeasible or failed solve, 4 a
-//! simulation that did not finish (its MCAP is still written), 1 anything else (I/O).
+//! Exit codes: 2 bad input (files, format, values, outputs that cannot be used), 3 infeasible
+//! or failed solve, 4 a simulation that did not finish (its MCAP is still written), 1 an I/O
+//! failure while writing, 130 / 143 interrupted by SIGINT / SIGTERM.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Everything that can go wrong in a command.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
-    /// A file that could not be read.
-    #[error("cannot read {what} {}: {source}", file.display())]
-    Read {
-        /// What the file is (problem file, path CSV, result JSON, MCAP log).
-        what: &'static str,
-        /// The file.
-        file: PathBuf,
-        /// The underlying error.
-        source: std::io::Error,
-    },
+    /// An input that cannot be read, an output that cannot be used or written, or an
+    /// interruption (pvc-io names the file and the cause).
+    #[error(transparent)]
+    Io(#[from] pvc_io::IoError),
     /// A problem file (or a file it names) that is malformed or not admissible; the message
     /// locates the key (file:line:column, dotted key).
     #[error(transparent)]
@@ -36,21 +31,13 @@ pub enum CliError {
     /// The simulation did not finish (the MCAP log, if any, holds the error).
     #[error("simulation failed: {0}")]
     Simulation(String),
-    /// An output could not be written.
+    /// An output that could not be rendered or encoded (a plot, JSON).
     #[error("cannot write {}: {message}", file.display())]
     Write {
         /// The output file.
         file: PathBuf,
         /// What went wrong.
         message: String,
-    },
-    /// An output file whose directory does not exist (checked before any work).
-    #[error("cannot write {}: directory {} does not exist", file.display(), dir.display())]
-    OutputDir {
-        /// The output file.
-        file: PathBuf,
-        /// Its missing directory.
-        dir: PathBuf,
     },
     /// The MCAP log failed.
     #[error(transparent)]
@@ -59,18 +46,14 @@ pub enum CliError {
 
 impl CliError {
     /// The process exit code for this error.
-    pub fn exit_code(&self) -> i32 {
+    pub fn exit_code(&self) -> u8 {
         match self {
-            CliError::Read { .. } | CliError::Spec(_) | CliError::Result { .. } | CliError::OutputDir { .. } => 2,
-            CliError::Log(pvc_log::LogError::MissingDirectory { .. } | pvc_log::LogError::NotMcap { .. }) => 2,
+            CliError::Io(e) | CliError::Log(pvc_log::LogError::Output(e)) => e.exit_code(),
+            CliError::Spec(pvc_spec::SpecError::Read(e)) => e.exit_code(),
+            CliError::Spec(_) | CliError::Result { .. } | CliError::Log(pvc_log::LogError::NotMcap { .. }) => 2,
             CliError::Solve(_) => 3,
             CliError::Simulation(_) => 4,
             CliError::Write { .. } | CliError::Log(_) => 1,
         }
     }
-}
-
-/// Reads a text file, naming it in the error.
-pub fn read_text(file: &Path, what: &'static str) -> Result<String, CliError> {
-    std::fs::read_to_string(file).map_err(|source| CliError::Read { what, file: file.to_path_buf(), source })
 }

@@ -7,10 +7,6 @@ use crate::error::CliError;
 
 /// Reads the log and prints (or returns as JSON) what it holds.
 pub fn run(file: &Path, json: bool) -> Result<String, CliError> {
-    if !file.exists() {
-        let source = std::io::Error::new(std::io::ErrorKind::NotFound, "no such file");
-        return Err(CliError::Read { what: "MCAP log", file: file.to_path_buf(), source });
-    }
     let info = pvc_log::inspect(file)?;
     if json {
         let v = serde_json::to_string_pretty(&info)

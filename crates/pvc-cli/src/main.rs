@@ -47,7 +47,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Solve the time-optimal speed profile of a problem file.
-    #[command(after_long_help = FORMAT_HELP)]
+    #[command(after_long_help = FORMAT_HELP, allow_negative_numbers = true)]
     Solve {
         /// Problem file (TOML; format below with --help).
         problem: PathBuf,
@@ -68,7 +68,7 @@ enum Command {
         intervals: Option<usize>,
     },
     /// Solve (or read a result), then simulate the PVC in closed loop and log it.
-    #[command(after_long_help = FORMAT_HELP)]
+    #[command(after_long_help = FORMAT_HELP, allow_negative_numbers = true)]
     Simulate {
         /// Problem file (TOML; format below with --help).
         problem: PathBuf,
@@ -153,25 +153,23 @@ pub fn command_line() -> String {
     std::env::args().collect::<Vec<_>>().join(" ")
 }
 
-/// Prints to stdout; a closed pipe (`pvc-cli … | head`) is not an error.
-pub fn print_stdout(text: &str) {
-    use std::io::Write;
-    let _ = writeln!(std::io::stdout(), "{}", text.trim_end());
+/// Prints to stdout; a failed write (a full device) is an error, a closed pipe
+/// (`pvc-cli … | head`) ends the run quietly with exit 1.
+pub fn print_stdout(text: &str) -> Result<(), error::CliError> {
+    Ok(pvc_io::print_stdout(text)?)
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let quiet = cli.quiet && !cli.json;
-    match run(cli) {
-        Ok(text) => {
-            if !quiet {
-                print_stdout(&text);
-            }
-            ExitCode::SUCCESS
-        }
+    let ran = pvc_io::interrupt::install().map_err(error::CliError::from).and_then(|()| run(cli));
+    let ran = ran.and_then(|text| if quiet { Ok(()) } else { print_stdout(&text) });
+    match ran {
+        Ok(()) => ExitCode::from(pvc_io::interrupt::exit_code().unwrap_or(0)),
+        Err(error::CliError::Io(e)) if e.is_broken_pipe() => ExitCode::from(1),
         Err(e) => {
             eprintln!("error: {e}");
-            ExitCode::from(e.exit_code() as u8)
+            ExitCode::from(pvc_io::interrupt::exit_code().unwrap_or(e.exit_code()))
         }
     }
 }

@@ -1,57 +1,52 @@
-//! Every file the CLI writes goes through here (JSON, CSV, plots, MCAP logs): checked before
-//! any work, written to a temporary file beside the destination and renamed into place, so
-//! bad input or a failure never leaves a partial file. The mechanism is pvc-log's (the one
-//! temp-then-rename in pvc); this module is where a hardened writer will plug in.
+//! Every file the CLI writes goes through pvc-io (JSON, CSV, plots, MCAP logs): all outputs
+//! of a run are checked against its inputs and each other before any work
+//! ([`check_run`]), then each is written through a `pvc_io::OutputFile` (a temporary file
+//! renamed over a regular file; in place for `/dev/null`, a FIFO or `-`).
 
 use std::path::Path;
 
 use pvc_log::{LogFile, RunInfo, RunLog};
-use tempfile::NamedTempFile;
 
 use crate::error::CliError;
 
-fn mapped(path: &Path, e: pvc_log::LogError) -> CliError {
-    match e {
-        pvc_log::LogError::MissingDirectory { dir, .. } => CliError::OutputDir { file: path.to_path_buf(), dir },
-        other => CliError::Write { file: path.to_path_buf(), message: other.to_string() },
+/// The files of one run: inputs (what they are, where), plain outputs and a plot directory
+/// with the stem of its files (`solve` → `solve.svg`, `solve.png`).
+pub struct RunFiles<'a> {
+    /// Inputs, e.g. `("problem file", p.toml)`.
+    pub inputs: Vec<(&'static str, &'a Path)>,
+    /// Output files (`-o`, `--csv`, `--mcap`).
+    pub outputs: Vec<&'a Path>,
+    /// `--plot DIR` and the stem of its files.
+    pub plot: Option<(&'a Path, &'static str)>,
+}
+
+/// Checks every output of a run before any work: none is an input (by device and inode),
+/// no two are one file, each can be written (see `pvc_io::Plan`).
+pub fn check_run(files: &RunFiles) -> Result<(), CliError> {
+    let mut plan = pvc_io::Plan::new();
+    for (what, path) in &files.inputs {
+        plan.input(what, path)?;
     }
-}
-
-/// Checks, before any work, that `path` could be created (its directory exists).
-pub fn check_writable(path: &Path) -> Result<(), CliError> {
-    pvc_log::check_dir(path).map(|_| ()).map_err(|e| mapped(path, e))
-}
-
-/// Checks that a plot directory exists or can be created (its parent exists).
-pub fn check_plot_dir(dir: &Path) -> Result<(), CliError> {
-    if dir.is_dir() {
-        return Ok(());
+    for path in &files.outputs {
+        plan.output(path)?;
     }
-    check_writable(dir)
+    if let Some((dir, stem)) = files.plot {
+        plan.directory(dir, &[&format!("{stem}.svg"), &format!("{stem}.png")])?;
+    }
+    Ok(())
 }
 
-/// Creates a plot directory (checked before with [`check_plot_dir`]).
+/// Creates a plot directory (checked before by [`check_run`]).
 pub fn create_dir(dir: &Path) -> Result<(), CliError> {
-    std::fs::create_dir_all(dir).map_err(|e| CliError::Write { file: dir.to_path_buf(), message: e.to_string() })
+    Ok(pvc_io::plan::create_directory(dir)?)
 }
 
-/// Writes `bytes` to `path` atomically.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
-    pvc_log::write_atomic(path, bytes).map_err(|e| mapped(path, e))
+/// Writes `bytes` to the output `path`.
+pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    Ok(pvc_io::write_file(path, bytes)?)
 }
 
-/// A temporary file beside `path` ending in `suffix`, for a renderer that writes to a path.
-pub fn temp_beside(path: &Path, suffix: &str) -> Result<NamedTempFile, CliError> {
-    pvc_log::temp_beside(path, suffix).map_err(|e| mapped(path, e))
-}
-
-/// Moves a finished temporary file to `path`.
-pub fn persist(temp: NamedTempFile, path: &Path) -> Result<(), CliError> {
-    pvc_log::persist(temp, path).map_err(|e| mapped(path, e))
-}
-
-/// Starts an MCAP run log at `path` (renamed into place when finished, or when dropped).
+/// Starts an MCAP run log at `path` (committed when finished, or when dropped unfinished).
 pub fn run_log(path: &Path, info: &RunInfo) -> Result<RunLog<LogFile>, CliError> {
-    let file = LogFile::create(path).map_err(|e| mapped(path, e))?;
-    Ok(RunLog::new(file, path, info)?)
+    Ok(RunLog::create(path, info)?)
 }

@@ -3,8 +3,10 @@
 //! binary (`assets/`, Bitstream Vera licence), so no system font or fontconfig is needed.
 //!
 //! What is plotted (which series, which units) is decided by the commands (`solve.rs`,
-//! `simulate.rs`); this module only draws. Files are written to a temporary name in the
-//! target directory and renamed, so a failed render leaves nothing behind.
+//! `simulate.rs`); this module only draws. Both images are rendered in memory and written
+//! through pvc-io (temporary name and rename), so a failed render leaves nothing behind.
+//! A panel whose values are infinite or span more than `f64` can hold is refused with a
+//! message (NaN points are gaps).
 
 use std::path::{Path, PathBuf};
 use std::sync::Once;
@@ -101,13 +103,21 @@ fn register() {
 }
 
 /// Range of all finite values, padded by 5 %; a flat range is widened to stay drawable.
-fn range(values: impl Iterator<Item = f64>, pad: bool) -> (f64, f64) {
+/// `None` when a value is infinite or the span overflows (no axis can show it).
+fn range(values: impl Iterator<Item = f64>, pad: bool) -> Option<(f64, f64)> {
     let (lo, hi) =
-        values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
-    if !lo.is_finite() {
-        return (0.0, 1.0);
+        values.filter(|v| !v.is_nan()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if lo == f64::INFINITY && hi == f64::NEG_INFINITY {
+        return Some((0.0, 1.0));
     }
     let span = hi - lo;
+    if !(lo.is_finite() && hi.is_finite() && (1.1 * span).is_finite() && (1.1 * hi.abs().max(lo.abs())).is_finite()) {
+        return None;
+    }
+    Some(padded(lo, hi, span, pad))
+}
+
+fn padded(lo: f64, hi: f64, span: f64, pad: bool) -> (f64, f64) {
     if span <= 1e-12 * (1.0 + lo.abs()) {
         let d = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
         return (lo - d, hi + d);
@@ -134,8 +144,13 @@ fn tick_format(span: f64) -> impl Fn(&f64) -> String {
 
 fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, plotters::coord::Shift>, panel: &Panel) -> Result<(), String> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-    let xr = range(panel.series.iter().flat_map(|s| s.x.iter().copied()), false);
-    let yr = range(panel.series.iter().flat_map(|s| s.y.iter().copied()), true);
+    let unplottable = |axis: &str, label: &str| {
+        format!("panel `{}`: the {axis} values ({label}) are infinite or too large to plot", panel.title)
+    };
+    let xr = range(panel.series.iter().flat_map(|s| s.x.iter().copied()), false)
+        .ok_or_else(|| unplottable("x", &panel.x_label))?;
+    let yr = range(panel.series.iter().flat_map(|s| s.y.iter().copied()), true)
+        .ok_or_else(|| unplottable("y", &panel.y_label))?;
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, ("sans-serif", 20))
         .margin(10)
@@ -203,13 +218,23 @@ pub fn save(fig: &Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf>, CliErr
     let mut svg = String::new();
     draw(SVGBackend::with_string(&mut svg, size(fig)).into_drawing_area(), fig)
         .map_err(|message| CliError::Write { file: svg_path.clone(), message })?;
-    crate::output::write_atomic(&svg_path, svg.as_bytes())?;
-    // The PNG encoder writes to a path: render into a temporary `.png` beside the target.
-    let temp = crate::output::temp_beside(&png_path, ".png")?;
-    draw(BitMapBackend::new(temp.path(), size(fig)).into_drawing_area(), fig)
-        .map_err(|message| CliError::Write { file: png_path.clone(), message })?;
-    crate::output::persist(temp, &png_path)?;
+    let png = png_bytes(fig).map_err(|message| CliError::Write { file: png_path.clone(), message })?;
+    crate::output::write_file(&svg_path, svg.as_bytes())?;
+    crate::output::write_file(&png_path, &png)?;
     Ok(vec![svg_path, png_path])
+}
+
+/// Renders `fig` into an RGB buffer and encodes it as PNG, in memory.
+fn png_bytes(fig: &Figure) -> Result<Vec<u8>, String> {
+    use image::ImageEncoder;
+    let (w, h) = size(fig);
+    let mut rgb = vec![0u8; w as usize * h as usize * 3];
+    draw(BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(), fig)?;
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut png)
+        .write_image(&rgb, w, h, image::ColorType::Rgb8)
+        .map_err(|e| format!("cannot encode the PNG: {e}"))?;
+    Ok(png)
 }
 
 #[cfg(test)]
@@ -240,9 +265,16 @@ mod tests {
 
     #[test]
     fn ranges_are_padded_and_flat_data_stays_drawable() {
-        assert_eq!(range([0.0, 1.0].into_iter(), false), (0.0, 1.0));
-        let (lo, hi) = range([2.0, 2.0, f64::NAN].into_iter(), true);
+        assert_eq!(range([0.0, 1.0].into_iter(), false), Some((0.0, 1.0)));
+        let (lo, hi) = range([2.0, 2.0, f64::NAN].into_iter(), true).unwrap();
         assert!(lo < 2.0 && hi > 2.0);
-        assert_eq!(range(std::iter::empty(), true), (0.0, 1.0));
+        assert_eq!(range(std::iter::empty(), true), Some((0.0, 1.0)));
+    }
+
+    #[test]
+    fn values_that_no_axis_can_span_are_refused_not_drawn_forever() {
+        assert_eq!(range([1e308, -1e308].into_iter(), true), None);
+        assert_eq!(range([0.0, f64::INFINITY].into_iter(), false), None);
+        assert!(range([1e300, -1e300].into_iter(), true).is_some());
     }
 }

@@ -183,7 +183,7 @@ impl ResultFile {
 
     /// Reads a result file written by `solve -o`, checking the tables.
     pub fn read(file: &Path) -> Result<Self, CliError> {
-        let text = crate::error::read_text(file, "result JSON")?;
+        let text = pvc_io::read_text(file, "result JSON", pvc_io::limits::MAX_TEXT_BYTES)?;
         let bad = |message: String| CliError::Result { file: file.to_path_buf(), message };
         let r: ResultFile =
             serde_json::from_str(&text).map_err(|e| bad(format!("line {}, column {}: {e}", e.line(), e.column())))?;

@@ -73,14 +73,14 @@ fn profile_result(spec: &Spec, o: &Overrides, quiet: bool) -> Result<ResultFile,
 
 /// `simulate`: the whole command. Returns the stdout text.
 pub fn run(file: &Path, o: &Overrides, out: &SimOutputs, quiet: bool, json: bool) -> Result<String, CliError> {
+    let mut inputs = vec![("problem file", file)];
+    inputs.extend(o.result.as_deref().map(|r| ("result JSON", r)));
+    let outputs = [&out.mcap, &out.json].into_iter().flatten().map(|p| p.as_path()).collect();
+    let files = crate::output::RunFiles { inputs, outputs, plot: out.plot.as_deref().map(|d| (d, "simulate")) };
+    crate::output::check_run(&files)?;
     let spec = prepare(file, o.intervals)?;
+    crate::solve::check_with_named_files(&files, &spec)?;
     let setup = spec.simulation(&o.keys)?;
-    for p in [&out.mcap, &out.json].into_iter().flatten() {
-        crate::output::check_writable(p)?;
-    }
-    if let Some(dir) = &out.plot {
-        crate::output::check_plot_dir(dir)?;
-    }
     let result = profile_result(&spec, o, quiet)?;
     let run = simulate(&spec, &setup, &result, out.mcap.as_deref(), quiet)?;
     if let Some(dir) = &out.plot {
@@ -90,14 +90,14 @@ pub fn run(file: &Path, o: &Overrides, out: &SimOutputs, quiet: bool, json: bool
     let summary = serde_json::to_value(&run.summary)
         .map_err(|e| CliError::Write { file: "stdout".into(), message: e.to_string() })?;
     if let Some(p) = &out.json {
-        crate::output::write_atomic(p, summary.to_string().as_bytes())?;
+        crate::output::write_file(p, summary.to_string().as_bytes())?;
     }
     let text =
         if json { serde_json::to_string_pretty(&summary).unwrap_or_default() } else { summary_text(&spec, &run) };
     if let Some(f) = &run.summary.failure {
         // the summary of a failed run still goes to stdout, the error to stderr
         if json || !quiet {
-            crate::print_stdout(&text);
+            crate::print_stdout(&text)?;
         }
         return Err(CliError::Simulation(f.clone()));
     }
@@ -127,9 +127,23 @@ fn simulate(spec: &Spec, setup: &SimSetup, r: &ResultFile, mcap: Option<&Path>, 
     let mut progress = crate::progress::Progress::bar(1000, "simulating", quiet);
     let (s0, sf) = (nominal.s[0], nominal.sf());
     let metrics = setup.run(&spec.path.path, inputs, &nominal, &mut rec, &mut |sigma| {
-        progress.update((1000.0 * ((sigma - s0) / (sf - s0)).clamp(0.0, 1.0)) as u64)
+        progress.update((1000.0 * ((sigma - s0) / (sf - s0)).clamp(0.0, 1.0)) as u64);
+        pvc_io::interrupt::requested().is_none()
     });
     progress.finish();
+    if let (Ok(m), Some(signal)) = (&metrics, pvc_io::interrupt::requested()) {
+        // stopped by Ctrl-C / SIGTERM: finish a valid log of what ran, then exit 130 / 143
+        rec.event(
+            m.traversal_time,
+            Level::Error,
+            &format!("interrupted by {} at t = {:.3} s", signal.name(), m.traversal_time),
+        );
+        let (_, _, error) = rec.into_parts();
+        if let Some(log) = log.filter(|_| error.is_none()) {
+            log.finish()?;
+        }
+        return Err(pvc_io::IoError::Interrupted { signal }.into());
+    }
     let metrics = match metrics {
         Ok(m) => m,
         Err(e) => {

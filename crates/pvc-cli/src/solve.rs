@@ -1,8 +1,8 @@
 //! `pvc-cli solve`: problem file → time-optimal profile → summary, JSON, CSV, plots, MCAP.
 //!
-//! The order guarantees that bad input writes nothing: load and check everything (pvc-spec),
-//! check that every output directory exists, solve, and only then write the outputs (each
-//! atomically, through `output`).
+//! The order guarantees that bad input writes nothing: check every output against the inputs
+//! and each other, load and check everything (pvc-spec), solve, and only then write the
+//! outputs (each through pvc-io, via `output`).
 
 use std::path::{Path, PathBuf};
 
@@ -41,7 +41,8 @@ pub fn prepare(file: &Path, intervals: Option<usize>) -> Result<Spec, CliError> 
 /// Runs the solver (with a spinner after a second), mapping its errors to one message.
 pub fn run_solver(spec: &Spec, quiet: bool) -> Result<Solution, CliError> {
     let spinner = crate::progress::Progress::spinner("solving", quiet);
-    let r = spec.solve();
+    // the solve writes nothing: a signal during it ends the process at once (130 / 143)
+    let r = pvc_io::interrupt::exit_on_signal_during(|| spec.solve());
     spinner.finish();
     r.map_err(|e| CliError::Solve(solve_message(&e)))
 }
@@ -58,13 +59,12 @@ fn solve_message(e: &SolveError) -> String {
 
 /// `solve`: the whole command. Returns the text (or JSON) summary for stdout.
 pub fn run(file: &Path, out: &Outputs, quiet: bool, json: bool) -> Result<String, CliError> {
+    let outputs = [&out.json, &out.csv, &out.mcap].into_iter().flatten().map(|p| p.as_path()).collect();
+    let plot = out.plot.as_deref().map(|dir| (dir, "solve"));
+    let files = crate::output::RunFiles { inputs: vec![("problem file", file)], outputs, plot };
+    crate::output::check_run(&files)?;
     let spec = prepare(file, out.intervals)?;
-    for p in [&out.json, &out.csv, &out.mcap].into_iter().flatten() {
-        crate::output::check_writable(p)?;
-    }
-    if let Some(dir) = &out.plot {
-        crate::output::check_plot_dir(dir)?;
-    }
+    check_with_named_files(&files, &spec)?;
     let sol = run_solver(&spec, quiet)?;
     let result = ResultFile::from_solution(&sol, &file.display().to_string(), spec.input_unit());
     write_outputs(&spec, &sol, &result, out)?;
@@ -73,6 +73,16 @@ pub fn run(file: &Path, out: &Outputs, quiet: bool, json: bool) -> Result<String
             .map_err(|e| CliError::Write { file: "stdout".into(), message: e.to_string() });
     }
     Ok(summary_text(&spec, &result) + &refinement_text(&sol))
+}
+
+/// The run's files with the CSV files the problem names (a path recording, user rows) as
+/// inputs too, so no output can replace them.
+pub fn check_with_named_files(files: &crate::output::RunFiles, spec: &Spec) -> Result<(), CliError> {
+    let named = spec.input_files();
+    let mut files =
+        crate::output::RunFiles { inputs: files.inputs.clone(), outputs: files.outputs.clone(), plot: files.plot };
+    files.inputs.extend(named.iter().map(|p| ("file named by the problem", p.as_path())));
+    crate::output::check_run(&files)
 }
 
 /// One line on the grid refinement of `pvc_opt` (empty when it was off), saying whether the
@@ -96,10 +106,10 @@ fn write_outputs(spec: &Spec, sol: &Solution, result: &ResultFile, out: &Outputs
     if let Some(p) = &out.json {
         let text = serde_json::to_string_pretty(result)
             .map_err(|e| CliError::Write { file: p.clone(), message: e.to_string() })?;
-        crate::output::write_atomic(p, text.as_bytes())?;
+        crate::output::write_file(p, text.as_bytes())?;
     }
     if let Some(p) = &out.csv {
-        crate::output::write_atomic(p, result.csv().as_bytes())?;
+        crate::output::write_file(p, result.csv().as_bytes())?;
     }
     if let Some(dir) = &out.plot {
         crate::output::create_dir(dir)?;

@@ -90,3 +90,24 @@ pub fn check() -> Result<(), IoError> {
         None => Ok(()),
     }
 }
+
+/// Runs `work`, a phase that writes nothing and holds no temporary file (a solve that does
+/// not poll), and ends the process with the signal's exit code (130 / 143) within about
+/// 50 ms of a signal arriving during it: nothing needs finishing or cleaning then.
+pub fn exit_on_signal_during<T>(work: impl FnOnce() -> T) -> T {
+    let done = AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        scope.spawn(|| {
+            while !done.load(Ordering::Relaxed) {
+                if let Some(signal) = requested() {
+                    eprintln!("error: interrupted by {}", signal.name());
+                    std::process::exit(signal.exit_code().into());
+                }
+                std::thread::sleep(std::time::Duration::from_millis(50));
+            }
+        });
+        let out = work();
+        done.store(true, Ordering::Relaxed);
+        out
+    })
+}

@@ -1,9 +1,10 @@
 //! `pvc-log`: MCAP run logs, written in one place for both the CLI and the Python package.
 //!
 //! - [`McapLog`]: a generic writer of JSON messages on `jsonschema` channels into any
-//!   `Write + Seek`; [`LogFile`], the file it usually writes: a temporary file beside the
-//!   destination renamed into place when finished — or when dropped unfinished, so a run that
-//!   fails half way still leaves a valid MCAP. [`write_atomic`]: the same for other outputs.
+//!   `Write + Seek`; [`LogFile`], the file it usually writes: a pvc-io output (temporary
+//!   file renamed into place, or written in place for a device, FIFO or stdout) committed when
+//!   finished — or when dropped unfinished, so a run that fails half way still leaves a valid
+//!   MCAP.
 //! - [`RunLog`]: pvc's topic layout (`/pvc/state`, `/joints`, `/tcp_error`,
 //!   `/profile/nominal`, `/log`) with typed messages whose JSON schemas carry units; see
 //!   `docs/mcap-layout.md`.
@@ -33,7 +34,7 @@ pub mod scene;
 mod topics;
 mod writer;
 
-pub use file::{check_dir, persist, temp_beside, write_atomic, LogFile};
+pub use file::LogFile;
 pub use read::{inspect, inspect_bytes, EventInfo, LogInfo, TopicInfo};
 pub use record::{joints_message, normalize, reason_name, state_message, tcp_message};
 pub use recorder::{reason_shares, Recorder, RunSummary, MAX_TRANSITION_EVENTS};

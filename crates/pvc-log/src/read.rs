@@ -57,9 +57,9 @@ fn ns_to_s(ns: u64) -> f64 {
     ns as f64 * 1e-9
 }
 
-/// Reads the log at `path`.
+/// Reads the log at `path`, at most [`pvc_io::limits::MAX_LOG_BYTES`].
 pub fn inspect(path: &Path) -> Result<LogInfo, LogError> {
-    let buf = std::fs::read(path).map_err(|source| LogError::Io { path: path.to_path_buf(), source })?;
+    let buf = pvc_io::read_bytes(path, "MCAP log", pvc_io::limits::MAX_LOG_BYTES)?;
     inspect_bytes(&buf, path)
 }
 

@@ -19,22 +19,9 @@ pub const MESSAGE_ENCODING: &str = "json";
 /// What went wrong while writing or reading a log.
 #[derive(Debug, thiserror::Error)]
 pub enum LogError {
-    /// The directory the log should go into does not exist.
-    #[error("cannot write MCAP log {path}: directory {dir} does not exist")]
-    MissingDirectory {
-        /// The requested log path.
-        path: PathBuf,
-        /// Its parent directory.
-        dir: PathBuf,
-    },
-    /// An I/O error on a named file.
-    #[error("{path}: {source}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The underlying error.
-        source: std::io::Error,
-    },
+    /// The log file could not be created or written (pvc-io's message names the file).
+    #[error(transparent)]
+    Output(#[from] pvc_io::IoError),
     /// The MCAP library refused a record.
     #[error("MCAP log {path}: {source}")]
     Mcap {
@@ -95,11 +82,20 @@ pub struct McapLog<W: Write + Seek> {
     topics: BTreeMap<u16, (String, u32)>,
 }
 
+/// An error of the `mcap` writer; a failed write of the file is pvc-io's write error
+/// ("cannot write run.mcap: no space left on device"), not mcap's "I/O error from writing".
+fn mcap_error(path: &Path, source: mcap::McapError) -> LogError {
+    match source {
+        mcap::McapError::Io(cause) => LogError::Output(pvc_io::IoError::Write { file: path.to_path_buf(), cause }),
+        source => LogError::Mcap { path: path.to_path_buf(), source },
+    }
+}
+
 impl<W: Write + Seek> McapLog<W> {
     /// Starts an MCAP in `w`; `name` (the file it will be) names it in errors.
     pub fn new(w: W, name: &Path) -> Result<Self, LogError> {
         let options = mcap::WriteOptions::new().library(concat!("pvc-log ", env!("CARGO_PKG_VERSION")));
-        let writer = options.create(w).map_err(|source| LogError::Mcap { path: name.to_path_buf(), source })?;
+        let writer = options.create(w).map_err(|source| mcap_error(name, source))?;
         Ok(Self { writer, dest: name.to_path_buf(), topics: BTreeMap::new() })
     }
 
@@ -109,7 +105,7 @@ impl<W: Write + Seek> McapLog<W> {
     }
 
     fn mcap_err(&self, source: mcap::McapError) -> LogError {
-        LogError::Mcap { path: self.dest.clone(), source }
+        mcap_error(&self.dest, source)
     }
 
     /// Adds a channel `topic` whose messages are JSON described by the JSON schema `schema`

@@ -89,7 +89,7 @@ fn a_missing_directory_is_named_and_nothing_is_created() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("nope").join("run.mcap");
     let err = LogFile::create(&path).err().unwrap();
-    assert!(matches!(err, LogError::MissingDirectory { .. }));
+    assert!(matches!(err, LogError::Output(pvc_io::IoError::MissingDirectory { .. })));
     assert!(err.to_string().contains("nope"), "{err}");
 }
 

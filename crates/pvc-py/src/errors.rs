@@ -85,3 +85,40 @@ pub fn guarded<T>(what: &str, f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
 pub fn input_err(msg: impl Into<String>) -> PyErr {
     InputError::new_err(msg.into())
 }
+
+/// Polls Python's signal handlers from a long Rust loop running without the GIL (inside
+/// `py.detach`): every [`SignalPoll::EVERY`] calls it takes the GIL for
+/// `Python::check_signals`, so Ctrl-C raises `KeyboardInterrupt` promptly instead of when
+/// the call returns. Use [`keep_going`](Self::keep_going) as the loop's condition, then
+/// [`result`](Self::result).
+#[derive(Default)]
+pub struct SignalPoll {
+    calls: u32,
+    raised: Option<PyErr>,
+}
+
+impl SignalPoll {
+    /// Calls between two checks: a simulated period costs about a microsecond, so a check
+    /// every 4096 periods is a few milliseconds apart.
+    pub const EVERY: u32 = 4096;
+
+    /// `false` once a signal handler raised (the loop should stop).
+    pub fn keep_going(&mut self) -> bool {
+        if self.raised.is_some() {
+            return false;
+        }
+        self.calls = self.calls.wrapping_add(1);
+        if self.calls.is_multiple_of(Self::EVERY) {
+            self.raised = Python::attach(|py| py.check_signals()).err();
+        }
+        self.raised.is_none()
+    }
+
+    /// `Err` with what the handler raised (`KeyboardInterrupt`), else `Ok(value)`.
+    pub fn result<T>(self, value: T) -> PyResult<T> {
+        match self.raised {
+            Some(e) => Err(e),
+            None => Ok(value),
+        }
+    }
+}

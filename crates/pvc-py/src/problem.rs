@@ -14,7 +14,7 @@ use crate::paths::Path;
 pub fn spec_err(e: SpecError) -> PyErr {
     let msg = e.to_string();
     match e {
-        SpecError::Read { .. } | SpecError::Csv { .. } => InputError::new_err(msg),
+        SpecError::Read(_) | SpecError::Csv { .. } => InputError::new_err(msg),
         SpecError::Invalid { ref key, .. } if key.starts_with("path") => PathError::new_err(msg),
         SpecError::Invalid { ref key, .. } if key.starts_with("constraint") => ModelError::new_err(msg),
         _ => InputError::new_err(msg),

@@ -133,12 +133,14 @@ fn controller_err(e: impl std::fmt::Display) -> PyErr {
 fn run_loop(path: &JointPath, sol: &Solution, setup: &SimSetup, inputs: &Inputs, record: bool) -> PyResult<Recorded> {
     let nominal = Nominal::of(sol);
     let mut records = Vec::new();
+    let mut signals = crate::errors::SignalPoll::default();
     let metrics = if record {
         let mut sink = |r: &StepRecord| records.push(*r);
-        setup.run(path, inputs, &nominal, &mut sink, &mut |_| {})
+        setup.run(path, inputs, &nominal, &mut sink, &mut |_| signals.keep_going())
     } else {
-        setup.run(path, inputs, &nominal, &mut NullSink, &mut |_| {})
+        setup.run(path, inputs, &nominal, &mut NullSink, &mut |_| signals.keep_going())
     };
+    let metrics = signals.result(metrics)?;
     Ok(Recorded { records, metrics: metrics.map_err(controller_err)? })
 }
 

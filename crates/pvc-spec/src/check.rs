@@ -32,12 +32,17 @@ impl<'a> Checker<'a> {
         }
     }
 
-    /// A path written in the problem file, relative to the file's directory.
+    /// A path written in the problem file, relative to the file's directory; noted as an
+    /// input of the run ([`crate::Spec::input_files`]).
     pub fn resolve(&self, p: &Path) -> PathBuf {
-        match self.loc.and_then(|l| l.file().parent()) {
+        let resolved = match self.loc.and_then(|l| l.file().parent()) {
             Some(dir) if !p.is_absolute() => dir.join(p),
             _ => p.to_path_buf(),
+        };
+        if let Some(loc) = self.loc {
+            loc.note_named(&resolved);
         }
+        resolved
     }
 
     /// Every entry finite.

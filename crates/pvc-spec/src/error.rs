@@ -7,16 +7,9 @@ use std::path::{Path, PathBuf};
 /// Everything that can be wrong with a problem file or a file it names.
 #[derive(Debug, thiserror::Error)]
 pub enum SpecError {
-    /// A file that could not be read.
-    #[error("cannot read {what} {}: {source}", file.display())]
-    Read {
-        /// What the file is (problem file, path CSV, rows CSV).
-        what: &'static str,
-        /// The file.
-        file: PathBuf,
-        /// The underlying error.
-        source: std::io::Error,
-    },
+    /// A file that could not be read, or is larger than its limit (pvc-io's bounded read).
+    #[error(transparent)]
+    Read(#[from] pvc_io::IoError),
     /// A key of the problem file that is malformed, unknown, missing or not admissible.
     #[error("{}:{line}:{column}: {}{message}", file.display(), key_prefix(key))]
     Invalid {
@@ -57,7 +50,7 @@ fn key_prefix(key: &str) -> String {
     }
 }
 
-/// Reads a text file, naming it in the error.
-pub fn read_text(file: &Path, what: &'static str) -> Result<String, SpecError> {
-    std::fs::read_to_string(file).map_err(|source| SpecError::Read { what, file: file.to_path_buf(), source })
+/// Reads a CSV file a problem names, at most [`pvc_io::limits::MAX_RECORDING_BYTES`].
+pub fn read_csv_text(file: &Path, what: &'static str) -> Result<String, SpecError> {
+    Ok(pvc_io::read_text(file, what, pvc_io::limits::MAX_RECORDING_BYTES)?)
 }

@@ -42,9 +42,6 @@ pub use user_rows::UserRows;
 use check::Checker;
 use locate::Locator;
 
-/// Largest problem file read (bytes).
-pub const MAX_FILE_BYTES: u64 = 16 << 20;
-
 /// A problem file read, validated and lowered.
 #[derive(Clone)]
 pub struct Spec {
@@ -75,19 +72,7 @@ impl Spec {
     /// Reads, validates and lowers the problem file `file` (and the CSV files it names,
     /// relative to its directory).
     pub fn load(file: &Path) -> Result<Self, SpecError> {
-        let read = |source| SpecError::Read { what: "problem file", file: file.to_path_buf(), source };
-        let size = std::fs::metadata(file).map_err(read)?.len();
-        if size > MAX_FILE_BYTES {
-            let message = format!("{size} bytes; a problem file has at most {MAX_FILE_BYTES}");
-            return Err(SpecError::Invalid {
-                file: file.to_path_buf(),
-                line: 1,
-                column: 1,
-                key: String::new(),
-                message,
-            });
-        }
-        let text = error::read_text(file, "problem file")?;
+        let text = pvc_io::read_text(file, "problem file", pvc_io::limits::MAX_TEXT_BYTES)?;
         Self::parse(&text, file)
     }
 
@@ -116,6 +101,12 @@ impl Spec {
     /// The problem's `name`, else its file.
     pub fn name(&self) -> String {
         self.tables.name.clone().unwrap_or_else(|| self.file.display().to_string())
+    }
+
+    /// The files the problem names (a path recording, user rows, …), resolved: inputs of a
+    /// run as much as the problem file, which no output may replace.
+    pub fn input_files(&self) -> Vec<PathBuf> {
+        self.locator.named_files()
     }
 
     /// Joints of the path.
@@ -166,7 +157,7 @@ impl Spec {
     ) -> Result<pvc_core::closed_loop::RunMetrics, simulate::SimulateError> {
         let setup = self.simulation(&SimOverrides::default())?;
         let inputs = self.inputs().ok_or(simulate::SimulateError::NoModel)?;
-        Ok(setup.run(&self.path.path, inputs, &Nominal::of(solution), sink, &mut |_| {})?)
+        Ok(setup.run(&self.path.path, inputs, &Nominal::of(solution), sink, &mut |_| true)?)
     }
 
     /// The closed loop's parts from `[simulate]`, with `overrides` applied.

@@ -7,6 +7,7 @@
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 
 use toml::de::{DeTable, DeValue};
 
@@ -18,12 +19,19 @@ pub struct Locator {
     file: PathBuf,
     text: String,
     offsets: HashMap<String, usize>,
+    /// The files the problem names, as resolved (recordings, rows, models): inputs of a run.
+    named: Arc<Mutex<Vec<PathBuf>>>,
 }
 
 impl Locator {
     /// Indexes `text` (the problem file `file`); a syntax error is returned located.
     pub fn new(file: &Path, text: &str) -> Result<Self, SpecError> {
-        let mut loc = Locator { file: file.to_path_buf(), text: text.to_string(), offsets: HashMap::new() };
+        let mut loc = Locator {
+            file: file.to_path_buf(),
+            text: text.to_string(),
+            offsets: HashMap::new(),
+            named: Arc::default(),
+        };
         let root = DeTable::parse(text).map_err(|e| loc.toml_error(&e))?;
         loc.walk("", root.get_ref());
         Ok(loc)
@@ -54,6 +62,18 @@ impl Locator {
     /// The problem file.
     pub fn file(&self) -> &Path {
         &self.file
+    }
+
+    /// Notes a file the problem names (resolved), so a run can refuse an output that is it.
+    pub fn note_named(&self, file: &Path) {
+        if let Ok(mut named) = self.named.lock() {
+            named.push(file.to_path_buf());
+        }
+    }
+
+    /// The files the problem names, in the order they were resolved.
+    pub fn named_files(&self) -> Vec<PathBuf> {
+        self.named.lock().map(|n| n.clone()).unwrap_or_default()
     }
 
     /// `(line, column)` (1-based) of `key`, else of its nearest parent that is in the file,

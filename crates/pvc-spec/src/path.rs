@@ -9,7 +9,7 @@ use pvc_core::path::PathEval;
 use pvc_opt::path::{Boundary, CubicSpline, FitOptions, Line, Parametrisation, SplineOptions};
 
 use crate::check::Checker;
-use crate::error::{read_text, SpecError};
+use crate::error::{read_csv_text, SpecError};
 use crate::schema::PathSpec;
 
 /// A joint-space path `q = f(s)`: a straight line or a C2 cubic spline.
@@ -132,7 +132,7 @@ pub struct Samples {
 /// Reads a recorded path: a header `q1,…,qn`, then one row of joint positions (rad) per
 /// sample; lines starting with `#` are comments. Every error names the line.
 pub fn read_samples(file: &Path) -> Result<Samples, SpecError> {
-    let text = read_text(file, "path CSV")?;
+    let text = read_csv_text(file, "path CSV")?;
     let table = crate::csv_table::parse(&text, |n| Ok((1..=n).map(|j| format!("q{j}")).collect()), true)
         .map_err(|message| SpecError::Csv { file: file.to_path_buf(), message })?;
     Ok(Samples { dof: table.columns, data: table.data })

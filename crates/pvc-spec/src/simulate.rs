@@ -373,14 +373,15 @@ impl SimSetup {
     }
 
     /// Runs the closed loop PVC → thesis controller → plant from rest at `f(s0)`, each period
-    /// handed to `sink`; `progress(σ)` after each period. Returns the run's metrics.
+    /// handed to `sink`; `progress(σ)` after each period, which returns `false` to stop the run
+    /// there (an interruption). Returns the run's metrics (of what ran).
     pub fn run<S: Sink>(
         &self,
         path: &JointPath,
         inputs: &Inputs,
         nominal: &Nominal<'_>,
         sink: &mut S,
-        progress: &mut dyn FnMut(f64),
+        progress: &mut dyn FnMut(f64) -> bool,
     ) -> Result<RunMetrics, SetupError> {
         let err = |e: &dyn std::fmt::Display| SetupError(e.to_string());
         let t_max = self.time_limit(nominal);
@@ -410,7 +411,9 @@ impl SimSetup {
                 .map_err(|e| err(&e))?;
         while !cl.done() {
             cl.step(sink);
-            progress(cl.pvc().sigma());
+            if !progress(cl.pvc().sigma()) {
+                break;
+            }
         }
         Ok(*cl.metrics())
     }

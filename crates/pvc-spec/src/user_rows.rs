@@ -9,7 +9,7 @@ use std::path::Path;
 
 use pvc_opt::rows::{Constraint, PathPoint, Row, RowKind, RowLabel};
 
-use crate::error::{read_text, SpecError};
+use crate::error::{read_csv_text, SpecError};
 
 /// Most grid points of a user-rows table (memory: 6 coefficients per point and joint).
 pub const MAX_POINTS: usize = 1_000_000;
@@ -165,7 +165,7 @@ pub fn csv_header(n: usize) -> Vec<String> {
 /// Reads a user-rows CSV (header [`csv_header`]; `lo`, `hi` may be `-inf`, `inf`).
 pub fn read_csv(file: &Path, kind: RowKind) -> Result<UserRows, SpecError> {
     let csv_err = |message: String| SpecError::Csv { file: file.to_path_buf(), message };
-    let text = read_text(file, "user rows CSV")?;
+    let text = read_csv_text(file, "user rows CSV")?;
     let header = |columns: usize| {
         if columns < 7 || !(columns - 1).is_multiple_of(6) {
             return Err(format!("{columns} columns; expected s and 6 per joint (m, c, d, g, lo, hi)"));
