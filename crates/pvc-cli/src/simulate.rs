@@ -82,6 +82,10 @@ pub fn run(file: &Path, o: &Overrides, out: &SimOutputs, quiet: bool, json: bool
     crate::solve::check_with_named_files(&files, &spec)?;
     let setup = spec.simulation(&o.keys)?;
     let result = profile_result(&spec, o, quiet)?;
+    // the run's length is known once the profile is: checked before any file is opened
+    let t_max = setup.t_max.unwrap_or_else(|| pvc_spec::simulate::default_t_max(result.traversal_time));
+    let recorded = out.mcap.is_some() || out.plot.is_some();
+    pvc_spec::check::Checker::arguments().periods("simulate.t_max", t_max, setup.pvc.h, recorded)?;
     let run = simulate(&spec, &setup, &result, out.mcap.as_deref(), quiet)?;
     if let Some(dir) = &out.plot {
         crate::output::create_dir(dir)?;

@@ -135,7 +135,8 @@ impl<'a, W: Write + Seek, S: Sink> Recorder<'a, W, S> {
                 m.final_sigma
             )),
             _ => Some(format!(
-                "did not reach the end of the path within t_max = {t_max} s (σ = {:.4} of {sf:.4}, last reason {})",
+                "did not reach the end of the path within t_max = {} s (σ = {:.4} of {sf:.4}, last reason {})",
+                pvc_io::Num(t_max),
                 m.final_sigma,
                 reason_name(self.last_reason)
             )),

@@ -43,10 +43,10 @@ pub enum SolveError {
     #[error("path is not finite at s = {s}")]
     PathNonFinite { s: f64 },
     /// A row with a non-finite coefficient or bound, or with `lo ≥ hi`.
-    #[error("bad row at s = {s} (grid index {index}), {label:?}: {reason}")]
+    #[error("bad row at s = {s} (grid index {index}), {label}: {reason}")]
     BadRow { s: f64, index: usize, label: RowLabel, reason: String },
     /// No speed profile satisfies the constraints: where, which row, why.
-    #[error("infeasible at s = {s} (grid index {index}), {label:?}: {reason}")]
+    #[error("infeasible at s = {s} (grid index {index}), {}: {reason}", label.map_or("the constraints".into(), |l| l.to_string()))]
     Infeasible { s: f64, index: usize, label: Option<RowLabel>, reason: String },
     /// Nothing limits the speed near this point: the minimum time is not attained.
     #[error("unbounded: nothing limits the speed at s = {s} (grid index {index})")]
@@ -58,7 +58,7 @@ pub enum SolveError {
     #[error("Clarabel rejected the problem data: {0}")]
     SolverSetup(String),
     /// The solver ended but the exact constraints do not hold at a collocation point.
-    #[error("solution violates {label:?} at s = {s} (grid index {index}) by {violation:e} of the bound")]
+    #[error("solution violates {label} at s = {s} (grid index {index}) by {violation:e} of the bound")]
     Violated { s: f64, index: usize, label: RowLabel, violation: f64 },
     /// The chosen backend cannot solve this problem.
     #[error("backend unavailable: {0}")]

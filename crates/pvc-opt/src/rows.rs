@@ -42,6 +42,13 @@ pub struct RowLabel {
     pub joint: usize,
 }
 
+/// `q2 input`: the joint 1-based, as every message names joints.
+impl std::fmt::Display for RowLabel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "q{} {}", self.joint + 1, self.kind)
+    }
+}
+
 /// One row `lo ≤ m·a + c·b + d·√b + g ≤ hi` at one path point. `lo` may be `-∞`, `hi` `+∞`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Row {

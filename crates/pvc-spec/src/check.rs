@@ -3,6 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
+use pvc_io::Num;
+
 use crate::error::SpecError;
 use crate::locate::{closest, Locator};
 
@@ -48,7 +50,7 @@ impl<'a> Checker<'a> {
     /// Every entry finite.
     pub fn finite(&self, key: &str, v: &[f64]) -> Result<(), SpecError> {
         match v.iter().position(|x| !x.is_finite()) {
-            Some(j) => Err(self.error(key, format!("q{} is {}, not a finite number", j + 1, v[j]))),
+            Some(j) => Err(self.error(key, format!("q{} is {}, not a finite number", j + 1, Num(v[j])))),
             None => Ok(()),
         }
     }
@@ -65,7 +67,7 @@ impl<'a> Checker<'a> {
     pub fn positive(&self, key: &str, v: &[f64], n: usize) -> Result<(), SpecError> {
         self.joints(key, v, n)?;
         match v.iter().position(|&x| x <= 0.0) {
-            Some(j) => Err(self.error(key, format!("q{} is {}; must be > 0", j + 1, v[j]))),
+            Some(j) => Err(self.error(key, format!("q{} is {}; must be > 0", j + 1, Num(v[j])))),
             None => Ok(()),
         }
     }
@@ -73,10 +75,10 @@ impl<'a> Checker<'a> {
     /// A finite scalar for which `ok` holds (`what` says the rule, e.g. "> 0 s").
     pub fn scalar(&self, key: &str, x: f64, ok: impl Fn(f64) -> bool, what: &str) -> Result<(), SpecError> {
         if !x.is_finite() {
-            return Err(self.error(key, format!("is {x}, not a finite number")));
+            return Err(self.error(key, format!("is {}, not a finite number", Num(x))));
         }
         if !ok(x) {
-            return Err(self.error(key, format!("is {x}; must be {what}")));
+            return Err(self.error(key, format!("is {}; must be {what}", Num(x))));
         }
         Ok(())
     }
@@ -89,10 +91,42 @@ impl<'a> Checker<'a> {
         }
     }
 
-    /// A count in `min..=max`.
+    /// Every entry (one per joint) satisfies `ok` (`what` says the rule, e.g. "≥ 0").
+    pub fn each(&self, key: &str, v: &[f64], ok: impl Fn(f64) -> bool, what: &str) -> Result<(), SpecError> {
+        match v.iter().position(|&x| !ok(x)) {
+            Some(j) => Err(self.error(key, format!("q{} is {}; must be {what}", j + 1, Num(v[j])))),
+            None => Ok(()),
+        }
+    }
+
+    /// The number of control periods `ceil(t_max / h)` of a run within
+    /// [`pvc_io::limits::MAX_PERIODS`], and within [`pvc_io::limits::MAX_RECORDED_PERIODS`]
+    /// when every period is recorded (a log, a plot, Python's records).
+    pub fn periods(&self, key: &str, t_max: f64, h: f64, recorded: bool) -> Result<(), SpecError> {
+        use pvc_io::limits::{MAX_PERIODS, MAX_RECORDED_PERIODS};
+        let periods = pvc_io::limits::periods(t_max, h);
+        let (limit, what) =
+            if recorded { (MAX_RECORDED_PERIODS, "recorded periods") } else { (MAX_PERIODS, "periods") };
+        if !(periods <= limit as f64) {
+            let m = format!(
+                "{} s at h = {} s is {} {what}; the limit is {}",
+                Num(t_max),
+                Num(h),
+                Num(periods),
+                Num(limit as f64)
+            );
+            return Err(self.error(key, m));
+        }
+        Ok(())
+    }
+
+    /// A count in `min..=max` (`max` a limit: the message names it as such).
     pub fn count(&self, key: &str, x: usize, min: usize, max: usize) -> Result<(), SpecError> {
-        if x < min || x > max {
-            return Err(self.error(key, format!("is {x}; must be between {min} and {max}")));
+        if x < min {
+            return Err(self.error(key, format!("is {x}; must be at least {min}")));
+        }
+        if x > max {
+            return Err(self.error(key, format!("is {x}; the limit is {max}")));
         }
         Ok(())
     }
@@ -116,7 +150,9 @@ impl<'a> Checker<'a> {
         };
         if let Some(j) = (0..n).find(|&j| min[j] >= max[j]) {
             let key = if self.loc.is_some_and(|l| l.has(key_min)) { key_min } else { key_max };
-            return Err(self.error(key, format!("q{}: lower limit {} ≥ upper limit {}", j + 1, min[j], max[j])));
+            return Err(
+                self.error(key, format!("q{}: lower limit {} ≥ upper limit {}", j + 1, Num(min[j]), Num(max[j])))
+            );
         }
         Ok((min, max.to_vec()))
     }
@@ -153,6 +189,17 @@ impl<'a> Checker<'a> {
         given.parse().map_err(|_| self.unknown_name(key, given, expected))
     }
 }
+
+/// Largest model-error (gain) factor of the plant: a plant 100 × stronger or weaker than the
+/// model is no longer a model error but a different robot.
+pub const MAX_GAIN_FACTOR: f64 = 100.0;
+
+/// Largest stopper tolerance `sfeps` as a share of the path's parameter range: the PVC stops
+/// within this much of the end, so more than 1 % would report a run "at the end" that is not.
+pub const MAX_SFEPS_SHARE: f64 = 0.01;
+
+/// Largest controller gain (`kp`, `ki`, `kv`): far beyond any stable joint loop at 1 µs.
+pub const MAX_GAIN: f64 = 1e9;
 
 fn quoted(names: &[&str]) -> String {
     names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")

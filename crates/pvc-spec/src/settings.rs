@@ -8,9 +8,9 @@ use crate::check::Checker;
 use crate::error::SpecError;
 use crate::schema::{GridSpec, RefinementSpec, SmoothingSpec, SolverSpec};
 
-/// Most grid intervals a problem may ask for, before or after refinement (memory: about
-/// 1 kB per interval and constraint row).
-pub const MAX_INTERVALS: usize = 10_000_000;
+/// Most grid intervals a problem may ask for, before or after refinement: pvc-io's
+/// documented limit (docs/robustness.md has the measurement behind it).
+pub use pvc_io::limits::MAX_INTERVALS;
 
 /// Largest `dense_factor` (the check evaluates every row `N × dense_factor` times).
 pub const MAX_DENSE_FACTOR: usize = 10_000;

@@ -18,14 +18,15 @@ use pvc_log::NominalPoint;
 use pvc_opt::trajectory::TimeLaw;
 use pvc_opt::Solution;
 
-use crate::check::Checker;
+use crate::check::{Checker, MAX_GAIN, MAX_GAIN_FACTOR};
 use crate::constraints::{Dynamics, Inputs};
 use crate::error::SpecError;
 use crate::path::JointPath;
 use crate::schema::{PvcSpec, SimulateSpec};
+use pvc_io::limits::{MAX_SAMPLE_TIME, MIN_SAMPLE_TIME};
 
 /// Most control periods a run may take (`t_max / h`), against runs that would never end.
-pub const MAX_PERIODS: f64 = 5e7;
+pub const MAX_PERIODS: f64 = pvc_io::limits::MAX_PERIODS as f64;
 
 /// The plant's gain factor where none is given: the exact model.
 pub const DEFAULT_GAIN_FACTOR: f64 = 1.0;
@@ -226,6 +227,9 @@ pub fn setup(
     let kp = ck.per_joint("simulate.controller.kp", c.kp.as_deref(), n, |j| default_pid(j).kp)?;
     let ki = ck.per_joint("simulate.controller.ki", c.ki.as_deref(), n, |j| default_pid(j).ki)?;
     let kv = ck.per_joint("simulate.controller.kv", c.kv.as_deref(), n, |j| default_pid(j).kv)?;
+    for (key, v) in [("kp", &kp), ("ki", &ki), ("kv", &kv)] {
+        ck.each(&format!("simulate.controller.{key}"), v, |x| (0.0..=MAX_GAIN).contains(&x), "in [0, 1e9]")?;
+    }
     let pid = (0..n).map(|j| PidGains { kp: kp[j], ki: ki[j], kv: kv[j] }).collect();
     let plant = plant(&spec, overrides, gain, time_constant, n, ck)?;
     let kinematics = kinematics(&spec, n, ck)?;
@@ -233,7 +237,7 @@ pub fn setup(
     ck.optional("simulate.settle_time", spec.settle_time, |x| x >= 0.0, "≥ 0 s")?;
     let pvc = pvc_settings(&spec.pvc, "simulate.pvc.", ck)?;
     if let Some(t) = spec.t_max {
-        periods(t, pvc.h, ck)?;
+        ck.periods("simulate.t_max", t, pvc.h, false)?;
     }
     Ok(SimSetup {
         pvc,
@@ -243,14 +247,6 @@ pub fn setup(
         t_max: spec.t_max,
         settle_time: spec.settle_time.unwrap_or(LoopSettings::default().settle_time),
     })
-}
-
-fn periods(t_max: f64, h: f64, ck: &Checker<'_>) -> Result<(), SpecError> {
-    if t_max / h > MAX_PERIODS {
-        let m = format!("{t_max} s at h = {h} s is {:.3e} periods, more than {MAX_PERIODS:e}", t_max / h);
-        return Err(ck.error("simulate.t_max", m));
-    }
-    Ok(())
 }
 
 /// `K`, `T` of the model when it has the joint-model form: joint models, or a diagonal linear
@@ -286,13 +282,11 @@ fn plant(
         ck.per_joint("simulate.plant.gain_factor", p.gain_factor.as_deref(), n, |_| DEFAULT_GAIN_FACTOR)?;
     for &(j, f) in &o.gain_factors {
         if j == 0 || j > n {
-            return Err(ck.error("simulate.plant.gain_factor", format!("joint {j} does not exist (q1…q{n})")));
+            return Err(ck.error("simulate.plant.gain_factor", format!("q{j} does not exist; the path has q1…q{n}")));
         }
         gain_factor[j - 1] = f;
     }
-    if let Some(j) = gain_factor.iter().position(|&f| f <= 0.0) {
-        return Err(ck.error("simulate.plant.gain_factor", format!("q{}: factor must be > 0", j + 1)));
-    }
+    ck.each("simulate.plant.gain_factor", &gain_factor, |f| f > 0.0 && f <= MAX_GAIN_FACTOR, "in (0, 100]")?;
     let nq = ck.per_joint("simulate.plant.noise_position", p.noise_position.as_deref(), n, |_| 0.0)?;
     let nqd = ck.per_joint("simulate.plant.noise_velocity", p.noise_velocity.as_deref(), n, |_| 0.0)?;
     for (key, v) in [("simulate.plant.noise_position", &nq), ("simulate.plant.noise_velocity", &nqd)] {
@@ -335,7 +329,7 @@ pub fn pvc_settings(spec: &PvcSpec, prefix: &str, ck: &Checker<'_>) -> Result<Pv
         }
         Ok::<(), SpecError>(())
     };
-    number("h", spec.h, |x| x > 0.0 && x <= 1.0, "in (0, 1] s", &mut s.h)?;
+    number("h", spec.h, |x| (MIN_SAMPLE_TIME..=MAX_SAMPLE_TIME).contains(&x), "in [1e-6, 0.1] s", &mut s.h)?;
     number("alpha", spec.alpha, |x| x >= 0.0, "≥ 0", &mut s.alpha)?;
     number("k", spec.k, |x| x >= 0.0, "≥ 0", &mut s.k)?;
     number("sfeps", spec.sfeps, |x| x >= 0.0, "≥ 0", &mut s.sfeps)?;

@@ -89,5 +89,5 @@ fn an_interval_count_beyond_the_documented_limit_is_refused_before_any_allocatio
     let text =
         format!("{LINE}[[constraint]]\nkind = \"velocity_limits\"\nmax = [1.0, 1.0]\n[grid]\nintervals = 100000000\n");
     let e = error(&text);
-    assert!(e.contains("`grid.intervals`: is 100000000; must be between 2 and 10000000"), "{e}");
+    assert!(e.contains("`grid.intervals`: is 100000000; the limit is 20000"), "{e}");
 }
