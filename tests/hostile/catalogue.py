@@ -62,8 +62,8 @@ LIMITS = read_limits()
 BASE: dict = {
     "name": "hostile catalogue (thesis 2-axis)",
     "path": {"kind": "line", "start": [0.0, 0.0], "end": [4.0, 1.0]},
-    "model": {"kind": "linear", "mass": [[1.0, 0.0], [0.0, 1.5]], "damping": [[0.5, 0.0], [0.0, 0.3]]},
-    "limits": {"input_max": [1.0, 1.0]},
+    "constraint": [{"kind": "linear", "mass": [[1.0, 0.0], [0.0, 1.5]], "damping": [[0.5, 0.0], [0.0, 0.3]],
+                    "input_max": [1.0, 1.0]}],
     "grid": {"intervals": 50},
     "simulate": {
         "kinematics": "none",
@@ -93,12 +93,31 @@ def toml_value(v) -> str:
     raise TypeError(v)
 
 
+def is_tables(v) -> bool:
+    return isinstance(v, list) and bool(v) and all(isinstance(x, dict) for x in v)
+
+
 def toml_text(d: dict, prefix: str = "") -> str:
-    lines = [f"{k} = {toml_value(v)}" for k, v in d.items() if not isinstance(v, dict)]
+    lines = [f"{k} = {toml_value(v)}" for k, v in d.items() if not isinstance(v, dict) and not is_tables(v)]
     for k, v in d.items():
         if isinstance(v, dict):
             lines += ["", f"[{prefix}{k}]", toml_text(v, f"{prefix}{k}.")]
+        elif is_tables(v):
+            for t in v:
+                lines += ["", f"[[{prefix}{k}]]", toml_text(t, f"{prefix}{k}.")]
     return "\n".join(lines)
+
+
+def key_part(d, k: str, create: bool = True):
+    """`name` or `name[i]` (1-based, an array of tables as `constraint[2]`): (container, key)."""
+    m = re.fullmatch(r"(\w+)\[(\d+)\]", k)
+    if not m:
+        return d, k
+    tables = d.setdefault(m.group(1), [])
+    i = int(m.group(2)) - 1
+    while len(tables) <= i:
+        tables.append({})
+    return tables, i
 
 
 def problem_text(changes: Optional[dict] = None) -> str:
@@ -109,7 +128,9 @@ def problem_text(changes: Optional[dict] = None) -> str:
         *parents, last = key.split(".")
         d = p
         for k in parents:
-            d = d.setdefault(k, {})
+            c, k = key_part(d, k)
+            d = c[k] if isinstance(c, list) else c.setdefault(k, {})
+        d, last = key_part(d, last)
         if value is DELETE:
             d.pop(last, None)
         else:
@@ -841,8 +862,8 @@ def too_many_recorded_samples(ctx):
 def too_many_joints(ctx):
     n = LIMITS["MAX_JOINTS"] + 1
     p = ctx.problem({"path": {"kind": "line", "start": [0.0] * n, "end": [1.0] * n},
-                     "model": {"kind": "joint_models", "gain": [1.0] * n, "time_constant": [0.02] * n},
-                     "limits": {"input_max": [1.0] * n}})
+                     "constraint": [{"kind": "joint_models", "gain": [1.0] * n, "time_constant": [0.02] * n,
+                                     "input_max": [1.0] * n}]})
     expect_error(ctx.run("solve", p, timeout=60), 2, "joints", str(LIMITS["MAX_JOINTS"]), seconds=20)
 
 
@@ -1056,18 +1077,18 @@ for key, value, words, codes in [
     ("smoothing.time_slack", -0.01, ("smoothing.time_slack",), (2,)),
     ("boundary.start_speed", 1e308, ("boundary.start_speed",), (2, 3)),
     ("boundary.start_speed", float("nan"), ("boundary.start_speed",), (2,)),
-    ("limits.velocity", [1.0, -1.0], ("limits.velocity", "q2"), (2,)),
-    ("limits.input_min", [-1.0, 2.0], ("limits.input", "q2"), (2,)),
-    ("model.mass", [[1.0, 0.0], [0.0, -1.5]], ("model.mass",), (2,)),
+    ("constraint[2]", {"kind": "velocity_limits", "max": [1.0, -1.0]}, ("constraint[2].max", "q2"), (2,)),
+    ("constraint[1].input_min", [-1.0, 2.0], ("constraint[1].input", "q2"), (2,)),
+    ("constraint[1].mass", [[1.0, 0.0], [0.0, -1.5]], ("constraint[1].mass",), (2,)),
     ("grid.intervals", 1, ("grid.intervals",), (2,)),
 ]:
     cli_case(SEM, f"{key}={value}", f"`{key} = {value}`: exit {' or '.join(map(str, codes))} naming the key",
              bad_problem({key: value}, "solve", *words, codes=codes))
 
 
-@case(SEM, "`limits.input_max = [1e-300, 1]`: a finite traversal time (exit 0) or a clear refusal, never T = inf")
+@case(SEM, "`input_max = [1e-300, 1]`: a finite traversal time (exit 0) or a clear refusal, never T = inf")
 def tiny_input_limit_gives_finite_or_refused(ctx):
-    r = ctx.run("solve", ctx.problem({"limits.input_max": [1e-300, 1.0]}), "-o", "r.json")
+    r = ctx.run("solve", ctx.problem({"constraint[1].input_max": [1e-300, 1.0]}), "-o", "r.json")
     if r.rc == 0:
         t = json.loads((ctx.dir / "r.json").read_text()).get("traversal_time")
         if not isinstance(t, (int, float)) or not math.isfinite(t):
@@ -1076,9 +1097,9 @@ def tiny_input_limit_gives_finite_or_refused(ctx):
         raise Failure(f"exit {r.rc}: {r.err.strip()[:200]}")
 
 
-@case(SEM, "`limits.velocity = [1e-200, 1]`: finite T (exit 0) or exit 2/3, never 'solved' with T = inf")
+@case(SEM, "a velocity limit `max = [1e-200, 1]`: finite T (exit 0) or exit 2/3, never 'solved' with T = inf")
 def tiny_velocity_limit_gives_finite_or_refused(ctx):
-    r = ctx.run("solve", ctx.problem({"limits.velocity": [1e-200, 1.0]}), "-o", "r.json", "--csv", "r.csv")
+    r = ctx.run("solve", ctx.problem({"constraint[2]": {"kind": "velocity_limits", "max": [1e-200, 1.0]}}), "-o", "r.json", "--csv", "r.csv")
     if r.rc == 0:
         t = json.loads((ctx.dir / "r.json").read_text()).get("traversal_time")
         if not isinstance(t, (int, float)) or not math.isfinite(t):
@@ -1151,9 +1172,9 @@ def wrong_type_located_at_its_key(ctx):
     expect_error(ctx.run("simulate", p), 2, f"line {line}", "simulate.pvc.alpha")
 
 
-@case(MSG, "an unknown field `dampin`: its own line, `model.dampin`, and 'did you mean `damping`'")
+@case(MSG, "an unknown field `dampin`: its own line, `constraint[1].dampin`, and 'did you mean `damping`'")
 def unknown_field_located_with_suggestion(ctx):
-    p = ctx.problem({"model.damping": DELETE, "model.dampin": [[0.5, 0.0], [0.0, 0.3]]})
+    p = ctx.problem({"constraint[1].damping": DELETE, "constraint[1].dampin": [[0.5, 0.0], [0.0, 0.3]]})
     line = line_of(p.read_text(), "dampin =")
     expect_error(ctx.run("solve", p), 2, f"line {line}", "dampin", "did you mean", "damping")
 
@@ -1182,16 +1203,17 @@ def huge_finite_waypoints_are_not_called_non_finite(ctx):
         raise Failure(f"exit {r.rc}")
 
 
-@case(MSG, "`model.gain` with 3 entries for 2 joints: names model.gain and both counts")
+@case(MSG, "a joint model's `gain` with 3 entries for 2 joints: names constraint[1].gain and both counts")
 def wrong_count_named(ctx):
-    p = ctx.problem({"model": {"kind": "joint_models", "gain": [1.0, 1.0, 1.0], "time_constant": [0.02, 0.02]}})
-    expect_error(ctx.run("solve", p), 2, "model.gain", "3", "2")
+    p = ctx.problem({"constraint[1]": {"kind": "joint_models", "gain": [1.0, 1.0, 1.0], "time_constant": [0.02, 0.02],
+                                       "input_max": [1.0, 1.0]}})
+    expect_error(ctx.run("solve", p), 2, "constraint[1].gain", "3", "2")
 
 
-@case(MSG, "`input_max = [1, nan]`: names limits.input_max and q2 (1-based), not 'joint 1' or 'entry 1'")
+@case(MSG, "`input_max = [1, nan]`: names constraint[1].input_max and q2 (1-based), not 'joint 1' or 'entry 1'")
 def joint_named_one_based(ctx):
-    r = ctx.run("solve", ctx.problem({"limits.input_max": [1.0, float("nan")]}))
-    expect_error(r, 2, "limits.input_max", "q2")
+    r = ctx.run("solve", ctx.problem({"constraint[1].input_max": [1.0, float("nan")]}))
+    expect_error(r, 2, "constraint[1].input_max", "q2")
 
 
 @case(MSG, "a missing problem file: 'no such file or directory' naming it, exit 2, no os error number")
@@ -1211,10 +1233,10 @@ def binary_problem_file(ctx):
     expect_error(ctx.run("solve", "p.toml"), 2, "p.toml")
 
 
-@case(MSG, "an unknown preset: names model.preset and the known ones")
+@case(MSG, "an unknown preset: names constraint[1].preset and the known ones")
 def unknown_preset(ctx):
-    p = ctx.problem({"model": {"kind": "joint_models", "preset": "irb9000"}})
-    expect_error(ctx.run("solve", p), 2, "model.preset", "irb140")
+    p = ctx.problem({"constraint[1]": {"kind": "joint_models", "preset": "irb9000"}})
+    expect_error(ctx.run("solve", p), 2, "constraint[1].preset", "irb140")
 
 
 @case(MSG, "a bad row at line 5 of the path CSV: names the CSV file and line 5")
@@ -1525,9 +1547,10 @@ try:
         import tomllib
 
         assert tomllib.loads(problem_text()) == BASE
-        changed = tomllib.loads(problem_text({"simulate.pvc.alpha": "fast", "model.damping": DELETE}))
-        assert changed["simulate"]["pvc"]["alpha"] == "fast" and "damping" not in changed["model"]
-        assert math.isnan(tomllib.loads(problem_text({"limits.input_max": [1.0, math.nan]}))["limits"]["input_max"][1])
+        changed = tomllib.loads(problem_text({"simulate.pvc.alpha": "fast", "constraint[1].damping": DELETE}))
+        assert changed["simulate"]["pvc"]["alpha"] == "fast" and "damping" not in changed["constraint"][0]
+        text = problem_text({"constraint[1].input_max": [1.0, math.nan]})
+        assert math.isnan(tomllib.loads(text)["constraint"][0]["input_max"][1])
 
     def test_limits_are_read_from_their_one_source():
         assert LIMITS["MAX_INTERVALS"] > 0 and LIMITS["MAX_TEXT_BYTES"] == 64 << 20

@@ -45,6 +45,11 @@ pub enum CliError {
 }
 
 impl CliError {
+    /// A write to a pipe whose reader has gone (`pvc-cli … | head`): the run ends quietly.
+    pub fn is_broken_pipe(&self) -> bool {
+        matches!(self, CliError::Io(e) | CliError::Log(pvc_log::LogError::Output(e)) if e.is_broken_pipe())
+    }
+
     /// The process exit code for this error.
     pub fn exit_code(&self) -> u8 {
         match self {

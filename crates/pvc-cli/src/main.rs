@@ -166,7 +166,7 @@ fn main() -> ExitCode {
     let ran = ran.and_then(|text| if quiet { Ok(()) } else { print_stdout(&text) });
     match ran {
         Ok(()) => ExitCode::from(pvc_io::interrupt::exit_code().unwrap_or(0)),
-        Err(error::CliError::Io(e)) if e.is_broken_pipe() => ExitCode::from(1),
+        Err(e) if e.is_broken_pipe() => ExitCode::from(1),
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(pvc_io::interrupt::exit_code().unwrap_or(e.exit_code()))

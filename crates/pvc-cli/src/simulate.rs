@@ -47,8 +47,8 @@ pub fn parse_model_error(s: &str) -> Result<(usize, f64), String> {
     if j == 0 {
         return Err("joints are numbered from 1".into());
     }
-    if !(f.is_finite() && f > 0.0) {
-        return Err(format!("factor {f} must be a finite number > 0"));
+    if !pvc_spec::check::gain_factor_ok(f) {
+        return Err(format!("factor {} must be {}", pvc_io::Num(f), pvc_spec::check::GAIN_FACTOR_RULE));
     }
     Ok((j, f))
 }
@@ -80,6 +80,10 @@ pub fn run(file: &Path, o: &Overrides, out: &SimOutputs, quiet: bool, json: bool
     crate::output::check_run(&files)?;
     let spec = prepare(file, o.intervals)?;
     crate::solve::check_with_named_files(&files, &spec)?;
+    if let Some(&(j, _)) = o.keys.gain_factors.iter().find(|(j, _)| *j > spec.dof()) {
+        let message = format!("q{j} does not exist; the path has q1…q{}", spec.dof());
+        return Err(pvc_spec::SpecError::Argument { key: "--model-error".into(), message }.into());
+    }
     let setup = spec.simulation(&o.keys)?;
     let result = profile_result(&spec, o, quiet)?;
     // the run's length is known once the profile is: checked before any file is opened

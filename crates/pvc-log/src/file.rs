@@ -5,8 +5,12 @@
 //! Unlike a plain output, a log is committed when dropped unfinished too: `mcap`'s own
 //! `Drop` finishes the MCAP first, so a run that fails or is interrupted half way still
 //! leaves a valid log of what ran, and no temporary file.
+//!
+//! The MCAP writer seeks back to finish each chunk; a stream that cannot seek (`-`,
+//! `/dev/null`, a FIFO) gets the log built in memory and written out when committed (at most
+//! `pvc_io::limits::MAX_RECORDED_PERIODS` periods, ~1.4 GB).
 
-use std::io::{Seek, SeekFrom, Write};
+use std::io::{Cursor, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 use pvc_io::OutputFile;
@@ -16,6 +20,8 @@ use crate::writer::LogError;
 /// A log file being written (see the module docs).
 pub struct LogFile {
     out: Option<OutputFile>,
+    /// The log of a stream output, until committed.
+    memory: Option<Cursor<Vec<u8>>>,
     dest: PathBuf,
 }
 
@@ -24,7 +30,8 @@ impl LogFile {
     /// output cannot be written (missing directory, a directory, a block device, …).
     pub fn create(path: &Path) -> Result<Self, LogError> {
         let out = OutputFile::create(path)?;
-        Ok(Self { out: Some(out), dest: path.to_path_buf() })
+        let memory = (!out.is_seekable()).then(|| Cursor::new(Vec::new()));
+        Ok(Self { out: Some(out), memory, dest: path.to_path_buf() })
     }
 
     /// The destination.
@@ -38,30 +45,40 @@ impl LogFile {
     }
 
     fn commit_inner(&mut self) -> Result<PathBuf, LogError> {
-        if let Some(out) = self.out.take() {
+        if let Some(mut out) = self.out.take() {
+            if let Some(memory) = self.memory.take() {
+                out.write_all(memory.get_ref()).map_err(|e| out.error(e))?;
+            }
             out.commit()?;
         }
         Ok(self.dest.clone())
     }
 
-    fn out(&mut self) -> std::io::Result<&mut OutputFile> {
-        self.out.as_mut().ok_or_else(|| std::io::Error::other("log file already committed"))
+    fn sink(&mut self) -> std::io::Result<&mut dyn WriteSeek> {
+        match (&mut self.memory, &mut self.out) {
+            (Some(memory), _) => Ok(memory),
+            (None, Some(out)) => Ok(out),
+            (None, None) => Err(std::io::Error::other("log file already committed")),
+        }
     }
 }
 
+trait WriteSeek: Write + Seek {}
+impl<T: Write + Seek> WriteSeek for T {}
+
 impl Write for LogFile {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        self.out()?.write(buf)
+        self.sink()?.write(buf)
     }
 
     fn flush(&mut self) -> std::io::Result<()> {
-        self.out()?.flush()
+        self.sink()?.flush()
     }
 }
 
 impl Seek for LogFile {
     fn seek(&mut self, pos: SeekFrom) -> std::io::Result<u64> {
-        self.out()?.seek(pos)
+        self.sink()?.seek(pos)
     }
 }
 

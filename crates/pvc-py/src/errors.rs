@@ -122,3 +122,36 @@ impl SignalPoll {
         }
     }
 }
+
+/// Runs `work` (a long Rust call: a solve) on a worker thread while the calling thread, the
+/// GIL released between polls, runs Python's signal handlers every 50 ms: Ctrl-C raises
+/// `KeyboardInterrupt` within about 50 ms instead of when the call returns. pvc-opt has no
+/// cancellation hook (yet), so an abandoned solve runs to its end in the background and its
+/// result is dropped; panics in `work` become `InternalError` (through [`guarded`]).
+pub fn interruptible<T: Send + 'static>(
+    py: Python<'_>,
+    what: &'static str,
+    work: impl FnOnce() -> PyResult<T> + Send + 'static,
+) -> PyResult<T> {
+    use std::sync::mpsc::{channel, RecvTimeoutError};
+    let (tx, rx) = channel();
+    std::thread::Builder::new()
+        .name(format!("pvc {what}"))
+        .spawn(move || {
+            let _ = tx.send(guarded(what, work));
+        })
+        .map_err(|e| PvcError::new_err(format!("cannot start a thread for {what}: {e}")))?;
+    let mut rx = rx;
+    loop {
+        // the receiver moves into the GIL-free closure and back (it is Send, not Sync)
+        let (received, back) = py.detach(move || (rx.recv_timeout(std::time::Duration::from_millis(50)), rx));
+        rx = back;
+        match received {
+            Ok(result) => return result,
+            Err(RecvTimeoutError::Timeout) => py.check_signals()?,
+            Err(RecvTimeoutError::Disconnected) => {
+                return Err(InternalError::new_err(format!("internal error in pvc while {what}: no result")))
+            }
+        }
+    }
+}

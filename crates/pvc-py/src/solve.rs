@@ -350,14 +350,12 @@ pub fn solve(
     for c in &cs {
         problem = problem.with_shared(c.clone());
     }
-    let solution = py.detach(|| {
-        guarded("solving", || {
-            match &grid {
-                Some(s) => pvc_opt::solve_on_grid(&problem, s, &settings),
-                None => pvc_opt::solve(&problem, &settings),
-            }
-            .map_err(solve_err)
-        })
+    let solution = crate::errors::interruptible(py, "solving", move || {
+        match &grid {
+            Some(s) => pvc_opt::solve_on_grid(&problem, s, &settings),
+            None => pvc_opt::solve(&problem, &settings),
+        }
+        .map_err(solve_err)
     })?;
     let mut result = SolveResult::new(py, solution, path, cs)?;
     result.joint_models = joint_models;
@@ -368,7 +366,10 @@ pub fn solve(
 /// with the given ones replaced).
 fn solve_problem(py: Python<'_>, spec: &Arc<Spec>, args: &SettingArgs<'_, '_>) -> PyResult<SolveResult> {
     let settings = args.apply(spec.settings)?;
-    let solution = py.detach(|| guarded("solving", || pvc_opt::solve(&spec.problem, &settings).map_err(solve_err)))?;
+    let problem = spec.clone();
+    let solution = crate::errors::interruptible(py, "solving", move || {
+        pvc_opt::solve(&problem.problem, &settings).map_err(solve_err)
+    })?;
     let path = Arc::new(spec.path.path.clone());
     let mut result = SolveResult::new(py, solution, path, spec.lowered.constraints.clone())?;
     result.spec = Some(spec.clone());

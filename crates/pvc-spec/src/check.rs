@@ -194,6 +194,14 @@ impl<'a> Checker<'a> {
 /// model is no longer a model error but a different robot.
 pub const MAX_GAIN_FACTOR: f64 = 100.0;
 
+/// The rule of a gain (model-error) factor, in words.
+pub const GAIN_FACTOR_RULE: &str = "in (0, 100]";
+
+/// Whether `f` is an admissible gain (model-error) factor: `0 < f ≤ MAX_GAIN_FACTOR`.
+pub fn gain_factor_ok(f: f64) -> bool {
+    f > 0.0 && f <= MAX_GAIN_FACTOR
+}
+
 /// Largest stopper tolerance `sfeps` as a share of the path's parameter range: the PVC stops
 /// within this much of the end, so more than 1 % would report a run "at the end" that is not.
 pub const MAX_SFEPS_SHARE: f64 = 0.01;

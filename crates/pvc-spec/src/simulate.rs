@@ -18,7 +18,7 @@ use pvc_log::NominalPoint;
 use pvc_opt::trajectory::TimeLaw;
 use pvc_opt::Solution;
 
-use crate::check::{Checker, MAX_GAIN, MAX_GAIN_FACTOR};
+use crate::check::{gain_factor_ok, Checker, GAIN_FACTOR_RULE, MAX_GAIN};
 use crate::constraints::{Dynamics, Inputs};
 use crate::error::SpecError;
 use crate::path::JointPath;
@@ -286,7 +286,7 @@ fn plant(
         }
         gain_factor[j - 1] = f;
     }
-    ck.each("simulate.plant.gain_factor", &gain_factor, |f| f > 0.0 && f <= MAX_GAIN_FACTOR, "in (0, 100]")?;
+    ck.each("simulate.plant.gain_factor", &gain_factor, gain_factor_ok, GAIN_FACTOR_RULE)?;
     let nq = ck.per_joint("simulate.plant.noise_position", p.noise_position.as_deref(), n, |_| 0.0)?;
     let nqd = ck.per_joint("simulate.plant.noise_velocity", p.noise_velocity.as_deref(), n, |_| 0.0)?;
     for (key, v) in [("simulate.plant.noise_position", &nq), ("simulate.plant.noise_velocity", &nqd)] {
