@@ -121,7 +121,7 @@ pub fn matrix_shape(obj: &Bound<'_, PyAny>, name: &str, rows: usize, cols: usize
 /// Rejects a NaN or infinity, naming the argument and the flat index.
 pub fn require_finite(values: &[f64], name: &str) -> PyResult<()> {
     match values.iter().position(|v| !v.is_finite()) {
-        Some(i) => Err(input_err(format!("{name}: non-finite value {} at index {i}", values[i]))),
+        Some(i) => Err(input_err(format!("{name}: non-finite value {} at index {i}", pvc_io::Num(values[i])))),
         None => Ok(()),
     }
 }
@@ -146,4 +146,20 @@ pub fn count(name: &str, v: i64, min: i64) -> PyResult<usize> {
         return Err(input_err(format!("{name}: must be >= {min}, got {v}")));
     }
     usize::try_from(v).map_err(|_| input_err(format!("{name}: too large ({v})")))
+}
+
+/// An optional Python argument converted to `T`, with a wrong type or an out-of-range integer
+/// raised as `InputError` naming the argument (not pyo3's bare `TypeError` /
+/// `OverflowError`). `expected` says what it must be ("an integer").
+pub fn arg<'py, T: pyo3::conversion::FromPyObjectOwned<'py>>(
+    obj: Option<&Bound<'py, PyAny>>,
+    name: &str,
+    expected: &str,
+) -> PyResult<Option<T>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else { return Ok(None) };
+    obj.extract::<T>().map(Some).map_err(|_| {
+        let given = obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
+        let kind = obj.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+        input_err(format!("{name}: expected {expected}, got {given} ({kind})"))
+    })
 }

@@ -63,6 +63,7 @@ impl Path {
     /// shape `(len(s), n)` (or `(n,)` for a scalar). `s` outside the range is clamped.
     fn evaluate<'py>(&self, py: Python<'py>, s: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
         let (s, scalar) = vector_or_scalar(s, "s")?;
+        crate::arrays::require_finite(&s, "s")?;
         let n = self.inner.dof();
         let (q, dq, ddq) = guarded("evaluating a path", || Ok(eval_many(&*self.inner, &s)))?;
         if scalar {

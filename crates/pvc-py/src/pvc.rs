@@ -319,9 +319,17 @@ impl PyPvc {
         self.pvc.reset();
     }
 
-    /// Sets the state `(σ, σ̇, γ)` (clamped to the admissible ranges by the PVC).
-    fn set_state(&mut self, sigma: f64, sigma_dot: f64, gamma: f64) {
+    /// Sets the state `(σ, σ̇, γ)`: finite numbers, `γ ∈ [0, 1]` (σ is clamped to the
+    /// path's range by the PVC). Raises InputError naming the argument otherwise.
+    fn set_state(&mut self, sigma: f64, sigma_dot: f64, gamma: f64) -> PyResult<()> {
+        crate::arrays::require_finite(&[sigma], "sigma")?;
+        crate::arrays::require_finite(&[sigma_dot], "sigma_dot")?;
+        crate::arrays::require_finite(&[gamma], "gamma")?;
+        if !(0.0..=1.0).contains(&gamma) {
+            return Err(crate::errors::input_err(format!("gamma: must be in [0, 1], got {}", pvc_io::Num(gamma))));
+        }
         self.pvc.set_state(sigma, sigma_dot, gamma);
+        Ok(())
     }
 
     /// `σ` (unit of s).

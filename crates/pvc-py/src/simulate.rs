@@ -54,7 +54,7 @@ pub fn simulate(
     models: Option<PyRef<'_, JointModels>>,
     gain_factors: Option<&Bound<'_, PyAny>>,
     noise_std: Option<(f64, f64)>,
-    seed: Option<u64>,
+    seed: Option<&Bound<'_, PyAny>>,
     kp: Option<&Bound<'_, PyAny>>,
     ki: Option<&Bound<'_, PyAny>>,
     kv: Option<&Bound<'_, PyAny>>,
@@ -81,6 +81,7 @@ pub fn simulate(
     if let Some((sq, sqd)) = noise_std {
         (p.noise_position, p.noise_velocity) = (Some(vec![sq]), Some(vec![sqd]));
     }
+    let seed: Option<u64> = crate::arrays::arg(seed, "seed", "an integer in [0, 2**64)")?;
     p.seed = seed.or(p.seed);
     spec.kinematics = match kinematics {
         Some("auto") => spec.kinematics.take(),

@@ -291,7 +291,7 @@ pub fn solve(
     py: Python<'_>,
     path: &Bound<'_, PyAny>,
     constraints: &Bound<'_, PyTuple>,
-    intervals: Option<i64>,
+    intervals: Option<&Bound<'_, PyAny>>,
     grid: Option<&Bound<'_, PyAny>>,
     s_dot_start: Option<f64>,
     s_dot_end: Option<f64>,
@@ -307,7 +307,7 @@ pub fn solve(
     feasibility_tolerance: Option<f64>,
 ) -> PyResult<SolveResult> {
     let args = SettingArgs {
-        intervals,
+        intervals: crate::arrays::arg(intervals, "intervals", "an integer ≥ 2")?,
         smoothing,
         refinement,
         backend,
