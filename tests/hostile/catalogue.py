@@ -736,8 +736,9 @@ RES = "resources"
 
 def zero_input(args_of: Callable[[Ctx], list]):
     def fn(ctx: Ctx):
+        args = args_of(ctx)  # the inputs it makes are not outputs of the run
         before = ctx.files()
-        expect_error(ctx.run(*args_of(ctx), timeout=20), 2, "limit", seconds=10)
+        expect_error(ctx.run(*args, timeout=20), 2, "limit", seconds=10)
         expect_files(ctx, before)
 
     return fn
@@ -786,8 +787,9 @@ def problem_from_an_endless_pipe(ctx):
 
 def too_many_intervals(value, extra=()):
     def fn(ctx: Ctx):
+        p = ctx.problem()
         before = ctx.files()
-        r = ctx.run("solve", ctx.problem(), "--intervals", value, *extra, timeout=20)
+        r = ctx.run("solve", p, "--intervals", value, *extra, timeout=20)
         expect_error(r, 2, "intervals", f"{LIMITS['MAX_INTERVALS']}", seconds=10)
         expect_files(ctx, before)
 
@@ -817,8 +819,9 @@ def intervals_negative(ctx):
 
 def periods_over(args: list, words=("limit",)):
     def fn(ctx: Ctx):
+        p = ctx.problem()
         before = ctx.files()
-        r = ctx.run("simulate", ctx.problem(), *args, "--mcap", "run.mcap", timeout=20)
+        r = ctx.run("simulate", p, *args, "--mcap", "run.mcap", timeout=20)
         expect_error(r, 2, *words, seconds=10)
         expect_files(ctx, before)
 

@@ -166,6 +166,7 @@ pub fn describe(e: &io::Error) -> String {
         Some(libc::ENAMETOOLONG) => Some("file name too long"),
         Some(libc::EPIPE) => Some("the reader closed the pipe"),
         Some(libc::EIO) => Some("input/output error of the device"),
+        Some(libc::ENOMEM) => Some("out of memory"),
         _ => None,
     };
     if let Some(k) = known {

@@ -14,7 +14,7 @@ pub fn read_bytes(path: &Path, what: &'static str, limit: u64) -> Result<Vec<u8>
     let too_large = || IoError::TooLarge { what, file: path.to_path_buf(), limit };
     let mut bytes = Vec::new();
     if path.as_os_str() == "-" {
-        io::stdin().lock().take(limit + 1).read_to_end(&mut bytes).map_err(err)?;
+        read_bounded(io::stdin().lock(), limit, &mut bytes).map_err(err)?;
     } else {
         let file = std::fs::File::open(path).map_err(err)?;
         let meta = file.metadata().map_err(err)?;
@@ -24,12 +24,31 @@ pub fn read_bytes(path: &Path, what: &'static str, limit: u64) -> Result<Vec<u8>
         if meta.is_file() && meta.len() > limit {
             return Err(too_large());
         }
-        file.take(limit + 1).read_to_end(&mut bytes).map_err(err)?;
+        read_bounded(file, limit, &mut bytes).map_err(err)?;
     }
     if bytes.len() as u64 > limit {
         return Err(too_large());
     }
     Ok(bytes)
+}
+
+/// Reads at most `limit + 1` bytes into `bytes`, growing it exactly by chunks (never the
+/// doubling of `read_to_end`, which would ask for twice the limit), an allocation failure
+/// an error ("out of memory"), not an abort.
+fn read_bounded(from: impl Read, limit: u64, bytes: &mut Vec<u8>) -> io::Result<()> {
+    const CHUNK: usize = 1 << 20;
+    let mut from = from.take(limit + 1);
+    let mut chunk = vec![0u8; CHUNK];
+    loop {
+        let n = match from.read(&mut chunk) {
+            Ok(0) => return Ok(()),
+            Ok(n) => n,
+            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        };
+        bytes.try_reserve_exact(n).map_err(|_| io::Error::from_raw_os_error(libc::ENOMEM))?;
+        bytes.extend_from_slice(&chunk[..n]);
+    }
 }
 
 /// Reads at most `limit` bytes of UTF-8 text (see [`read_bytes`]); invalid UTF-8 is an error

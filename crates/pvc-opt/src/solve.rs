@@ -460,7 +460,15 @@ fn end_node_check(rows: &GridRows, k: usize, bk: f64, name: &str) -> Result<(), 
         }
     }
     if alo > ahi + 1e-12 * alo.abs().max(ahi.abs()) {
-        return infeasible(lo_row.or(hi_row), format!("no path acceleration satisfies every row at the {name} speed (rows {lo_row:?} and {hi_row:?} conflict)"));
+        let row = |r: Option<RowLabel>| r.map_or_else(|| "none".to_string(), |l| l.to_string());
+        return infeasible(
+            lo_row.or(hi_row),
+            format!(
+                "no path acceleration satisfies every row at the {name} speed (rows {} and {} conflict)",
+                row(lo_row),
+                row(hi_row)
+            ),
+        );
     }
     let cap = rows.b_cap[interval];
     if bk > cap * (1.0 + 1e-12) {

@@ -120,6 +120,15 @@ impl<'a> Checker<'a> {
         Ok(())
     }
 
+    /// A number of joints within [`pvc_io::limits::MAX_JOINTS`].
+    pub fn joint_count(&self, key: &str, n: usize) -> Result<(), SpecError> {
+        let limit = pvc_io::limits::MAX_JOINTS;
+        if n > limit {
+            return Err(self.error(key, format!("has {n} joints; the limit is {limit} joints")));
+        }
+        Ok(())
+    }
+
     /// A count in `min..=max` (`max` a limit: the message names it as such).
     pub fn count(&self, key: &str, x: usize, min: usize, max: usize) -> Result<(), SpecError> {
         if x < min {

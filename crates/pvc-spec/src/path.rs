@@ -66,6 +66,7 @@ pub struct BuiltPath {
 pub fn build(spec: &PathSpec, ck: &Checker<'_>) -> Result<BuiltPath, SpecError> {
     match spec {
         PathSpec::Line { start, end } => {
+            ck.joint_count("path.start", start.len())?;
             ck.finite("path.start", start)?;
             ck.joints("path.end", end, start.len())?;
             let line = Line::new(start, end).map_err(|e| ck.error("path", e.to_string()))?;
@@ -99,7 +100,15 @@ fn waypoints(spec: &PathSpec, ck: &Checker<'_>) -> Result<BuiltPath, SpecError> 
     let PathSpec::Waypoints { points, parametrisation, boundary, start_slope, end_slope } = spec else {
         return Err(ck.error("path.kind", "is not waypoints"));
     };
+    if points.len() < 2 {
+        return Err(ck.error("path.points", format!("has {} waypoints; a path needs at least 2", points.len())));
+    }
+    let limit = pvc_io::limits::MAX_WAYPOINTS;
+    if points.len() > limit {
+        return Err(ck.error("path.points", format!("has {} waypoints; the limit is {limit}", points.len())));
+    }
     let dof = points.first().map_or(0, |r| r.len());
+    ck.joint_count("path.points[1]", dof)?;
     for (i, row) in points.iter().enumerate() {
         ck.joints(&format!("path.points[{}]", i + 1), row, dof)?;
     }
@@ -135,5 +144,14 @@ pub fn read_samples(file: &Path) -> Result<Samples, SpecError> {
     let text = read_csv_text(file, "path CSV")?;
     let table = crate::csv_table::parse(&text, |n| Ok((1..=n).map(|j| format!("q{j}")).collect()), true)
         .map_err(|message| SpecError::Csv { file: file.to_path_buf(), message })?;
+    let csv_err = |message: String| SpecError::Csv { file: file.to_path_buf(), message };
+    let (joints, samples) = (table.columns, table.data.len() / table.columns.max(1));
+    if joints > pvc_io::limits::MAX_JOINTS {
+        return Err(csv_err(format!("has {joints} joint columns; the limit is {} joints", pvc_io::limits::MAX_JOINTS)));
+    }
+    if samples > pvc_io::limits::MAX_RECORDING_SAMPLES {
+        let limit = pvc_io::limits::MAX_RECORDING_SAMPLES;
+        return Err(csv_err(format!("has {samples} samples; the limit is {limit} samples")));
+    }
     Ok(Samples { dof: table.columns, data: table.data })
 }
