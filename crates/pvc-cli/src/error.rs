@@ -39,6 +39,14 @@ pub enum CliError {
         /// What went wrong.
         message: String,
     },
+    /// Data a plot cannot show (infinite, or spanning more than `f64` holds).
+    #[error("cannot plot {}: {message}", file.display())]
+    Unplottable {
+        /// The plot file.
+        file: PathBuf,
+        /// What cannot be drawn.
+        message: String,
+    },
     /// The MCAP log failed.
     #[error(transparent)]
     Log(#[from] pvc_log::LogError),
@@ -55,7 +63,8 @@ impl CliError {
         match self {
             CliError::Io(e) | CliError::Log(pvc_log::LogError::Output(e)) => e.exit_code(),
             CliError::Spec(pvc_spec::SpecError::Read(e)) => e.exit_code(),
-            CliError::Spec(_) | CliError::Result { .. } | CliError::Log(pvc_log::LogError::NotMcap { .. }) => 2,
+            CliError::Spec(_) | CliError::Result { .. } | CliError::Unplottable { .. } => 2,
+            CliError::Log(pvc_log::LogError::NotMcap { .. }) => 2,
             CliError::Solve(_) => 3,
             CliError::Simulation(_) => 4,
             CliError::Write { .. } | CliError::Log(_) => 1,

@@ -216,8 +216,9 @@ pub fn save(fig: &Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf>, CliErr
     let svg_path = dir.join(format!("{stem}.svg"));
     let png_path = dir.join(format!("{stem}.png"));
     let mut svg = String::new();
+    // data no axis can show is bad input (exit 2), found before either file is written
     draw(SVGBackend::with_string(&mut svg, size(fig)).into_drawing_area(), fig)
-        .map_err(|message| CliError::Write { file: svg_path.clone(), message })?;
+        .map_err(|message| CliError::Unplottable { file: svg_path.clone(), message })?;
     let png = png_bytes(fig).map_err(|message| CliError::Write { file: png_path.clone(), message })?;
     crate::output::write_file(&svg_path, svg.as_bytes())?;
     crate::output::write_file(&png_path, &png)?;

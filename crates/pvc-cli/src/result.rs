@@ -185,8 +185,11 @@ impl ResultFile {
     pub fn read(file: &Path) -> Result<Self, CliError> {
         let text = pvc_io::read_text(file, "result JSON", pvc_io::limits::MAX_TEXT_BYTES)?;
         let bad = |message: String| CliError::Result { file: file.to_path_buf(), message };
-        let r: ResultFile =
-            serde_json::from_str(&text).map_err(|e| bad(format!("line {}, column {}: {e}", e.line(), e.column())))?;
+        let r: ResultFile = serde_json::from_str(&text).map_err(|e| {
+            let key = serde_json::from_str::<serde_json::Value>(&text).ok().and_then(|v| non_number(&v, ""));
+            let key = key.map(|k| format!("`{k}` is not a number; ")).unwrap_or_default();
+            bad(format!("{key}line {}, column {}: {e}", e.line(), e.column()))
+        })?;
         if r.format != FORMAT {
             return Err(bad(format!("format `{}`, expected `{FORMAT}`", r.format)));
         }
@@ -197,7 +200,16 @@ impl ResultFile {
             return Err(bad(format!("profile tables s, b are not usable: {e}")));
         }
         if !(r.traversal_time.is_finite() && r.traversal_time > 0.0) {
-            return Err(bad(format!("traversal_time {} is not a positive number of seconds", r.traversal_time)));
+            let t = pvc_io::Num(r.traversal_time);
+            return Err(bad(format!("traversal_time {t} is not a positive number of seconds")));
+        }
+        if let Some(message) = v2_mismatch(&r) {
+            return Err(bad(message));
+        }
+        let from_tables = r.node_times().last().copied().unwrap_or(0.0);
+        if (r.traversal_time - from_tables).abs() > 1e-6 * from_tables.max(1e-9) {
+            let (t, tt) = (pvc_io::Num(r.traversal_time), pvc_io::Num(from_tables));
+            return Err(bad(format!("traversal_time {t} s does not match the profile tables s, b ({tt} s)")));
         }
         Ok(r)
     }
@@ -226,4 +238,41 @@ impl ResultFile {
         }
         out
     }
+}
+
+/// The dotted key of the first `null` (or other non-number) inside an array of numbers
+/// (`v1[37]`), to name it when the typed parse fails.
+fn non_number(v: &serde_json::Value, at: &str) -> Option<String> {
+    use serde_json::Value;
+    match v {
+        Value::Object(m) => {
+            m.iter().find_map(|(k, x)| non_number(x, &if at.is_empty() { k.clone() } else { format!("{at}.{k}") }))
+        }
+        Value::Array(items) if items.iter().any(|x| x.is_number()) => {
+            items.iter().position(|x| !x.is_number() && !x.is_array()).map(|i| format!("{at}[{}]", i + 1))
+        }
+        Value::Array(items) => items.iter().enumerate().find_map(|(i, x)| non_number(x, &format!("{at}[{}]", i + 1))),
+        _ => None,
+    }
+}
+
+/// `v2` must be the node table of `a_k = (b_{k+1} − b_k) / (2 Δs_k)` (the mean of the adjacent
+/// intervals' `a`, the end interval's at both ends), as `solve -o` writes it; the first node
+/// where it is not, in words.
+fn v2_mismatch(r: &ResultFile) -> Option<String> {
+    let n = r.s.len().checked_sub(1).filter(|&n| n > 0 && r.b.len() == n + 1 && r.v2.len() == n + 1)?;
+    let a: Vec<f64> = (0..n).map(|k| (r.b[k + 1] - r.b[k]) / (2.0 * (r.s[k + 1] - r.s[k]))).collect();
+    let scale = a.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    (0..=n).find_map(|k| {
+        let expected = match k {
+            0 => a[0],
+            k if k == n => a[n - 1],
+            k => 0.5 * (a[k - 1] + a[k]),
+        };
+        let off = (r.v2[k] - expected).abs();
+        (!(off <= 1e-6 * scale + 1e-12)).then(|| {
+            let (given, want, s) = (pvc_io::Num(r.v2[k]), pvc_io::Num(expected), pvc_io::Num(r.s[k]));
+            format!("`v2` at s = {s} is {given} 1/s², but the tables s, b give {want} 1/s²")
+        })
+    })
 }

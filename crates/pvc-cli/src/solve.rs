@@ -44,7 +44,13 @@ pub fn run_solver(spec: &Spec, quiet: bool) -> Result<Solution, CliError> {
     // the solve writes nothing: a signal during it ends the process at once (130 / 143)
     let r = pvc_io::interrupt::exit_on_signal_during(|| spec.solve());
     spinner.finish();
-    r.map_err(|e| CliError::Solve(solve_message(&e)))
+    let sol = r.map_err(|e| CliError::Solve(solve_message(&e)))?;
+    if !(sol.traversal_time.is_finite() && sol.traversal_time > 0.0) {
+        // a limit so small that the speed vanishes: no usable profile, not "solved"
+        let t = pvc_io::Num(sol.traversal_time);
+        return Err(CliError::Solve(format!("the traversal time is {t} s, not a finite time: a limit is too small")));
+    }
+    Ok(sol)
 }
 
 fn solve_message(e: &SolveError) -> String {

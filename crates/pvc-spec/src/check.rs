@@ -215,6 +215,10 @@ pub fn gain_factor_ok(f: f64) -> bool {
 /// within this much of the end, so more than 1 % would report a run "at the end" that is not.
 pub const MAX_SFEPS_SHARE: f64 = 0.01;
 
+/// Largest PVC gain `alpha` or `k` (1/s per unit of s): `α·h ≤ 1` at the smallest sample time
+/// `pvc_io::limits::MIN_SAMPLE_TIME`; a larger gain is no longer a feedback the loop resolves.
+pub const MAX_PVC_GAIN: f64 = 1e6;
+
 /// Largest controller gain (`kp`, `ki`, `kv`): far beyond any stable joint loop at 1 µs.
 pub const MAX_GAIN: f64 = 1e9;
 

@@ -91,7 +91,8 @@ fn solver_keys(solver: &SolverSpec, s: &mut SolveSettings, ck: &Checker<'_>) -> 
 fn smoothing_settings(sm: &SmoothingSpec, ck: &Checker<'_>) -> Result<SmoothingSettings, SpecError> {
     let mut out = SmoothingSettings::default();
     if let Some(x) = sm.time_slack {
-        ck.scalar("smoothing.time_slack", x, |x| x > 0.0, "> 0")?;
+        // T ≤ (1 + slack)·T*: more than doubling the time is not smoothing a minimum-time profile
+        ck.scalar("smoothing.time_slack", x, |x| x > 0.0 && x <= 1.0, "in (0, 1] (at most T = 2·T*)")?;
         out.epsilon = x;
     }
     if let Some(x) = sm.weight_acceleration {

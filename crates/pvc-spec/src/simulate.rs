@@ -18,7 +18,7 @@ use pvc_log::NominalPoint;
 use pvc_opt::trajectory::TimeLaw;
 use pvc_opt::Solution;
 
-use crate::check::{gain_factor_ok, Checker, GAIN_FACTOR_RULE, MAX_GAIN};
+use crate::check::{gain_factor_ok, Checker, GAIN_FACTOR_RULE, MAX_GAIN, MAX_PVC_GAIN};
 use crate::constraints::{Dynamics, Inputs};
 use crate::error::SpecError;
 use crate::path::JointPath;
@@ -330,8 +330,8 @@ pub fn pvc_settings(spec: &PvcSpec, prefix: &str, ck: &Checker<'_>) -> Result<Pv
         Ok::<(), SpecError>(())
     };
     number("h", spec.h, |x| (MIN_SAMPLE_TIME..=MAX_SAMPLE_TIME).contains(&x), "in [1e-6, 0.1] s", &mut s.h)?;
-    number("alpha", spec.alpha, |x| x >= 0.0, "≥ 0", &mut s.alpha)?;
-    number("k", spec.k, |x| x >= 0.0, "≥ 0", &mut s.k)?;
+    number("alpha", spec.alpha, |x| (0.0..=MAX_PVC_GAIN).contains(&x), "in [0, 1e6]", &mut s.alpha)?;
+    number("k", spec.k, |x| (0.0..=MAX_PVC_GAIN).contains(&x), "in [0, 1e6]", &mut s.k)?;
     number("sfeps", spec.sfeps, |x| x >= 0.0, "≥ 0", &mut s.sfeps)?;
     number("beta1_tolerance", spec.beta1_tolerance, |x| x >= 0.0, "≥ 0", &mut s.beta1_tolerance)?;
     number("stall_speed", spec.stall_speed, |x| x >= 0.0, "≥ 0 1/s", &mut s.stall_speed)?;
