@@ -1172,21 +1172,21 @@ MSG = "messages"
 def wrong_type_located_at_its_key(ctx):
     p = ctx.problem({"simulate.pvc.alpha": "fast"})
     line = line_of(p.read_text(), "alpha =")
-    expect_error(ctx.run("simulate", p), 2, f"line {line}", "simulate.pvc.alpha")
+    expect_error(ctx.run("simulate", p), 2, f"p.toml:{line}:", "simulate.pvc.alpha")
 
 
 @case(MSG, "an unknown field `dampin`: its own line, `constraint[1].dampin`, and 'did you mean `damping`'")
 def unknown_field_located_with_suggestion(ctx):
     p = ctx.problem({"constraint[1].damping": DELETE, "constraint[1].dampin": [[0.5, 0.0], [0.0, 0.3]]})
     line = line_of(p.read_text(), "dampin =")
-    expect_error(ctx.run("solve", p), 2, f"line {line}", "dampin", "did you mean", "damping")
+    expect_error(ctx.run("solve", p), 2, f"p.toml:{line}:", "constraint[1].dampin", "did you mean", "damping")
 
 
 @case(MSG, "an unknown key `kk` in [simulate.pvc]: its line and 'did you mean `k`'")
 def unknown_pvc_key_suggests(ctx):
     p = ctx.problem({"simulate.pvc.kk": 1.0})
     line = line_of(p.read_text(), "kk =")
-    expect_error(ctx.run("simulate", p), 2, f"line {line}", "kk", "did you mean")
+    expect_error(ctx.run("simulate", p), 2, f"p.toml:{line}:", "simulate.pvc.kk", "did you mean")
 
 
 @case(MSG, "`points = []`: a message about waypoints (at least 2), not 'needs at least one joint'")

@@ -63,6 +63,12 @@ impl<'a> Checker<'a> {
         self.finite(key, v)
     }
 
+    /// Joint positions (rad): one finite entry per joint, each within ±[`MAX_POSITION`].
+    pub fn positions(&self, key: &str, v: &[f64], n: usize) -> Result<(), SpecError> {
+        self.joints(key, v, n)?;
+        self.each(key, v, |x| x.abs() <= MAX_POSITION, "within ±1e6 rad")
+    }
+
     /// One entry per joint, each finite and `> 0`.
     pub fn positive(&self, key: &str, v: &[f64], n: usize) -> Result<(), SpecError> {
         self.joints(key, v, n)?;
@@ -214,6 +220,10 @@ pub fn gain_factor_ok(f: f64) -> bool {
 /// Largest stopper tolerance `sfeps` as a share of the path's parameter range: the PVC stops
 /// within this much of the end, so more than 1 % would report a run "at the end" that is not.
 pub const MAX_SFEPS_SHARE: f64 = 0.01;
+
+/// Largest joint position of a path, |q| (rad): far beyond any joint's travel, small enough
+/// that a spline through such points cannot overflow.
+pub const MAX_POSITION: f64 = 1e6;
 
 /// Largest PVC gain `alpha` or `k` (1/s per unit of s): `α·h ≤ 1` at the smallest sample time
 /// `pvc_io::limits::MIN_SAMPLE_TIME`; a larger gain is no longer a feedback the loop resolves.

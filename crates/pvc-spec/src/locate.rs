@@ -104,13 +104,32 @@ impl Locator {
 
     /// A toml parse or schema error, located by its span, with a "did you mean".
     pub fn toml_error(&self, e: &toml::de::Error) -> SpecError {
-        let (line, column) = e.span().map_or((1, 1), |s| line_column(&self.text, s.start));
         let message = e.message().trim().replace('\n', " ");
+        let start = e.span().map(|s| s.start);
+        let (key, offset) = match start.and_then(|st| self.key_of_error(st, &message)) {
+            Some((key, offset)) => (key, Some(offset)),
+            None => (String::new(), start),
+        };
+        let (line, column) = offset.map_or((1, 1), |o| line_column(&self.text, o));
         let message = match suggestion(&message) {
             Some(s) => format!("{message}; did you mean `{s}`?"),
             None => message,
         };
-        SpecError::Invalid { file: self.file.clone(), line, column, key: String::new(), message }
+        SpecError::Invalid { file: self.file.clone(), line, column, key, message }
+    }
+
+    /// The dotted key a toml error at byte `start` is about, and where it is: for an unknown
+    /// field (reported at its table) the first key of that name after `start`; otherwise the
+    /// last key that starts on the error's line at or before it (the key of a bad value).
+    fn key_of_error(&self, start: usize, message: &str) -> Option<(String, usize)> {
+        let named = |k: &str, name: &str| k == name || k.ends_with(&format!(".{name}"));
+        if let Some(name) = message.strip_prefix("unknown field `").and_then(|r| r.split('`').next()) {
+            let found = self.offsets.iter().filter(|(k, &o)| o >= start && named(k, name));
+            return found.min_by_key(|(_, &o)| o).map(|(k, &o)| (k.clone(), o));
+        }
+        let line_start = self.text.get(..start)?.rfind('\n').map_or(0, |i| i + 1);
+        let found = self.offsets.iter().filter(|(_, &o)| (line_start..=start).contains(&o));
+        found.max_by_key(|(k, &o)| (o, k.len())).map(|(k, &o)| (k.clone(), o))
     }
 }
 
@@ -174,6 +193,17 @@ mod tests {
         assert_eq!(loc.position("constraint[1].kind"), (6, 1));
         // a missing key falls back to its table
         assert_eq!(loc.position("constraint[2].min"), loc.position("constraint[2]"));
+    }
+
+    #[test]
+    fn a_bad_value_and_an_unknown_field_are_located_at_their_keys() {
+        let text = "[path]\nkind = \"line\"\n[simulate.pvc]\nh = 0.004\nalpha = \"fast\"\n[[constraint]]\nkind = \"linear\"\n\ndampin = 1\n";
+        let loc = Locator::new(Path::new("p.toml"), text).unwrap();
+        let alpha = text.find("\"fast\"").unwrap();
+        assert_eq!(loc.key_of_error(alpha, "invalid type").map(|(k, _)| k).as_deref(), Some("simulate.pvc.alpha"));
+        let header = text.find("[[constraint]]").unwrap();
+        let (key, at) = loc.key_of_error(header, "unknown field `dampin`, expected `damping`").unwrap();
+        assert_eq!((key.as_str(), line_column(text, at)), ("constraint[1].dampin", (9, 1)));
     }
 
     #[test]

@@ -67,8 +67,8 @@ pub fn build(spec: &PathSpec, ck: &Checker<'_>) -> Result<BuiltPath, SpecError> 
     match spec {
         PathSpec::Line { start, end } => {
             ck.joint_count("path.start", start.len())?;
-            ck.finite("path.start", start)?;
-            ck.joints("path.end", end, start.len())?;
+            ck.positions("path.start", start, start.len())?;
+            ck.positions("path.end", end, start.len())?;
             let line = Line::new(start, end).map_err(|e| ck.error("path", e.to_string()))?;
             Ok(BuiltPath { path: JointPath::Line(line), note: "straight line".into() })
         }
@@ -110,7 +110,7 @@ fn waypoints(spec: &PathSpec, ck: &Checker<'_>) -> Result<BuiltPath, SpecError> 
     let dof = points.first().map_or(0, |r| r.len());
     ck.joint_count("path.points[1]", dof)?;
     for (i, row) in points.iter().enumerate() {
-        ck.joints(&format!("path.points[{}]", i + 1), row, dof)?;
+        ck.positions(&format!("path.points[{}]", i + 1), row, dof)?;
     }
     for (key, slope) in [("path.start_slope", start_slope), ("path.end_slope", end_slope)] {
         if let Some(v) = slope {
