@@ -916,7 +916,8 @@ def read_mcap(ctx: Ctx, path: Path) -> int:
 
 def interrupt_simulate(sig: int, code: int):
     def fn(ctx: Ctx):
-        p = ctx.problem({"simulate.pvc.h": 1e-5, "simulate.t_max": 40.0})
+        # 1.5 M periods: long enough to interrupt, within MAX_RECORDED_PERIODS
+        p = ctx.problem({"simulate.pvc.h": 1e-5, "simulate.t_max": 15.0})
         cmd = [str(ctx.cli), "-q", "simulate", str(p), "--mcap", "long.mcap"]
         proc = subprocess.Popen(cmd, cwd=ctx.dir, stdout=subprocess.PIPE, stderr=subprocess.PIPE, preexec_fn=capped)
         deadline = time.monotonic() + 30

@@ -128,16 +128,26 @@ fn directory(shown: &Path, path: &Path) -> Result<PathBuf, IoError> {
     }
 }
 
-/// `access(path, W_OK)`: permissions and read-only mounts, checked before any work.
+/// File systems that look writable to `access(2)` as root but hold no files a program can
+/// create: proc and sysfs (`statfs` magic numbers).
+const PSEUDO_FILE_SYSTEMS: [i64; 2] = [0x9fa0, 0x6265_6572];
+
+/// `access(path, W_OK)`: permissions and read-only mounts, and no pseudo file system
+/// (`/proc`, `/sys`), checked before any work.
 fn writable(shown: &Path, path: &Path) -> Result<(), IoError> {
     let c = CString::new(path.as_os_str().as_bytes()).map_err(|_| IoError::NotWritable {
         file: shown.into(),
         cause: io::Error::from(io::ErrorKind::InvalidInput),
     })?;
     // SAFETY: `c` is a valid NUL-terminated string that outlives the call.
-    if unsafe { libc::access(c.as_ptr(), libc::W_OK) } == 0 {
-        Ok(())
-    } else {
-        Err(IoError::NotWritable { file: shown.to_path_buf(), cause: io::Error::last_os_error() })
+    if unsafe { libc::access(c.as_ptr(), libc::W_OK) } != 0 {
+        return Err(IoError::NotWritable { file: shown.to_path_buf(), cause: io::Error::last_os_error() });
     }
+    // SAFETY: `c` as above; `fs` is a plain C struct that statfs fills.
+    let mut fs: libc::statfs = unsafe { std::mem::zeroed() };
+    if unsafe { libc::statfs(c.as_ptr(), &mut fs) } == 0 && PSEUDO_FILE_SYSTEMS.contains(&(fs.f_type as i64)) {
+        let cause = io::Error::other("it is on a pseudo file system (/proc, /sys) that holds no output files");
+        return Err(IoError::NotWritable { file: shown.to_path_buf(), cause });
+    }
+    Ok(())
 }
