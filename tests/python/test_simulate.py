@@ -97,7 +97,7 @@ def test_noise_is_seeded(irb140):
     "kwargs, error, words",
     [
         (dict(gain_factors=[1.0] * 5), pvc.InputError, "gain_factors: expected 6 values"),
-        (dict(gain_factors=[0.0] + [1.0] * 5), pvc.ControllerError, "`simulate.plant.gain_factor`: q1: factor must be > 0"),
+        (dict(gain_factors=[0.0] + [1.0] * 5), pvc.ControllerError, "`gain_factors`: q1 is 0; must be in (0, 100]"),
         (dict(kp=[1.0, 2.0]), pvc.InputError, "kp: expected 6 values"),
         (dict(kv=np.nan), pvc.ControllerError, "`simulate.controller.kv`: q1 is NaN"),
         (dict(noise_std=(-1.0, 0.0)), pvc.ControllerError, "noise"),

@@ -151,8 +151,8 @@ def test_bad_solve_input_raises_a_pvc_error_with_a_message(spline, call, error, 
 
 
 BAD_MODELS = [
-    (lambda: pvc.JointModels([1.0, 0.0], 0.02, -1, 1), pvc.ModelError, "joint 1"),
-    (lambda: pvc.JointModels([1.0, 1.0], [0.02, -0.01], -1, 1), pvc.ModelError, "joint 1"),
+    (lambda: pvc.JointModels([1.0, 0.0], 0.02, -1, 1), pvc.ModelError, "q2"),
+    (lambda: pvc.JointModels([1.0, 1.0], [0.02, -0.01], -1, 1), pvc.ModelError, "q2"),
     (lambda: pvc.JointModels([1.0, 1.0], 0.02, [1, -1], [-1, 1]), pvc.ModelError, "lower bound 1 is not below upper bound -1"),
     (lambda: pvc.JointModels([1.0, 1.0], 0.02, -1, [1, 1, 1]), pvc.InputError, "u_max: expected 2 values"),
     (lambda: pvc.JointModels([1.0, np.nan], 0.02, -1, 1), pvc.ModelError, "not finite"),
@@ -161,9 +161,9 @@ BAD_MODELS = [
     (lambda: pvc.LinearDynamics([1.0, 1.0], [0.0, 0.0], 1, -1), pvc.ModelError, "not below"),
     (lambda: pvc.LinearDynamics([[1.0, np.inf], [0, 1]], np.zeros((2, 2)), -1, 1), pvc.ModelError, "not finite"),
     (lambda: pvc.VelocityLimits([1.0, 0.0]), pvc.ModelError, "must be positive"),
-    (lambda: pvc.VelocityLimits([1.0, -2.0]), pvc.ModelError, "joint 1"),
+    (lambda: pvc.VelocityLimits([1.0, -2.0]), pvc.ModelError, "q2"),
     (lambda: pvc.VelocityLimits([[1.0]]), pvc.InputError, "1-D"),
-    (lambda: pvc.AccelerationLimits([1.0, 2.0], [-1.0, 3.0]), pvc.ModelError, "joint 1"),
+    (lambda: pvc.AccelerationLimits([1.0, 2.0], [-1.0, 3.0]), pvc.ModelError, "q2"),
     (lambda: pvc.GridConstraint([0, 1], [[1.0]], [[0.0]], [[0.0]], [[0.0]], -1, 1), pvc.InputError, "m: expected shape (2, n)"),
     (lambda: pvc.GridConstraint([0, 1], [[1.0]] * 2, [[0.0]] * 3, [[0.0]] * 2, [[0.0]] * 2, -1, 1), pvc.InputError, "c: expected shape (2, 1)"),
     (lambda: pvc.GridConstraint([0, 0], [[1.0]] * 2, [[0.0]] * 2, [[0.0]] * 2, [[0.0]] * 2, -1, 1), pvc.ModelError, "not strictly increasing"),

@@ -11,13 +11,13 @@ pub enum ModelError {
     #[error("{what}: expected {expected} values (one per joint), got {found}")]
     Length { what: &'static str, expected: usize, found: usize },
     /// A NaN or infinite parameter.
-    #[error("{what} of joint {joint} is not finite ({value})")]
+    #[error("{what} of q{} is not finite ({value})", joint + 1)]
     NonFinite { what: &'static str, joint: usize, value: f64 },
     /// A lower bound not strictly below its upper bound.
-    #[error("joint {joint}: lower bound {lo} is not below upper bound {hi}")]
+    #[error("q{}: lower bound {lo} is not below upper bound {hi}", joint + 1)]
     BoundsOrder { joint: usize, lo: f64, hi: f64 },
     /// A limit or gain that must be positive is not.
-    #[error("{what} of joint {joint} must be positive, got {value}")]
+    #[error("{what} of q{} must be positive, got {value}", joint + 1)]
     NotPositive { what: &'static str, joint: usize, value: f64 },
     /// A matrix of the wrong shape.
     #[error("{what}: expected a {expected}×{expected} matrix, got {rows}×{cols}")]

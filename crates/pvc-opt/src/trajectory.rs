@@ -62,7 +62,7 @@ pub enum TrajectoryError {
         dt: f64,
     },
     /// `T / dt` samples would exceed [`MAX_SAMPLES`].
-    #[error("dt = {dt} s over T = {traversal_time} s needs {samples} samples, more than the limit {max}")]
+    #[error("dt = {dt:e} s over T = {traversal_time} s needs {samples:e} samples, more than the limit {max}")]
     TooManySamples {
         /// The given `dt` in s.
         dt: f64,

@@ -49,7 +49,7 @@ fn non_positive_velocity_limit_names_the_joint() {
     let p = Problem::new(line(&[1.0, 1.0])).with(two_axis()).with(VelocityLimits { qd_max: vec![-2.0, 1.0] });
     let e = solve(&p, &settings(10)).unwrap_err();
     assert!(matches!(e, SolveError::Model { source: ModelError::NotPositive { joint: 0, .. }, .. }), "{e:?}");
-    assert!(e.to_string().contains("joint 0"), "{e}");
+    assert!(e.to_string().contains("qd_max of q1 must be positive"), "{e}");
 }
 
 #[test]

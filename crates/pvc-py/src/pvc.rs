@@ -228,6 +228,9 @@ impl PyPvc {
     fn build(tables: Tables, settings: PvcSettings, dof: Option<usize>) -> PyResult<Self> {
         let tables = Box::new(tables);
         let profile = Profile::new(&tables.s, &tables.v1, &tables.v2).map_err(|e| input_err(profile_message(e)))?;
+        Checker::arguments()
+            .sfeps("sfeps", settings.sfeps, profile.s_range())
+            .map_err(|e| ControllerError::new_err(e.to_string()))?;
         // SAFETY: see the field comment on `profile`.
         let profile: Profile<'static> = unsafe { std::mem::transmute::<Profile<'_>, Profile<'static>>(profile) };
         let pvc = guarded("creating the PVC", || {

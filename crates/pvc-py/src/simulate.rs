@@ -92,8 +92,11 @@ pub fn simulate(
     spec.settle_time = settle_time.or(spec.settle_time);
     let (dynamics, inputs) = model_of(&result, models, n)?;
     let ck = Checker::arguments();
-    let setup = setup(&spec, &SimOverrides::default(), Some(&dynamics), n, &ck).map_err(controller_err)?;
+    let setup = setup(&spec, &SimOverrides::default(), Some(&dynamics), n, &ck).map_err(argument_err)?;
     let (path, sol) = (result.path.clone(), result.solution.clone());
+    ck.sfeps("sfeps", setup.pvc.sfeps, (sol.s[0], sol.s[sol.s.len() - 1])).map_err(argument_err)?;
+    let t_max = setup.t_max.unwrap_or_else(|| pvc_spec::simulate::default_t_max(sol.traversal_time));
+    ck.periods("t_max", t_max, setup.pvc.h, record).map_err(argument_err)?;
     let rec = py.detach(|| guarded("simulating", || run_loop(&path, &sol, &setup, &inputs, record)))?;
     Run::new(py, rec, setup, inputs, sol, result.spec.clone())
 }
@@ -125,6 +128,21 @@ fn model_of(r: &SolveResult, models: Option<PyRef<'_, JointModels>>, n: usize) -
 struct Recorded {
     records: Vec<StepRecord>,
     metrics: RunMetrics,
+}
+
+/// A refused simulate argument, named as the Python keyword (`gain_factors`, not the problem
+/// format's `simulate.plant.gain_factor`).
+fn argument_err(e: pvc_spec::SpecError) -> PyErr {
+    let pvc_spec::SpecError::Argument { key, message } = &e else { return controller_err(e) };
+    let name = match key.as_str() {
+        "simulate.plant.gain_factor" => "gain_factors",
+        "simulate.plant.noise_position" | "simulate.plant.noise_velocity" => "noise_std",
+        k => k
+            .trim_start_matches("simulate.controller.")
+            .trim_start_matches("simulate.pvc.")
+            .trim_start_matches("simulate."),
+    };
+    ControllerError::new_err(format!("`{name}`: {message}"))
 }
 
 fn controller_err(e: impl std::fmt::Display) -> PyErr {

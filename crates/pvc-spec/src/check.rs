@@ -126,6 +126,14 @@ impl<'a> Checker<'a> {
         Ok(())
     }
 
+    /// The stopper tolerance `sfeps` of a PVC on a path over `s_range`: at most
+    /// [`MAX_SFEPS_SHARE`] of the range.
+    pub fn sfeps(&self, key: &str, sfeps: f64, s_range: (f64, f64)) -> Result<(), SpecError> {
+        let most = MAX_SFEPS_SHARE * (s_range.1 - s_range.0);
+        let rule = format!("≤ {} (1 % of the path's s range)", Num(most));
+        self.scalar(key, sfeps, |x| x <= most, &rule)
+    }
+
     /// A number of joints within [`pvc_io::limits::MAX_JOINTS`].
     pub fn joint_count(&self, key: &str, n: usize) -> Result<(), SpecError> {
         let limit = pvc_io::limits::MAX_JOINTS;

@@ -164,10 +164,7 @@ impl Spec {
     pub fn simulation(&self, overrides: &SimOverrides) -> Result<SimSetup, SpecError> {
         let ck = Checker::new(&self.locator);
         let setup = simulate::setup(&self.tables.simulate, overrides, self.lowered.dynamics.as_ref(), self.dof(), &ck)?;
-        let (s0, sf) = pvc_core::path::PathEval::s_range(&self.path.path);
-        let most = check::MAX_SFEPS_SHARE * (sf - s0);
-        let rule = format!("≤ {} (1 % of the path's s range)", pvc_io::Num(most));
-        ck.scalar("simulate.pvc.sfeps", setup.pvc.sfeps, |x| x <= most, &rule)?;
+        ck.sfeps("simulate.pvc.sfeps", setup.pvc.sfeps, pvc_core::path::PathEval::s_range(&self.path.path))?;
         if let Some(t) = setup.t_max {
             let rule = format!("≥ h = {} s (at least one period)", pvc_io::Num(setup.pvc.h));
             ck.scalar("simulate.t_max", t, |x| x >= setup.pvc.h, &rule)?;
