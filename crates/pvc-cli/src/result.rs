@@ -270,7 +270,7 @@ fn v2_mismatch(r: &ResultFile) -> Option<String> {
             k => 0.5 * (a[k - 1] + a[k]),
         };
         let off = (r.v2[k] - expected).abs();
-        (!(off <= 1e-6 * scale + 1e-12)).then(|| {
+        (off.is_nan() || off > 1e-6 * scale + 1e-12).then(|| {
             let (given, want, s) = (pvc_io::Num(r.v2[k]), pvc_io::Num(expected), pvc_io::Num(r.s[k]));
             format!("`v2` at s = {s} is {given} 1/s², but the tables s, b give {want} 1/s²")
         })

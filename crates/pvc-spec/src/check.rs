@@ -113,7 +113,7 @@ impl<'a> Checker<'a> {
         let periods = pvc_io::limits::periods(t_max, h);
         let (limit, what) =
             if recorded { (MAX_RECORDED_PERIODS, "recorded periods") } else { (MAX_PERIODS, "periods") };
-        if !(periods <= limit as f64) {
+        if periods.is_nan() || periods > limit as f64 {
             let m = format!(
                 "{} s at h = {} s is {} {what}; the limit is {}",
                 Num(t_max),
