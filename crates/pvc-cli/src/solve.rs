@@ -44,13 +44,26 @@ pub fn run_solver(spec: &Spec, quiet: bool) -> Result<Solution, CliError> {
     // the solve writes nothing: a signal during it ends the process at once (130 / 143)
     let r = pvc_io::interrupt::exit_on_signal_during(|| spec.solve());
     spinner.finish();
-    let sol = r.map_err(|e| CliError::Solve(solve_message(&e)))?;
+    let sol = r.map_err(|e| CliError::Solve(solve_message(&e) + &boundary_hint(spec, &e)))?;
     if !(sol.traversal_time.is_finite() && sol.traversal_time > 0.0) {
         // a limit so small that the speed vanishes: no usable profile, not "solved"
         let t = pvc_io::Num(sol.traversal_time);
         return Err(CliError::Solve(format!("the traversal time is {t} s, not a finite time: a limit is too small")));
     }
     Ok(sol)
+}
+
+/// For an infeasibility at the first or last grid point while a boundary speed is not zero:
+/// that key is the likely cause, named as the user wrote it.
+fn boundary_hint(spec: &Spec, e: &SolveError) -> String {
+    let SolveError::Infeasible { index, .. } = e else { return String::new() };
+    let b = &spec.tables.boundary;
+    let (key, speed) = if *index == 0 { ("start_speed", b.start_speed) } else { ("end_speed", b.end_speed) };
+    let at_end = *index == 0 || *index >= spec.settings.intervals;
+    if !at_end || speed == 0.0 {
+        return String::new();
+    }
+    format!(" (is `boundary.{key}` = {} 1/s reachable?)", pvc_io::Num(speed))
 }
 
 fn solve_message(e: &SolveError) -> String {

@@ -32,9 +32,9 @@ pub fn read_bytes(path: &Path, what: &'static str, limit: u64) -> Result<Vec<u8>
     Ok(bytes)
 }
 
-/// Reads at most `limit + 1` bytes into `bytes`, growing it exactly by chunks (never the
-/// doubling of `read_to_end`, which would ask for twice the limit), an allocation failure
-/// an error ("out of memory"), not an abort.
+/// Reads at most `limit + 1` bytes into `bytes`, doubling its capacity but never past
+/// `limit + 1` (`read_to_end` would ask for twice the limit); an allocation failure is an
+/// error ("out of memory"), not an abort.
 fn read_bounded(from: impl Read, limit: u64, bytes: &mut Vec<u8>) -> io::Result<()> {
     const CHUNK: usize = 1 << 20;
     let mut from = from.take(limit + 1);
@@ -46,7 +46,11 @@ fn read_bounded(from: impl Read, limit: u64, bytes: &mut Vec<u8>) -> io::Result<
             Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
             Err(e) => return Err(e),
         };
-        bytes.try_reserve_exact(n).map_err(|_| io::Error::from_raw_os_error(libc::ENOMEM))?;
+        if bytes.capacity() - bytes.len() < n {
+            let room = (limit + 1).saturating_sub(bytes.len() as u64) as usize;
+            let more = bytes.capacity().max(CHUNK).min(room).max(n);
+            bytes.try_reserve_exact(more).map_err(|_| io::Error::from_raw_os_error(libc::ENOMEM))?;
+        }
         bytes.extend_from_slice(&chunk[..n]);
     }
 }

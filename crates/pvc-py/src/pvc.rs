@@ -261,7 +261,12 @@ fn with_slice<R>(obj: &Bound<'_, PyAny>, name: &str, f: impl FnOnce(&[f64]) -> R
 impl PyPvc {
     #[new]
     #[pyo3(signature = (result, **settings))]
-    fn new(result: PyRef<'_, SolveResult>, settings: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+    fn new(result: &Bound<'_, PyAny>, settings: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let result = result.cast::<SolveResult>().map_err(|_| {
+            let kind = result.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+            input_err(format!("result: expected a pvc.Result (from pvc.solve), got {kind}"))
+        })?;
+        let result = result.borrow();
         let st = settings_from(settings, &[])?;
         let sol = &result.solution;
         let tables = Tables { s: sol.s.clone(), v1: sol.v1.clone(), v2: sol.v2.clone() };

@@ -339,6 +339,10 @@ pub fn solve(
         return Err(input_err("solve: give at least one constraint (a model or a limit)"));
     }
     let settings = args.apply(SolveSettings::default())?;
+    let ck = pvc_spec::check::Checker::arguments();
+    for (name, v) in [("s_dot_start", s_dot_start), ("s_dot_end", s_dot_end)] {
+        ck.optional(name, v, |x| x >= 0.0, "≥ 0 1/s").map_err(|e| input_err(e.to_string()))?;
+    }
     let grid = match (grid, intervals) {
         (Some(_), Some(_)) => return Err(input_err("solve: give either intervals or grid, not both")),
         (Some(g), None) => Some(grid_arg(g)?),

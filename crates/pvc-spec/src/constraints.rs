@@ -148,6 +148,8 @@ fn lower_one(
         }
         ConstraintSpec::Linear { mass, damping, input_max, input_min } => {
             let m = matrix(&k("mass"), mass, n, ck)?;
+            let diagonal: Vec<f64> = (0..n).map(|i| m[i * (n + 1)]).collect();
+            ck.each(&k("mass"), &diagonal, |x| x > 0.0, "> 0 on the diagonal (a mass matrix is positive definite)")?;
             let d = matrix(&k("damping"), damping, n, ck)?;
             let (lo, hi) = ck.limits(&k("input_max"), &k("input_min"), input_max, input_min.as_deref(), n)?;
             let to = |v: &[f64]| nalgebra::DMatrix::from_row_slice(n, n, v);
