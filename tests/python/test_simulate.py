@@ -99,7 +99,7 @@ def test_noise_is_seeded(irb140):
         (dict(gain_factors=[1.0] * 5), pvc.InputError, "gain_factors: expected 6 values"),
         (dict(gain_factors=[0.0] + [1.0] * 5), pvc.ControllerError, "`gain_factors`: q1 is 0; must be in (0, 100]"),
         (dict(kp=[1.0, 2.0]), pvc.InputError, "kp: expected 6 values"),
-        (dict(kv=np.nan), pvc.ControllerError, "`simulate.controller.kv`: q1 is NaN"),
+        (dict(kv=np.nan), pvc.ControllerError, "`kv`: q1 is NaN"),
         (dict(noise_std=(-1.0, 0.0)), pvc.ControllerError, "noise"),
         (dict(kinematics="ur5"), pvc.ControllerError, "`ur5` is not one of `irb140`, `none`"),
         (dict(t_max=0.0), pvc.ControllerError, "t_max"),
