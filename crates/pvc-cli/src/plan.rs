@@ -17,8 +17,9 @@ use crate::error::CliError;
 /// Before solving: the model the plan will carry, when `--plan` is given (a model a plan
 /// cannot carry is a located error naming it).
 pub fn prepare(spec: &Spec, plan: Option<&Path>) -> Result<Option<PlanModel>, CliError> {
-    let Some(file) = plan else { return Ok(None) };
-    crate::output::check_writable(file)?;
+    if plan.is_none() {
+        return Ok(None);
+    }
     Ok(Some(spec.plan_model()?))
 }
 
@@ -38,8 +39,7 @@ pub fn inspect(file: &Path, json: bool) -> Result<String, CliError> {
     use pvc_spec::plan::ReadPlanError;
     let bad = |message: String| CliError::Result { file: file.to_path_buf(), message };
     let (_, summary) = pvc_spec::plan::read_plan_file(file).map_err(|e| match e {
-        ReadPlanError::Read { file, source } => CliError::Read { what: "plan file", file, source },
-        ReadPlanError::TooLarge { size, limit, .. } => bad(format!("{size} bytes; a plan file has at most {limit}")),
+        ReadPlanError::Read(e) => CliError::Io(e),
         ReadPlanError::Invalid { error, .. } => bad(format!("invalid plan: {error}")),
     })?;
     if json {

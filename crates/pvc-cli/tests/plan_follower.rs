@@ -64,7 +64,7 @@ fn a_cli_plan_followed_reproduces_cli_simulate_bit_for_bit() {
         time_optimal: result["time_optimal"].as_f64().unwrap(),
     };
     let mut reference: Vec<StepRecord> = Vec::new();
-    let metrics = setup.run(&spec.path.path, &nominal, &mut |r: &StepRecord| reference.push(*r), &mut |_| {});
+    let metrics = setup.run(&spec.path.path, &nominal, &mut |r: &StepRecord| reference.push(*r), &mut |_| true);
     let metrics = metrics.unwrap();
     assert!(metrics.reached_end(), "{metrics:?}");
     assert_eq!(summary["steps"].as_u64(), Some(metrics.steps), "the reference is the CLI's run");

@@ -11,13 +11,13 @@ pub enum ModelError {
     #[error("{what}: expected {expected} values (one per joint), got {found}")]
     Length { what: &'static str, expected: usize, found: usize },
     /// A NaN or infinite parameter.
-    #[error("{what} of joint {joint} is not finite ({value})")]
+    #[error("{what} of q{} is not finite ({value})", joint + 1)]
     NonFinite { what: &'static str, joint: usize, value: f64 },
     /// A lower bound not strictly below its upper bound.
-    #[error("joint {joint}: lower bound {lo} is not below upper bound {hi}")]
+    #[error("q{}: lower bound {lo} is not below upper bound {hi}", joint + 1)]
     BoundsOrder { joint: usize, lo: f64, hi: f64 },
     /// A limit or gain that must be positive is not.
-    #[error("{what} of joint {joint} must be positive, got {value}")]
+    #[error("{what} of q{} must be positive, got {value}", joint + 1)]
     NotPositive { what: &'static str, joint: usize, value: f64 },
     /// A matrix of the wrong shape.
     #[error("{what}: expected a {expected}×{expected} matrix, got {rows}×{cols}")]
@@ -43,10 +43,10 @@ pub enum SolveError {
     #[error("path is not finite at s = {s}")]
     PathNonFinite { s: f64 },
     /// A row with a non-finite coefficient or bound, or with `lo ≥ hi`.
-    #[error("bad row at s = {s} (grid index {index}), {label:?}: {reason}")]
+    #[error("bad row at s = {s} (grid index {index}), {label}: {reason}")]
     BadRow { s: f64, index: usize, label: RowLabel, reason: String },
     /// No speed profile satisfies the constraints: where, which row, why.
-    #[error("infeasible at s = {s} (grid index {index}), {label:?}: {reason}")]
+    #[error("infeasible at s = {s} (grid index {index}), {}: {reason}", label.map_or("the constraints".into(), |l| l.to_string()))]
     Infeasible { s: f64, index: usize, label: Option<RowLabel>, reason: String },
     /// Nothing limits the speed near this point: the minimum time is not attained.
     #[error("unbounded: nothing limits the speed at s = {s} (grid index {index})")]
@@ -58,7 +58,7 @@ pub enum SolveError {
     #[error("Clarabel rejected the problem data: {0}")]
     SolverSetup(String),
     /// The solver ended but the exact constraints do not hold at a collocation point.
-    #[error("solution violates {label:?} at s = {s} (grid index {index}) by {violation:e} of the bound")]
+    #[error("solution violates {label} at s = {s} (grid index {index}) by {violation:e} of the bound")]
     Violated { s: f64, index: usize, label: RowLabel, violation: f64 },
     /// The chosen backend cannot solve this problem.
     #[error("backend unavailable: {0}")]

@@ -85,3 +85,73 @@ pub fn guarded<T>(what: &str, f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
 pub fn input_err(msg: impl Into<String>) -> PyErr {
     InputError::new_err(msg.into())
 }
+
+/// Polls Python's signal handlers from a long Rust loop running without the GIL (inside
+/// `py.detach`): every [`SignalPoll::EVERY`] calls it takes the GIL for
+/// `Python::check_signals`, so Ctrl-C raises `KeyboardInterrupt` promptly instead of when
+/// the call returns. Use [`keep_going`](Self::keep_going) as the loop's condition, then
+/// [`result`](Self::result).
+#[derive(Default)]
+pub struct SignalPoll {
+    calls: u32,
+    raised: Option<PyErr>,
+}
+
+impl SignalPoll {
+    /// Calls between two checks: a simulated period costs about a microsecond, so a check
+    /// every 4096 periods is a few milliseconds apart.
+    pub const EVERY: u32 = 4096;
+
+    /// `false` once a signal handler raised (the loop should stop).
+    pub fn keep_going(&mut self) -> bool {
+        if self.raised.is_some() {
+            return false;
+        }
+        self.calls = self.calls.wrapping_add(1);
+        if self.calls.is_multiple_of(Self::EVERY) {
+            self.raised = Python::attach(|py| py.check_signals()).err();
+        }
+        self.raised.is_none()
+    }
+
+    /// `Err` with what the handler raised (`KeyboardInterrupt`), else `Ok(value)`.
+    pub fn result<T>(self, value: T) -> PyResult<T> {
+        match self.raised {
+            Some(e) => Err(e),
+            None => Ok(value),
+        }
+    }
+}
+
+/// Runs `work` (a long Rust call: a solve) on a worker thread while the calling thread, the
+/// GIL released between polls, runs Python's signal handlers every 50 ms: Ctrl-C raises
+/// `KeyboardInterrupt` within about 50 ms instead of when the call returns. pvc-opt has no
+/// cancellation hook (yet), so an abandoned solve runs to its end in the background and its
+/// result is dropped; panics in `work` become `InternalError` (through [`guarded`]).
+pub fn interruptible<T: Send + 'static>(
+    py: Python<'_>,
+    what: &'static str,
+    work: impl FnOnce() -> PyResult<T> + Send + 'static,
+) -> PyResult<T> {
+    use std::sync::mpsc::{channel, RecvTimeoutError};
+    let (tx, rx) = channel();
+    std::thread::Builder::new()
+        .name(format!("pvc {what}"))
+        .spawn(move || {
+            let _ = tx.send(guarded(what, work));
+        })
+        .map_err(|e| PvcError::new_err(format!("cannot start a thread for {what}: {e}")))?;
+    let mut rx = rx;
+    loop {
+        // the receiver moves into the GIL-free closure and back (it is Send, not Sync)
+        let (received, back) = py.detach(move || (rx.recv_timeout(std::time::Duration::from_millis(50)), rx));
+        rx = back;
+        match received {
+            Ok(result) => return result,
+            Err(RecvTimeoutError::Timeout) => py.check_signals()?,
+            Err(RecvTimeoutError::Disconnected) => {
+                return Err(InternalError::new_err(format!("internal error in pvc while {what}: no result")))
+            }
+        }
+    }
+}

@@ -40,7 +40,7 @@ pub fn plan_bytes(result: &SolveResult) -> PyResult<Vec<u8>> {
 /// Writes `result`'s plan to `path` atomically (nothing is left behind on failure).
 pub fn write_plan(result: &SolveResult, path: &std::path::Path) -> PyResult<()> {
     let bytes = plan_bytes(result)?;
-    pvc_log::write_atomic(path, &bytes).map_err(|e| input_err(format!("write_plan {}: {e}", path.display())))
+    pvc_io::write_file(path, &bytes).map_err(|e| input_err(format!("write_plan: {e}")))
 }
 
 /// A checked plan file's header (see `_pvc.pyi`).

@@ -229,6 +229,9 @@ impl PyPvc {
     fn build(tables: Tables, settings: PvcSettings, dof: Option<usize>) -> PyResult<Self> {
         let tables = Box::new(tables);
         let profile = Profile::new(&tables.s, &tables.v1, &tables.v2).map_err(|e| input_err(profile_message(e)))?;
+        Checker::arguments()
+            .sfeps("sfeps", settings.sfeps, profile.s_range())
+            .map_err(|e| ControllerError::new_err(e.to_string()))?;
         // SAFETY: see the field comment on `profile`.
         let profile: Profile<'static> = unsafe { std::mem::transmute::<Profile<'_>, Profile<'static>>(profile) };
         let pvc = guarded("creating the PVC", || {
@@ -259,7 +262,12 @@ fn with_slice<R>(obj: &Bound<'_, PyAny>, name: &str, f: impl FnOnce(&[f64]) -> R
 impl PyPvc {
     #[new]
     #[pyo3(signature = (result, **settings))]
-    fn new(result: PyRef<'_, SolveResult>, settings: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+    fn new(result: &Bound<'_, PyAny>, settings: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let result = result.cast::<SolveResult>().map_err(|_| {
+            let kind = result.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+            input_err(format!("result: expected a pvc.Result (from pvc.solve), got {kind}"))
+        })?;
+        let result = result.borrow();
         let st = settings_from(settings, &[])?;
         let sol = &result.solution;
         let tables = Tables { s: sol.s.clone(), v1: sol.v1.clone(), v2: sol.v2.clone() };
@@ -320,9 +328,17 @@ impl PyPvc {
         self.pvc.reset();
     }
 
-    /// Sets the state `(σ, σ̇, γ)` (clamped to the admissible ranges by the PVC).
-    fn set_state(&mut self, sigma: f64, sigma_dot: f64, gamma: f64) {
+    /// Sets the state `(σ, σ̇, γ)`: finite numbers, `γ ∈ [0, 1]` (σ is clamped to the
+    /// path's range by the PVC). Raises InputError naming the argument otherwise.
+    fn set_state(&mut self, sigma: f64, sigma_dot: f64, gamma: f64) -> PyResult<()> {
+        crate::arrays::require_finite(&[sigma], "sigma")?;
+        crate::arrays::require_finite(&[sigma_dot], "sigma_dot")?;
+        crate::arrays::require_finite(&[gamma], "gamma")?;
+        if !(0.0..=1.0).contains(&gamma) {
+            return Err(crate::errors::input_err(format!("gamma: must be in [0, 1], got {}", pvc_io::Num(gamma))));
+        }
         self.pvc.set_state(sigma, sigma_dot, gamma);
+        Ok(())
     }
 
     /// Sets the speed override `κ ∈ [0, 1]` (clamped, NaN → 0), reached at the PVC's

@@ -60,7 +60,7 @@ pub fn simulate(
     models: Option<PyRef<'_, JointModels>>,
     gain_factors: Option<&Bound<'_, PyAny>>,
     noise_std: Option<(f64, f64)>,
-    seed: Option<u64>,
+    seed: Option<&Bound<'_, PyAny>>,
     kp: Option<&Bound<'_, PyAny>>,
     ki: Option<&Bound<'_, PyAny>>,
     kv: Option<&Bound<'_, PyAny>>,
@@ -87,6 +87,7 @@ pub fn simulate(
     if let Some((sq, sqd)) = noise_std {
         (p.noise_position, p.noise_velocity) = (Some(vec![sq]), Some(vec![sqd]));
     }
+    let seed: Option<u64> = crate::arrays::arg(seed, "seed", "an integer in [0, 2**64)")?;
     p.seed = seed.or(p.seed);
     spec.kinematics = match kinematics {
         Some("auto") => spec.kinematics.take(),
@@ -97,8 +98,11 @@ pub fn simulate(
     spec.settle_time = settle_time.or(spec.settle_time);
     let lowered = model_of(&result, models, n)?;
     let ck = Checker::arguments();
-    let setup = setup(&spec, &SimOverrides::default(), &lowered, n, &ck).map_err(controller_err)?;
+    let setup = setup(&spec, &SimOverrides::default(), &lowered, n, &ck).map_err(argument_err)?;
     let (path, sol) = (result.path.clone(), result.solution.clone());
+    ck.sfeps("sfeps", setup.pvc.sfeps, (sol.s[0], sol.s[sol.s.len() - 1])).map_err(argument_err)?;
+    let t_max = setup.t_max.unwrap_or_else(|| pvc_spec::simulate::default_t_max(sol.traversal_time));
+    ck.periods("t_max", t_max, setup.pvc.h, record).map_err(argument_err)?;
     let rec = py.detach(|| guarded("simulating", || run_loop(&path, &sol, &setup, record)))?;
     let inputs = setup.inputs.clone();
     Run::new(py, rec, setup, inputs, sol, result.spec.clone())
@@ -133,6 +137,21 @@ struct Recorded {
     metrics: RunMetrics,
 }
 
+/// A refused simulate argument, named as the Python keyword (`gain_factors`, not the problem
+/// format's `simulate.plant.gain_factor`).
+fn argument_err(e: pvc_spec::SpecError) -> PyErr {
+    let pvc_spec::SpecError::Argument { key, message } = &e else { return controller_err(e) };
+    let name = match key.as_str() {
+        "simulate.plant.gain_factor" => "gain_factors",
+        "simulate.plant.noise_position" | "simulate.plant.noise_velocity" => "noise_std",
+        k => k
+            .trim_start_matches("simulate.controller.")
+            .trim_start_matches("simulate.pvc.")
+            .trim_start_matches("simulate."),
+    };
+    ControllerError::new_err(format!("`{name}`: {message}"))
+}
+
 fn controller_err(e: impl std::fmt::Display) -> PyErr {
     ControllerError::new_err(e.to_string())
 }
@@ -140,12 +159,14 @@ fn controller_err(e: impl std::fmt::Display) -> PyErr {
 fn run_loop(path: &JointPath, sol: &Solution, setup: &SimSetup, record: bool) -> PyResult<Recorded> {
     let nominal = Nominal::of(sol);
     let mut records = Vec::new();
+    let mut signals = crate::errors::SignalPoll::default();
     let metrics = if record {
         let mut sink = |r: &StepRecord| records.push(*r);
-        setup.run(path, &nominal, &mut sink, &mut |_| {})
+        setup.run(path, &nominal, &mut sink, &mut |_| signals.keep_going())
     } else {
-        setup.run(path, &nominal, &mut NullSink, &mut |_| {})
+        setup.run(path, &nominal, &mut NullSink, &mut |_| signals.keep_going())
     };
+    let metrics = signals.result(metrics)?;
     Ok(Recorded { records, metrics: metrics.map_err(controller_err)? })
 }
 

@@ -291,7 +291,7 @@ pub fn solve(
     py: Python<'_>,
     path: &Bound<'_, PyAny>,
     constraints: &Bound<'_, PyTuple>,
-    intervals: Option<i64>,
+    intervals: Option<&Bound<'_, PyAny>>,
     grid: Option<&Bound<'_, PyAny>>,
     s_dot_start: Option<f64>,
     s_dot_end: Option<f64>,
@@ -307,7 +307,7 @@ pub fn solve(
     feasibility_tolerance: Option<f64>,
 ) -> PyResult<SolveResult> {
     let args = SettingArgs {
-        intervals,
+        intervals: crate::arrays::arg(intervals, "intervals", "an integer ≥ 2")?,
         smoothing,
         refinement,
         backend,
@@ -339,6 +339,10 @@ pub fn solve(
         return Err(input_err("solve: give at least one constraint (a model or a limit)"));
     }
     let settings = args.apply(SolveSettings::default())?;
+    let ck = pvc_spec::check::Checker::arguments();
+    for (name, v) in [("s_dot_start", s_dot_start), ("s_dot_end", s_dot_end)] {
+        ck.optional(name, v, |x| x >= 0.0, "≥ 0 1/s").map_err(|e| input_err(e.to_string()))?;
+    }
     let grid = match (grid, intervals) {
         (Some(_), Some(_)) => return Err(input_err("solve: give either intervals or grid, not both")),
         (Some(g), None) => Some(grid_arg(g)?),
@@ -350,14 +354,12 @@ pub fn solve(
     for c in &cs {
         problem = problem.with_shared(c.clone());
     }
-    let solution = py.detach(|| {
-        guarded("solving", || {
-            match &grid {
-                Some(s) => pvc_opt::solve_on_grid(&problem, s, &settings),
-                None => pvc_opt::solve(&problem, &settings),
-            }
-            .map_err(solve_err)
-        })
+    let solution = crate::errors::interruptible(py, "solving", move || {
+        match &grid {
+            Some(s) => pvc_opt::solve_on_grid(&problem, s, &settings),
+            None => pvc_opt::solve(&problem, &settings),
+        }
+        .map_err(solve_err)
     })?;
     let mut result = SolveResult::new(py, solution, path, cs)?;
     result.joint_models = joint_models;
@@ -368,7 +370,10 @@ pub fn solve(
 /// with the given ones replaced).
 fn solve_problem(py: Python<'_>, spec: &Arc<Spec>, args: &SettingArgs<'_, '_>) -> PyResult<SolveResult> {
     let settings = args.apply(spec.settings)?;
-    let solution = py.detach(|| guarded("solving", || pvc_opt::solve(&spec.problem, &settings).map_err(solve_err)))?;
+    let problem = spec.clone();
+    let solution = crate::errors::interruptible(py, "solving", move || {
+        pvc_opt::solve(&problem.problem, &settings).map_err(solve_err)
+    })?;
     let path = Arc::new(spec.path.path.clone());
     let mut result = SolveResult::new(py, solution, path, spec.lowered.constraints.clone())?;
     result.spec = Some(spec.clone());

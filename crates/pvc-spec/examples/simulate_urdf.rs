@@ -29,7 +29,7 @@ fn log_run(spec: &Spec, solution: &Solution, file: &Path) -> Result<(), Error> {
     let (lo, hi) = (&setup.inputs.min, &setup.inputs.max);
     let mut rec = Recorder::new(Some(&mut log), nominal.points(), lo, hi, |r: &StepRecord| scene.record(r));
     rec.started(nominal.traversal_time, nominal.t_star(), &setup.pvc);
-    let m = setup.run(&spec.path.path, &nominal, &mut rec, &mut |_| {})?;
+    let m = setup.run(&spec.path.path, &nominal, &mut rec, &mut |_| true)?;
     let failure = rec.end(&m, nominal.t_star(), nominal.sf(), setup.time_limit(&nominal));
     let (_, limiting, error) = rec.into_parts();
     if let Some(e) = error {

@@ -47,9 +47,6 @@ pub use user_rows::UserRows;
 use check::Checker;
 use locate::Locator;
 
-/// Largest problem file read (bytes).
-pub const MAX_FILE_BYTES: u64 = 16 << 20;
-
 /// A problem file read, validated and lowered.
 #[derive(Clone)]
 pub struct Spec {
@@ -80,19 +77,7 @@ impl Spec {
     /// Reads, validates and lowers the problem file `file` (and the CSV files it names,
     /// relative to its directory).
     pub fn load(file: &Path) -> Result<Self, SpecError> {
-        let read = |source| SpecError::Read { what: "problem file", file: file.to_path_buf(), source };
-        let size = std::fs::metadata(file).map_err(read)?.len();
-        if size > MAX_FILE_BYTES {
-            let message = format!("{size} bytes; a problem file has at most {MAX_FILE_BYTES}");
-            return Err(SpecError::Invalid {
-                file: file.to_path_buf(),
-                line: 1,
-                column: 1,
-                key: String::new(),
-                message,
-            });
-        }
-        let text = error::read_text(file, "problem file")?;
+        let text = pvc_io::read_text(file, "problem file", pvc_io::limits::MAX_TEXT_BYTES)?;
         Self::parse(&text, file)
     }
 
@@ -123,6 +108,12 @@ impl Spec {
     /// The problem's `name`, else its file.
     pub fn name(&self) -> String {
         self.tables.name.clone().unwrap_or_else(|| self.file.display().to_string())
+    }
+
+    /// The files the problem names (a path recording, user rows, …), resolved: inputs of a
+    /// run as much as the problem file, which no output may replace.
+    pub fn input_files(&self) -> Vec<PathBuf> {
+        self.locator.named_files()
     }
 
     /// Joints of the path.
@@ -172,13 +163,19 @@ impl Spec {
         sink: &mut S,
     ) -> Result<pvc_core::closed_loop::RunMetrics, simulate::SimulateError> {
         let setup = self.simulation(&SimOverrides::default())?;
-        Ok(setup.run(&self.path.path, &Nominal::of(solution), sink, &mut |_| {})?)
+        Ok(setup.run(&self.path.path, &Nominal::of(solution), sink, &mut |_| true)?)
     }
 
     /// The closed loop's parts from `[simulate]`, with `overrides` applied.
     pub fn simulation(&self, overrides: &SimOverrides) -> Result<SimSetup, SpecError> {
         let ck = Checker::new(&self.locator);
-        simulate::setup(&self.tables.simulate, overrides, &self.lowered, self.dof(), &ck)
+        let setup = simulate::setup(&self.tables.simulate, overrides, &self.lowered, self.dof(), &ck)?;
+        ck.sfeps("simulate.pvc.sfeps", setup.pvc.sfeps, pvc_core::path::PathEval::s_range(&self.path.path))?;
+        if let Some(t) = setup.t_max {
+            let rule = format!("≥ h = {} s (at least one period)", pvc_io::Num(setup.pvc.h));
+            ck.scalar("simulate.t_max", t, |x| x >= setup.pvc.h, &rule)?;
+        }
+        Ok(setup)
     }
 }
 

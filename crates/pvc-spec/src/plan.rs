@@ -129,24 +129,9 @@ pub fn max_plan_bytes() -> u64 {
 /// Why a plan file could not be read.
 #[derive(Debug, thiserror::Error)]
 pub enum ReadPlanError {
-    /// The file could not be read.
-    #[error("cannot read plan file {}: {source}", file.display())]
-    Read {
-        /// The file.
-        file: std::path::PathBuf,
-        /// The underlying error.
-        source: std::io::Error,
-    },
-    /// Larger than any plan can be.
-    #[error("plan file {}: {size} bytes; a plan file has at most {limit} (docs/plan-format.md)", file.display())]
-    TooLarge {
-        /// The file.
-        file: std::path::PathBuf,
-        /// Its size (bytes).
-        size: u64,
-        /// [`max_plan_bytes`].
-        limit: u64,
-    },
+    /// The file could not be read, or is larger than any plan can be ([`max_plan_bytes`]).
+    #[error(transparent)]
+    Read(#[from] pvc_io::IoError),
     /// Refused by pvc-core's loader (corrupted, truncated, wrong version, bad value).
     #[error("plan file {}: invalid plan: {error}", file.display())]
     Invalid {
@@ -160,13 +145,7 @@ pub enum ReadPlanError {
 /// Reads `file` (size checked before reading) and validates it with pvc-core's loader;
 /// returns the bytes and the plan's header.
 pub fn read_plan_file(file: &std::path::Path) -> Result<(Vec<u8>, pvc_core::plan::PlanSummary), ReadPlanError> {
-    let read = |source| ReadPlanError::Read { file: file.to_path_buf(), source };
-    let size = std::fs::metadata(file).map_err(read)?.len();
-    let limit = max_plan_bytes();
-    if size > limit {
-        return Err(ReadPlanError::TooLarge { file: file.to_path_buf(), size, limit });
-    }
-    let bytes = std::fs::read(file).map_err(read)?;
+    let bytes = pvc_io::read_bytes(file, "plan file", max_plan_bytes())?;
     let summary = pvc_core::plan::Plan::parse(&bytes)
         .map_err(|error| ReadPlanError::Invalid { file: file.to_path_buf(), error })?
         .summary();
@@ -189,7 +168,10 @@ mod tests {
         let file = tempfile::NamedTempFile::new().unwrap();
         file.as_file().set_len(max_plan_bytes() + 1).unwrap(); // sparse: nothing is written
         let e = read_plan_file(file.path()).unwrap_err();
-        assert!(matches!(e, ReadPlanError::TooLarge { size, .. } if size == max_plan_bytes() + 1), "{e}");
+        assert!(
+            matches!(&e, ReadPlanError::Read(pvc_io::IoError::TooLarge { limit, .. }) if *limit == max_plan_bytes()),
+            "{e}"
+        );
     }
 
     #[test]

@@ -8,9 +8,9 @@ use crate::check::Checker;
 use crate::error::SpecError;
 use crate::schema::{GridSpec, RefinementSpec, SmoothingSpec, SolverSpec};
 
-/// Most grid intervals a problem may ask for, before or after refinement (memory: about
-/// 1 kB per interval and constraint row).
-pub const MAX_INTERVALS: usize = 10_000_000;
+/// Most grid intervals a problem may ask for, before or after refinement: pvc-io's
+/// documented limit (docs/robustness.md has the measurement behind it).
+pub use pvc_io::limits::MAX_INTERVALS;
 
 /// Largest `dense_factor` (the check evaluates every row `N × dense_factor` times).
 pub const MAX_DENSE_FACTOR: usize = 10_000;
@@ -91,7 +91,8 @@ fn solver_keys(solver: &SolverSpec, s: &mut SolveSettings, ck: &Checker<'_>) -> 
 fn smoothing_settings(sm: &SmoothingSpec, ck: &Checker<'_>) -> Result<SmoothingSettings, SpecError> {
     let mut out = SmoothingSettings::default();
     if let Some(x) = sm.time_slack {
-        ck.scalar("smoothing.time_slack", x, |x| x > 0.0, "> 0")?;
+        // T ≤ (1 + slack)·T*: more than doubling the time is not smoothing a minimum-time profile
+        ck.scalar("smoothing.time_slack", x, |x| x > 0.0 && x <= 1.0, "in (0, 1] (at most T = 2·T*)")?;
         out.epsilon = x;
     }
     if let Some(x) = sm.weight_acceleration {

@@ -19,15 +19,16 @@ use pvc_log::NominalPoint;
 use pvc_opt::trajectory::TimeLaw;
 use pvc_opt::Solution;
 
-use crate::check::Checker;
+use crate::check::{Checker, MAX_GAIN, MAX_PVC_GAIN};
 use crate::constraints::{Dynamics, Inputs, Lowered};
 use crate::error::SpecError;
 use crate::path::JointPath;
 use crate::schema::{PvcSpec, SimulateSpec};
 use crate::simulate_plants::{drive, run_model, run_robot, JointPlantSetup, LoopParts, PlantSetup};
+use pvc_io::limits::{MAX_SAMPLE_TIME, MIN_SAMPLE_TIME};
 
 /// Most control periods a run may take (`t_max / h`), against runs that would never end.
-pub const MAX_PERIODS: f64 = 5e7;
+pub const MAX_PERIODS: f64 = pvc_io::limits::MAX_PERIODS as f64;
 
 /// The plant's gain factor where none is given: the exact model.
 pub const DEFAULT_GAIN_FACTOR: f64 = 1.0;
@@ -222,13 +223,16 @@ pub fn setup(
     let kp = ck.per_joint("simulate.controller.kp", c.kp.as_deref(), n, |j| default_pid(j).kp)?;
     let ki = ck.per_joint("simulate.controller.ki", c.ki.as_deref(), n, |j| default_pid(j).ki)?;
     let kv = ck.per_joint("simulate.controller.kv", c.kv.as_deref(), n, |j| default_pid(j).kv)?;
+    for (key, v) in [("kp", &kp), ("ki", &ki), ("kv", &kv)] {
+        ck.each(&format!("simulate.controller.{key}"), v, |x| (0.0..=MAX_GAIN).contains(&x), "in [0, 1e9]")?;
+    }
     let pid = (0..n).map(|j| PidGains { kp: kp[j], ki: ki[j], kv: kv[j] }).collect();
     let kinematics = kinematics(&spec, &plant, n, ck)?;
     ck.optional("simulate.t_max", spec.t_max, |x| x > 0.0, "> 0 s")?;
     ck.optional("simulate.settle_time", spec.settle_time, |x| x >= 0.0, "≥ 0 s")?;
     let pvc = pvc_settings(&spec.pvc, "simulate.pvc.", ck)?;
     if let Some(t) = spec.t_max {
-        periods(t, pvc.h, ck)?;
+        ck.periods("simulate.t_max", t, pvc.h, false)?;
     }
     Ok(SimSetup {
         pvc,
@@ -240,14 +244,6 @@ pub fn setup(
         t_max: spec.t_max,
         settle_time: spec.settle_time.unwrap_or(LoopSettings::default().settle_time),
     })
-}
-
-fn periods(t_max: f64, h: f64, ck: &Checker<'_>) -> Result<(), SpecError> {
-    if t_max / h > MAX_PERIODS {
-        let m = format!("{t_max} s at h = {h} s is {:.3e} periods, more than {MAX_PERIODS:e}", t_max / h);
-        return Err(ck.error("simulate.t_max", m));
-    }
-    Ok(())
 }
 
 /// `K`, `T` of the model when it has the joint-model form: joint models, or a diagonal linear
@@ -318,9 +314,9 @@ pub fn pvc_settings(spec: &PvcSpec, prefix: &str, ck: &Checker<'_>) -> Result<Pv
         }
         Ok::<(), SpecError>(())
     };
-    number("h", spec.h, |x| x > 0.0 && x <= 1.0, "in (0, 1] s", &mut s.h)?;
-    number("alpha", spec.alpha, |x| x >= 0.0, "≥ 0", &mut s.alpha)?;
-    number("k", spec.k, |x| x >= 0.0, "≥ 0", &mut s.k)?;
+    number("h", spec.h, |x| (MIN_SAMPLE_TIME..=MAX_SAMPLE_TIME).contains(&x), "in [1e-6, 0.1] s", &mut s.h)?;
+    number("alpha", spec.alpha, |x| (0.0..=MAX_PVC_GAIN).contains(&x), "in [0, 1e6]", &mut s.alpha)?;
+    number("k", spec.k, |x| (0.0..=MAX_PVC_GAIN).contains(&x), "in [0, 1e6]", &mut s.k)?;
     number("sfeps", spec.sfeps, |x| x >= 0.0, "≥ 0", &mut s.sfeps)?;
     number("beta1_tolerance", spec.beta1_tolerance, |x| x >= 0.0, "≥ 0", &mut s.beta1_tolerance)?;
     number("stall_speed", spec.stall_speed, |x| x >= 0.0, "≥ 0 1/s", &mut s.stall_speed)?;
@@ -363,13 +359,14 @@ impl SimSetup {
 
     /// Runs the closed loop PVC → controller → plant of the model (see
     /// [`crate::simulate_plants`]) from rest at `f(s0)`, each period handed to `sink`;
-    /// `progress(σ)` after each period. Returns the run's metrics.
+    /// `progress(σ)` after each period, which returns `false` to stop the run there (an
+    /// interruption). Returns the run's metrics (of what ran).
     pub fn run<S: Sink>(
         &self,
         path: &JointPath,
         nominal: &Nominal<'_>,
         sink: &mut S,
-        progress: &mut dyn FnMut(f64),
+        progress: &mut dyn FnMut(f64) -> bool,
     ) -> Result<RunMetrics, SetupError> {
         let t_max = self.time_limit(nominal);
         if t_max / self.pvc.h > MAX_PERIODS {
@@ -407,7 +404,7 @@ impl SimSetup {
         kinematics: Option<Irb140>,
         settings: LoopSettings,
         sink: &mut S,
-        progress: &mut dyn FnMut(f64),
+        progress: &mut dyn FnMut(f64) -> bool,
     ) -> Result<RunMetrics, SetupError> {
         let err = |e: &dyn std::fmt::Display| SetupError(e.to_string());
         let n = path.dof();

@@ -26,7 +26,7 @@ use pvc_opt::models::AccelerationLimits;
 use pvc_opt::robot::RobotModel;
 use pvc_opt::sim_models::{joint_limits_loop, linear_loop, NoiseSpec, SimOptions};
 
-use crate::check::Checker;
+use crate::check::{gain_factor_ok, Checker, GAIN_FACTOR_RULE};
 use crate::constraints::{Dynamics, Inputs, Lowered};
 use crate::error::SpecError;
 use crate::schema::SimulateSpec;
@@ -175,18 +175,16 @@ fn gain_factors(spec: &SimulateSpec, o: &SimOverrides, n: usize, ck: &Checker<'_
     let mut gain_factor = ck.per_joint(key, spec.plant.gain_factor.as_deref(), n, |_| DEFAULT_GAIN_FACTOR)?;
     for &(j, f) in &o.gain_factors {
         if j == 0 || j > n {
-            return Err(ck.error(key, format!("joint {j} does not exist (q1…q{n})")));
+            return Err(ck.error(key, format!("q{j} does not exist; the path has q1…q{n}")));
         }
         gain_factor[j - 1] = f;
     }
-    if let Some(j) = gain_factor.iter().position(|&f| f <= 0.0) {
-        return Err(ck.error(key, format!("q{}: factor must be > 0", j + 1)));
-    }
+    ck.each(key, &gain_factor, gain_factor_ok, GAIN_FACTOR_RULE)?;
     Ok(gain_factor)
 }
 
 fn mass_factor(spec: &SimulateSpec, ck: &Checker<'_>) -> Result<f64, SpecError> {
-    ck.optional("simulate.plant.mass_factor", spec.plant.mass_factor, |x| x > 0.0, "> 0")?;
+    ck.optional("simulate.plant.mass_factor", spec.plant.mass_factor, gain_factor_ok, GAIN_FACTOR_RULE)?;
     Ok(spec.plant.mass_factor.unwrap_or(RobotErrors::default().mass_factor))
 }
 
@@ -250,11 +248,11 @@ fn err(e: impl std::fmt::Display) -> SetupError {
     SetupError(e.to_string())
 }
 
-/// Runs `cl` to its end, `progress(σ)` after each period.
+/// Runs `cl` to its end, `progress(σ)` after each period; stops early when it returns `false`.
 pub(crate) fn drive<P, C, G, K, S>(
     mut cl: ClosedLoop<'_, P, C, G, K>,
     sink: &mut S,
-    progress: &mut dyn FnMut(f64),
+    progress: &mut dyn FnMut(f64) -> bool,
 ) -> RunMetrics
 where
     P: HintedPath,
@@ -265,7 +263,9 @@ where
 {
     while !cl.done() {
         cl.step(sink);
-        progress(cl.pvc().sigma());
+        if !progress(cl.pvc().sigma()) {
+            break;
+        }
     }
     *cl.metrics()
 }
@@ -276,7 +276,7 @@ pub(crate) fn run_model<P: HintedPath, K: ForwardKinematics, S: Sink>(
     parts: LoopParts<'_, '_, P>,
     kinematics: Option<K>,
     sink: &mut S,
-    progress: &mut dyn FnMut(f64),
+    progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<RunMetrics, SetupError> {
     let LoopParts { path, profile, pvc, inputs, bandwidth, settings } = parts;
     let tau = (inputs.min.as_slice(), inputs.max.as_slice());
@@ -307,7 +307,7 @@ pub(crate) fn run_robot<P: HintedPath, S: Sink>(
     parts: LoopParts<'_, '_, P>,
     tool_error: bool,
     sink: &mut S,
-    progress: &mut dyn FnMut(f64),
+    progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<RunMetrics, SetupError> {
     let PlantSetup::Robot { model, errors, substeps, noise } = plant else {
         return Err(SetupError("not a URDF robot".into()));
