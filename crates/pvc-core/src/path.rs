@@ -15,6 +15,12 @@ pub trait PathEval {
     /// Writes `f(s)`, `f'(s)`, `f''(s)` (each of length [`dof`](Self::dof)). Outside
     /// `[s0, sf]` implementations clamp `s` to the interval.
     fn eval(&self, s: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]);
+    /// The parameters in `[s0, sf]`, increasing, where the path's derivatives may jump (the
+    /// knots of a spline, ends included): the optimiser puts a grid node on each. Empty (the
+    /// default) for a path smooth on the whole range.
+    fn breakpoints(&self) -> &[f64] {
+        &[]
+    }
 }
 
 /// A piecewise cubic over breakpoints `s_0 < … < s_m`, borrowed from the caller.

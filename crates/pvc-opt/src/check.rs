@@ -2,7 +2,7 @@
 //! grid `dense_factor`× denser, as violations relative to the bound. Never assumed.
 
 use crate::problem::Problem;
-use crate::rows::{GridRows, PathPoint, Row, RowLabel};
+use crate::rows::{GridRows, Row, RowLabel, RowSampler};
 use crate::solution::ConstraintCheck;
 
 /// Largest violation at the collocation points: node `k` with `(a_k, b_k)` and node `k+1`
@@ -43,9 +43,8 @@ pub(crate) fn dense_by_interval(
     a: &[f64],
     factor: usize,
 ) -> Vec<(f64, Option<(f64, RowLabel)>)> {
-    let path = problem.path();
-    let n = path.dof();
-    let (mut q, mut dq, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let constraints = problem.constraint_refs();
+    let mut sampler = RowSampler::new(problem.path(), &constraints);
     let mut out: Vec<Row> = Vec::new();
     let mut per_interval = Vec::with_capacity(a.len());
     for k in 0..a.len() {
@@ -54,12 +53,8 @@ pub(crate) fn dense_by_interval(
             let t = i as f64 / factor as f64;
             let sk = s[k] + t * (s[k + 1] - s[k]);
             let bk = b[k] + t * (b[k + 1] - b[k]);
-            path.eval(sk, &mut q, &mut dq, &mut ddq);
             out.clear();
-            let point = PathPoint { s: sk, q: &q, dq: &dq, ddq: &ddq };
-            for c in problem.constraints() {
-                c.rows(&point, &mut out);
-            }
+            sampler.rows_at(sk, &mut out);
             for r in &out {
                 // a path or model turning non-finite between nodes counts as violated
                 let v = r.relative_violation(a[k], bk);

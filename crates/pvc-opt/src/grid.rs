@@ -1,25 +1,22 @@
-//! Grids for [`crate::solve`]: the uniform grid, and refinement driven by the dense check.
+//! Grids for [`crate::solve`]: the uniform grid, and refinement driven by the dense check
+//! (the first grid of a solve is built from the path, [`crate::path_grid`]).
 //!
 //! The discretisation of [`crate::rows`] holds every row exactly at both ends of every
 //! interval, with `b` linear in `s` and `a` constant inside it; between the nodes the rows
 //! are re-evaluated from the path, whose `f'`, `f''` vary. Where the path bends sharply
 //! (large, fast-changing `f''`, e.g. where an operator stopped and turned during lead-through)
-//! a uniform grid that is fine elsewhere breaks the limits between the nodes by tens of
-//! percent. Refinement splits exactly the intervals whose dense-check violation exceeds a
-//! target and solves again on the non-uniform grid, until the target holds or a cap is hit.
+//! a grid that is fine elsewhere breaks the limits between the nodes by tens of percent.
+//! Refinement splits exactly the intervals whose dense-check violation exceeds a target and
+//! solves again on the finer grid, until the target holds or a cap is hit; a target not met
+//! is the solution's status [`crate::SolveStatus::RefinementTargetMissed`].
 //!
 //! How many pieces: between two nodes where a row holds, its violation behaves like
-//! `h²·|row''|/8` where the row is smooth in `s`, but only like `h` across a point where it
-//! has a kink — a knot of a cubic spline, where `f'''` jumps and so does the slope of every
-//! row with an `f''` term (on the IRB140 lead-through path the worst intervals improve about
-//! linearly with `h`). So an interval violated by `v` is split into `⌈v/(MARK·target)⌉ + 1`
-//! equal pieces (at least 2, at most [`MAX_PIECES`]; [`MARK`] = 0.5 also splits intervals
-//! just below the target), its neighbours graded to pieces at most [`GRADING`] times longer;
-//! the next round catches what the estimate missed (the optimum moves when the grid changes).
-//! Measured on that path (thesis models, target 1e-3): from N = 200, 3 rounds to 1526
-//! intervals; from N = 1000, 3 rounds to 1562 (the `√(v/target)` estimate of smooth rows
-//! needed 4 rounds from N = 200; putting the spline's knots into the grid left 65 % at
-//! N = 200, so the kinks are not the main cause there).
+//! `h²·|row''|/8` where the row is smooth in `s` (inside a spline segment: the grid keeps
+//! every knot), so an interval violated by `v` is split into `⌈√(v/(MARK·target))⌉` equal
+//! pieces (at least 2, at most [`MAX_PIECES`]; [`MARK`] = 0.5 also splits intervals just
+//! below the target), its neighbours graded to pieces at most [`GRADING`] times longer; the
+//! next round catches what the estimate missed (the optimum moves when the grid changes, and
+//! across a knot of a user's grid the violation shrinks only like `h`).
 
 use crate::problem::Problem;
 
@@ -37,16 +34,17 @@ pub struct RefinementSettings {
     /// Largest admissible dense-check violation, relative to the bound (dimensionless).
     /// Default 1e-3 (0.1 % of the bound).
     pub target: f64,
-    /// Re-solves at most (each on a refined grid). Default 4.
+    /// Re-solves at most (each on a refined grid). Default 6.
     pub max_rounds: usize,
-    /// Intervals at most on a refined grid; the worst intervals are split first. Default
-    /// 20 000.
+    /// Intervals at most on a refined grid (and on the grid [`crate::solve`] builds from the
+    /// path, beyond its knots); the worst intervals are split first. Default 200 000 (a
+    /// 1000-waypoint random walk at 2 rad/s, 5 rad/s² needs about 63 000 for 1e-3).
     pub max_intervals: usize,
 }
 
 impl Default for RefinementSettings {
     fn default() -> Self {
-        Self { target: 1e-3, max_rounds: 4, max_intervals: 20_000 }
+        Self { target: 1e-3, max_rounds: 6, max_intervals: 200_000 }
     }
 }
 
@@ -114,13 +112,13 @@ pub fn interval_violations(problem: &Problem, s: &[f64], b: &[f64], a: &[f64], f
     crate::check::dense_by_interval(problem, s, b, a, factor).into_iter().map(|(v, _)| v).collect()
 }
 
-/// Pieces for an interval violated by `v` (relative) against `target`; 1 when
-/// `v ≤ MARK·target`.
+/// Pieces for an interval violated by `v` (relative) against `target`: `⌈√(v/(MARK·target))⌉`
+/// (the violation of smooth rows shrinks like `h²`), at least 2; 1 when `v ≤ MARK·target`.
 fn pieces(v: f64, target: f64) -> usize {
     if v <= MARK * target {
         return 1;
     }
-    let est = (v / (MARK * target)).ceil() + 1.0;
+    let est = (v / (MARK * target)).sqrt().ceil();
     if est.is_finite() {
         (est as usize).clamp(2, MAX_PIECES)
     } else {
@@ -194,23 +192,23 @@ mod tests {
     #[test]
     fn refine_splits_only_violated_intervals_and_keeps_the_nodes() {
         let s = [0.0, 0.25, 0.5, 1.0];
-        // 2e-3 against 0.5·1e-3: 4 + 1 = 5 pieces of 0.05; the others (≤ 0.5e-3) are not
-        // violated but graded to pieces at most 4× longer: ⌈0.25/0.2⌉ = 2 and ⌈0.5/0.2⌉ = 3
-        let r = refine(&s, &[0.0, 2e-3, 0.5e-3], 1e-3, 100).unwrap();
-        assert_eq!(r.len(), 2 + 5 + 3 + 1);
+        // 8e-3 against 0.5·1e-3: √16 = 4 pieces of 0.0625; the others (≤ 0.5e-3) are not
+        // violated but graded to pieces at most 4× longer: ⌈0.25/0.25⌉ = 1 and ⌈0.5/0.25⌉ = 2
+        let r = refine(&s, &[0.0, 8e-3, 0.5e-3], 1e-3, 100).unwrap();
+        assert_eq!(r.len(), 1 + 4 + 2 + 1);
         for x in s {
             assert!(r.contains(&x));
         }
         assert!(r.windows(2).all(|w| w[0] < w[1]));
-        assert!((r[1] - 0.125).abs() < 1e-15 && (r[3] - 0.3).abs() < 1e-15, "{r:?}");
+        assert!((r[2] - 0.3125).abs() < 1e-15 && (r[6] - 0.75).abs() < 1e-15, "{r:?}");
         assert_eq!(refine(&s, &[0.0, 0.5e-3, 0.0], 1e-3, 100), None);
     }
 
     #[test]
     fn grading_splits_the_neighbours_of_a_strongly_split_interval() {
         let s = [0.0, 1.0, 2.0, 3.0];
-        // the middle interval into 33 pieces (h = 1/33): its neighbours into ⌈33/4⌉ = 9
-        let r = refine(&s, &[0.0, 16e-3, 0.0], 1e-3, 1000).unwrap();
+        // the middle interval into ⌈√1088.8⌉ = 33 pieces (h = 1/33): its neighbours into ⌈33/4⌉ = 9
+        let r = refine(&s, &[0.0, 0.5444, 0.0], 1e-3, 1000).unwrap();
         assert_eq!(r.len(), 9 + 33 + 9 + 1);
         let h: Vec<f64> = r.windows(2).map(|w| w[1] - w[0]).collect();
         assert!(h.windows(2).all(|w| w[0] / w[1] <= GRADING + 1e-12 && w[1] / w[0] <= GRADING + 1e-12));
@@ -219,11 +217,11 @@ mod tests {
     #[test]
     fn refine_respects_the_interval_cap_worst_first() {
         let s = [0.0, 0.5, 1.0];
-        // 1.5e-3 wants 3 + 1 = 4 pieces (+3), 1e-3 wants 3 (+2): a cap of 5 admits only
-        // the worse one (ungraded: grading would exceed the cap)
-        let r = refine(&s, &[1e-3, 1.5e-3], 1e-3, 5).unwrap();
-        assert_eq!(r.len(), 6);
+        // 4.5e-3 wants √9 = 3 pieces (+2), 1e-3 wants ⌈√2⌉ = 2 (+1): a cap of 4 admits only
+        // the worse one
+        let r = refine(&s, &[1e-3, 4.5e-3], 1e-3, 4).unwrap();
+        assert_eq!(r.len(), 5);
         assert!(r[1] == 0.5, "the first interval is kept: {r:?}");
-        assert_eq!(refine(&s, &[1e-3, 1.5e-3], 1e-3, 2), None);
+        assert_eq!(refine(&s, &[1e-3, 4.5e-3], 1e-3, 2), None);
     }
 }

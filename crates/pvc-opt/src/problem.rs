@@ -95,8 +95,12 @@ impl Problem {
     /// Call after checking dimensions (`solve` does): a constraint for more joints than the
     /// path has sees NaN derivatives.
     pub fn grid_rows(&self, s: &[f64]) -> GridRows {
-        let cs: Vec<&dyn Constraint> = self.constraints.iter().map(|c| &**c).collect();
-        GridRows::build(&*self.path, &cs, s)
+        GridRows::build(&*self.path, &self.constraint_refs(), s)
+    }
+
+    /// The constraints, borrowed.
+    pub(crate) fn constraint_refs(&self) -> Vec<&dyn Constraint> {
+        self.constraints.iter().map(|c| &**c).collect()
     }
 }
 

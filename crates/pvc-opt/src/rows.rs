@@ -106,6 +106,31 @@ pub trait Constraint: Send + Sync {
     }
 }
 
+/// Evaluates the path and every constraint at single points, reusing its buffers.
+pub(crate) struct RowSampler<'a> {
+    path: &'a dyn PathEval,
+    constraints: &'a [&'a dyn Constraint],
+    q: Vec<f64>,
+    dq: Vec<f64>,
+    ddq: Vec<f64>,
+}
+
+impl<'a> RowSampler<'a> {
+    pub(crate) fn new(path: &'a dyn PathEval, constraints: &'a [&'a dyn Constraint]) -> Self {
+        let n = path.dof();
+        Self { path, constraints, q: vec![0.0; n], dq: vec![0.0; n], ddq: vec![0.0; n] }
+    }
+
+    /// Appends the rows of every constraint at `s` to `out`.
+    pub(crate) fn rows_at(&mut self, s: f64, out: &mut Vec<Row>) {
+        self.path.eval(s, &mut self.q, &mut self.dq, &mut self.ddq);
+        let point = PathPoint { s, q: &self.q, dq: &self.dq, ddq: &self.ddq };
+        for c in self.constraints {
+            c.rows(&point, out);
+        }
+    }
+}
+
 /// Rows of all constraints on a grid: what a backend consumes.
 #[derive(Clone, Debug)]
 pub struct GridRows {
@@ -143,20 +168,12 @@ impl GridRows {
 
     /// Evaluates every constraint on the grid `s` of `path`.
     pub fn build(path: &dyn PathEval, constraints: &[&dyn Constraint], s: &[f64]) -> Self {
-        let n = path.dof();
-        let (mut q, mut dq, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let rows_per_node: usize = constraints.iter().map(|c| c.num_rows()).sum();
         let mut rows = Vec::with_capacity(rows_per_node * s.len());
         let mut scratch = Vec::new();
-        let mut rows_at = |sk: f64, out: &mut Vec<Row>| {
-            path.eval(sk, &mut q, &mut dq, &mut ddq);
-            let point = PathPoint { s: sk, q: &q, dq: &dq, ddq: &ddq };
-            for c in constraints {
-                c.rows(&point, out);
-            }
-        };
+        let mut sampler = RowSampler::new(path, constraints);
         for &sk in s {
-            rows_at(sk, &mut rows);
+            sampler.rows_at(sk, &mut rows);
         }
         // the interval's end samples are its nodes: take their caps from the rows just built
         let cap_of =
@@ -169,7 +186,7 @@ impl GridRows {
             for i in 1..B_CAP_SAMPLES - 1 {
                 let t = i as f64 / (B_CAP_SAMPLES - 1) as f64;
                 scratch.clear();
-                rows_at(w[0] + t * (w[1] - w[0]), &mut scratch);
+                sampler.rows_at(w[0] + t * (w[1] - w[0]), &mut scratch);
                 cap = cap_of(&scratch, cap);
             }
             b_cap.push(cap);

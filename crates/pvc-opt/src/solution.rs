@@ -7,10 +7,14 @@ use pvc_core::profile::{Profile, ProfileError};
 
 use crate::rows::RowLabel;
 
-/// How Clarabel's interior-point method ended: every status of `clarabel::solver::SolverStatus`,
-/// so a caller can never mistake a failure for a result. A [`Solution`] only carries
-/// `Solved` or `AlmostSolved` (the latter when accepted by the settings and proven feasible
-/// by the check); the others arrive in `SolveError::Solver`.
+/// How a solve ended: every status of Clarabel's `clarabel::solver::SolverStatus`, so a caller
+/// can never mistake a failure for a result, and pvc's own two that qualify a returned profile.
+///
+/// A [`Solution`] carries `Solved`, `AlmostSolved` (accepted by the settings and proven
+/// feasible by the check), [`RefinementTargetMissed`](Self::RefinementTargetMissed) or
+/// [`OptimalityNotProven`](Self::OptimalityNotProven); the Clarabel failures arrive in
+/// `SolveError::Solver`. Only [`is_success`](Self::is_success) statuses mean "use this
+/// profile as it is".
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SolveStatus {
@@ -38,6 +42,22 @@ pub enum SolveStatus {
     InsufficientProgress,
     /// Stopped by a user callback.
     CallbackTerminated,
+    /// Error level: grid refinement stopped (rounds, interval cap or a failed re-solve)
+    /// with the dense-check violation above its target, so the limits are broken between the
+    /// nodes by up to `check.dense_max` of the bound. The profile holds at the nodes only.
+    RefinementTargetMissed,
+    /// Error level: the reachability backend, chosen explicitly, returned a feasible profile
+    /// whose proven optimality gap exceeds [`crate::solve::AUTO_GAP`]·T (see
+    /// [`Solution::optimality`]); the SOCP backend finds the optimum.
+    OptimalityNotProven,
+}
+
+impl SolveStatus {
+    /// True for `Solved` and `AlmostSolved`: the profile is what was asked for. False for
+    /// every failure and for the two qualified results.
+    pub fn is_success(self) -> bool {
+        matches!(self, Self::Solved | Self::AlmostSolved)
+    }
 }
 
 impl From<clarabel::solver::SolverStatus> for SolveStatus {
@@ -70,6 +90,21 @@ pub enum BackendUsed {
     Scp,
     /// The reachability sweep ([`crate::reach`]).
     Reachability,
+}
+
+/// What is proven about the optimality of a solution in its own discrete problem.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Optimality {
+    /// True when the profile is the optimum of the discrete problem: the interior-point
+    /// method's duality gap (Clarabel), or the reachability sweep's certificate (every node on
+    /// its envelope, within [`crate::reach::CERT_TOL`]).
+    pub certified: bool,
+    /// A lower bound of the optimal traversal time (s): the sweep's envelope `T(u)`, or `T`
+    /// itself for a conic solve; `None` where no bound is known (SCP, smoothing).
+    pub time_lower_bound: Option<f64>,
+    /// `traversal_time − time_lower_bound` (s, ≥ 0) where a bound is known: the profile is at
+    /// most this much slower than the optimum. 0 when certified.
+    pub gap_bound: Option<f64>,
 }
 
 /// Iteration counts of a solve.
@@ -126,8 +161,12 @@ pub struct Solution {
     pub dof: usize,
     /// Traversal time `T = Σ 2Δs_k / (√b_k + √b_{k+1})` in s.
     pub traversal_time: f64,
-    /// Clarabel's status of the last convex solve (`Solved`, or an accepted `AlmostSolved`).
+    /// How the solve ended ([`SolveStatus`]): `Solved`, an accepted `AlmostSolved` (Clarabel's
+    /// status of the last convex solve), or an error-level qualification
+    /// (`RefinementTargetMissed`, `OptimalityNotProven`); test [`SolveStatus::is_success`].
     pub status: SolveStatus,
+    /// The optimality certificate of the time-optimal stage and its gap bound.
+    pub optimality: Optimality,
     /// Which backend solved it.
     pub backend: BackendUsed,
     /// Iteration counts.

@@ -1,7 +1,7 @@
 //! `solve`: from a [`Problem`] to a checked [`Solution`].
 //!
-//! Steps: validate the settings, the models and the path; rows on a uniform grid (or the
-//! user's, [`solve_on_grid`]; [`crate::rows`] says which discretisation); located pre-checks
+//! Steps: validate the settings, the models and the path; rows on the grid built from the
+//! path ([`crate::path_grid`]; or the user's, [`solve_on_grid`]); [`crate::rows`] says which discretisation); located pre-checks
 //! (constant rows out of bounds, boundary speeds above the velocity limits, no admissible `a`
 //! at a fixed end); the backend; the optional smoothing stage; the check of the exact rows at
 //! the collocation points and on a `dense_factor`× denser grid; then, while the dense check
@@ -47,7 +47,7 @@ use crate::rows::{GridRows, RowLabel};
 use crate::scp;
 use crate::smooth;
 use crate::socp::{self, ClarabelOptions, Intervals, PrepareError, Stage};
-use crate::solution::{BackendUsed, Solution, SolveStatus, SolverIterations};
+use crate::solution::{BackendUsed, Optimality, Solution, SolveStatus, SolverIterations};
 
 /// Which backend solves the time-optimal stage.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -94,8 +94,11 @@ impl Default for SmoothingSettings {
 /// Settings of [`solve`]; every default is documented with its unit.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SolveSettings {
-    /// Number of grid intervals `N` (uniform in `s`), ≥ 1, before refinement adds intervals
-    /// where the dense check needs them. Default 1000.
+    /// The *minimum* number of grid intervals `N`, ≥ 1. [`solve`] builds its grid from the
+    /// path ([`crate::path_grid`]): every knot is a node, each segment gets its share of
+    /// `intervals` by length (at least one), and is split further where the limits need it
+    /// to hold `refinement.target` between the nodes; refinement then adds intervals where
+    /// the dense check still needs them. Ignored by [`solve_on_grid`]. Default 1000.
     pub intervals: usize,
     /// Backend of the time-optimal stage. Default [`Backend::Auto`].
     pub backend: Backend,
@@ -122,7 +125,8 @@ pub struct SolveSettings {
     /// to be returned (else `SolveError::Violated`). Default 1e-6.
     pub feasibility_tolerance: f64,
     /// Grid refinement driven by the dense check ([`crate::grid`]); `None` solves on the
-    /// given grid only. Default on: target 1e-3 of the bound, 4 rounds, 20 000 intervals.
+    /// given grid only. Default on: target 1e-3 of the bound, 6 rounds, 200 000 intervals.
+    /// [`solve`] also uses its target to build the first grid ([`crate::path_grid`]).
     pub refinement: Option<RefinementSettings>,
 }
 
@@ -144,14 +148,16 @@ impl Default for SolveSettings {
     }
 }
 
-/// Solves the problem on a uniform grid of `settings.intervals` intervals, refined where the
-/// dense check finds the limits broken between nodes (`settings.refinement`, on by default;
-/// see [`crate::grid`]); the result is checked (see [`Solution::check`]), never assumed.
+/// Solves the problem on the grid built from the path ([`crate::path_grid`]: every knot a
+/// node, at least `settings.intervals` intervals, more where the limits need them), refined
+/// where the dense check finds the limits broken between nodes (`settings.refinement`, on by
+/// default; see [`crate::grid`]); the result is checked (see [`Solution::check`]), never
+/// assumed. A refinement target not met is the status [`SolveStatus::RefinementTargetMissed`].
 pub fn solve(problem: &Problem, settings: &SolveSettings) -> Result<Solution, SolveError> {
     let start = Instant::now();
     validate_settings(settings)?;
     validate_problem(problem)?;
-    let s = grid(problem, settings.intervals)?;
+    let s = grid(problem, settings)?;
     solve_refined(problem, s, settings, start)
 }
 
@@ -208,6 +214,13 @@ fn solve_refined(
         report.rounds += 1;
         report.history.push(round(&sol));
     };
+    let missed = matches!(
+        report.outcome,
+        RefinementOutcome::MaxRounds | RefinementOutcome::MaxIntervals | RefinementOutcome::SolveFailed { .. }
+    );
+    if missed {
+        sol.status = SolveStatus::RefinementTargetMissed;
+    }
     sol.refinement = Some(report);
     sol.solve_time = start.elapsed();
     Ok(sol)
@@ -227,7 +240,7 @@ fn solve_fixed(problem: &Problem, s: &[f64], settings: &SolveSettings, start: In
         });
     }
     let mut it = SolverIterations { scp_converged: true, ..Default::default() };
-    let (mut b, status, backend) = time_optimal(&rows, b0, bn, settings, &mut it)?;
+    let (mut b, status, backend, optimality) = time_optimal(&rows, b0, bn, settings, &mut it)?;
     let time_optimal = traversal_time(s, &b);
     let mut status = status;
     if let Some(sm) = settings.smoothing {
@@ -237,7 +250,9 @@ fn solve_fixed(problem: &Problem, s: &[f64], settings: &SolveSettings, start: In
             status = st;
         }
     }
-    finish(problem, &rows, b, status, backend, it, time_optimal, settings, start)
+    let mut sol = finish(problem, &rows, b, status, backend, it, time_optimal, settings, start)?;
+    sol.optimality = optimality;
+    Ok(sol)
 }
 
 fn validate_settings(st: &SolveSettings) -> Result<(), SolveError> {
@@ -308,13 +323,18 @@ fn validate_problem(p: &Problem) -> Result<(f64, f64), SolveError> {
     Ok((sd0 * sd0, sdn * sdn))
 }
 
-/// Uniform grid on the path's range, the path finite at every node.
-fn grid(p: &Problem, n: usize) -> Result<Vec<f64>, SolveError> {
+/// The grid built from the path ([`crate::path_grid`]), the path finite at every node.
+fn grid(p: &Problem, st: &SolveSettings) -> Result<Vec<f64>, SolveError> {
     let (s0, sf) = p.path().s_range();
     if !(s0.is_finite() && sf.is_finite() && s0 < sf) {
         return Err(SolveError::PathNonFinite { s: if s0.is_finite() { sf } else { s0 } });
     }
-    let s = grid::uniform(s0, sf, n);
+    let s = crate::path_grid::from_path(
+        p,
+        st.intervals,
+        st.refinement.map(|r| r.target),
+        st.refinement.map_or(st.intervals, |r| r.max_intervals),
+    );
     path_finite_at(p, &s)?;
     Ok(s)
 }
@@ -566,7 +586,7 @@ fn time_optimal(
     bn: f64,
     st: &SolveSettings,
     it: &mut SolverIterations,
-) -> Result<(Vec<f64>, SolveStatus, BackendUsed), SolveError> {
+) -> Result<(Vec<f64>, SolveStatus, BackendUsed, Optimality), SolveError> {
     let has_d = rows.has_sqrt_terms();
     let try_reach = match st.backend {
         Backend::Reachability => true,
@@ -578,7 +598,17 @@ fn time_optimal(
             // Auto returns the discrete optimum: a sweep that may lie above it (non-monotone
             // stages, issue 6) by more than AUTO_GAP·T is finished by the SOCP
             Ok(r) if st.backend == Backend::Auto && r.optimality_gap_bound.is_some_and(|g| g > AUTO_GAP * r.time) => {}
-            Ok(r) => return Ok((r.b, SolveStatus::Solved, BackendUsed::Reachability)),
+            Ok(r) => {
+                let gap = r.optimality_gap_bound.unwrap_or(0.0);
+                let status =
+                    if gap > AUTO_GAP * r.time { SolveStatus::OptimalityNotProven } else { SolveStatus::Solved };
+                let optimality = Optimality {
+                    certified: r.optimality_gap_bound.is_none(),
+                    time_lower_bound: Some(r.time_lower_bound),
+                    gap_bound: Some(gap),
+                };
+                return Ok((r.b, status, BackendUsed::Reachability, optimality));
+            }
             Err(e @ reach::ReachError::Infeasible { .. }) => return Err(reach_infeasible(e)),
             Err(e) if st.backend == Backend::Reachability => return Err(SolveError::Reach(e)),
             Err(_) => {}
@@ -610,7 +640,9 @@ fn time_optimal(
     }
     let (b, status) =
         last.ok_or(SolveError::InvalidSettings { name: "scp_max_iterations", reason: "must be ≥ 1".into() })?;
-    Ok((b, status, if has_d { BackendUsed::Scp } else { BackendUsed::Socp }))
+    // a single SOCP is solved to Clarabel's duality gap; SCP stops at a stationary point
+    let optimality = Optimality { certified: !has_d, time_lower_bound: None, gap_bound: None };
+    Ok((b, status, if has_d { BackendUsed::Scp } else { BackendUsed::Socp }, optimality))
 }
 
 /// Relative optimality gap bound of the reachability sweep above which [`Backend::Auto`]
@@ -763,6 +795,7 @@ fn finish(
         tau_normalized,
         dof: problem.path().dof(),
         status,
+        optimality: Optimality { certified: false, time_lower_bound: None, gap_bound: None },
         backend,
         iterations,
         solve_time: start.elapsed(),

@@ -14,10 +14,10 @@ use std::sync::Arc;
 use pvc_opt::models::{AccelerationLimits, LinearDynamics, VelocityLimits};
 use pvc_opt::path::{CubicSpline, Line, SplineOptions};
 use pvc_opt::reach;
-use pvc_opt::solve::{solve, Backend, SolveSettings};
+use pvc_opt::solve::{solve_on_grid, Backend, SolveSettings};
 use pvc_opt::{BackendUsed, Problem, SolveError};
 
-/// Grid of `solve` (uniform on `[0, 1]`, last node exactly 1).
+/// The uniform grid on `[0, 1]` (last node exactly 1) both backends solve on.
 fn grid(n: usize) -> Vec<f64> {
     (0..=n).map(|k| if k == n { 1.0 } else { k as f64 / n as f64 }).collect()
 }
@@ -32,8 +32,8 @@ fn settings(n: usize, backend: Backend) -> SolveSettings {
 /// within `rel·T` plus the optimality gap bound the sweep reports. Returns the relative
 /// difference.
 fn agree(problem: &Problem, n: usize, rel: f64) -> f64 {
-    let socp = solve(problem, &settings(n, Backend::Socp)).expect("SOCP solves");
-    let sweep = solve(problem, &settings(n, Backend::Reachability)).expect("reachability solves");
+    let socp = solve_on_grid(problem, &grid(n), &settings(n, Backend::Socp)).expect("SOCP solves");
+    let sweep = solve_on_grid(problem, &grid(n), &settings(n, Backend::Reachability)).expect("reachability solves");
     assert_eq!(sweep.backend, BackendUsed::Reachability);
     for sol in [&socp, &sweep] {
         assert!(
@@ -134,7 +134,7 @@ fn random_problems_agree_or_are_both_infeasible() {
         let sd0 = if case % 2 == 0 { caps[0].sqrt() * rng.uniform(0.8, 1.0) } else { 0.0 };
         let sdn = if case % 4 == 1 { caps[n - 1].sqrt() * rng.uniform(0.8, 1.0) } else { 0.0 };
         let problem = Problem::new(path).with(vel).with(acc).boundary_speeds(sd0, sdn);
-        let socp = solve(&problem, &settings(n, Backend::Socp));
+        let socp = solve_on_grid(&problem, &grid(n), &settings(n, Backend::Socp));
         let direct = reach::solve(&problem.grid_rows(&grid(n)), sd0 * sd0, sdn * sdn);
         match (&socp, &direct) {
             (Ok(s), Ok(r)) => {

@@ -21,7 +21,7 @@ use pvc_opt::models::{JointModels, LinearDynamics};
 use pvc_opt::path::{CubicSpline, FitOptions, Line};
 use pvc_opt::reach;
 use pvc_opt::rows::{Constraint, PathPoint, Row, RowKind, RowLabel};
-use pvc_opt::solve::{solve, solve_on_grid, Backend, SolveSettings};
+use pvc_opt::solve::{solve_on_grid, Backend, SolveSettings};
 use pvc_opt::{BackendUsed, Problem, RefinementOutcome, RefinementSettings, Solution, SolveError};
 
 /// The recording of `examples/irb140_path.csv` (header `q1..q6`, rad, one sample a row).
@@ -39,6 +39,12 @@ fn irb140_spline() -> CubicSpline {
 /// The thesis models on the lead-through path.
 fn irb140_problem() -> Problem {
     Problem::new(Arc::new(irb140_spline())).with(JointModels::irb140())
+}
+
+/// The tests of this file start from the uniform grid of `settings.intervals` intervals on
+/// `[0, 1]` (the path's range), not from the grid `pvc_opt::solve` builds from the path.
+fn solve(problem: &Problem, settings: &SolveSettings) -> Result<Solution, SolveError> {
+    solve_on_grid(problem, &pvc_opt::grid::uniform(0.0, 1.0, settings.intervals), settings)
 }
 
 fn settings(n: usize, refinement: Option<RefinementSettings>) -> SolveSettings {

@@ -187,6 +187,10 @@ impl PathEval for CubicSpline {
     fn eval(&self, s: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]) {
         self.as_ref().eval(s, q, dq, ddq);
     }
+
+    fn breakpoints(&self) -> &[f64] {
+        &self.breaks
+    }
 }
 
 fn check_boundary(boundary: &Boundary, dof: usize) -> Result<(), PathError> {

@@ -17,7 +17,7 @@ use pvc_core::irb140::{self, Irb140Options};
 use pvc_core::pvc::{BoundsPolicy, Integrator, Interpolation, PvcSettings};
 use pvc_opt::models::JointModels;
 use pvc_opt::path::{CubicSpline, FitOptions};
-use pvc_opt::{solve, Problem, SmoothingSettings, Solution, SolveSettings};
+use pvc_opt::{solve_on_grid, Problem, SmoothingSettings, Solution, SolveSettings};
 
 /// The recording, row-major `n × 6` (rad).
 pub fn read_recording() -> Vec<f64> {
@@ -41,16 +41,18 @@ pub struct Setup {
     pub models: JointModels,
 }
 
-/// Fits the recording and solves both profiles on `intervals` grid intervals.
+/// Fits the recording and solves both profiles from the uniform grid of `intervals` intervals
+/// (refined by the dense check; the simulations were calibrated on these profiles).
 pub fn setup(intervals: usize) -> Setup {
     let samples = read_recording();
     let (path, _report) = CubicSpline::fit_recording(&samples, 6, &FitOptions::with_tolerance(1e-3)).expect("fit");
     let models = JointModels::irb140();
     let problem = Problem::new(Arc::new(path.clone())).with(models.clone());
     let base = SolveSettings { intervals, ..SolveSettings::default() };
-    let optimal = solve(&problem, &base).expect("time-optimal solve");
+    let uniform = pvc_opt::grid::uniform(0.0, 1.0, intervals);
+    let optimal = solve_on_grid(&problem, &uniform, &base).expect("time-optimal solve");
     let smooth_settings = SolveSettings { smoothing: Some(SmoothingSettings::default()), ..base };
-    let smooth = solve(&problem, &smooth_settings).expect("smoothed solve");
+    let smooth = solve_on_grid(&problem, &uniform, &smooth_settings).expect("smoothed solve");
     Setup { path, optimal, smooth, models }
 }
 
