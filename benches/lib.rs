@@ -202,3 +202,33 @@ mod tests {
         assert!(acc > 0.98, "largest |q̈|/q̈max = {acc}");
     }
 }
+
+/// A seeded random walk of `m` waypoints and [`WALK_DOF`] joints, steps uniform in
+/// `[−0.5, 0.5]` rad per joint (splitmix64), as a spline (chord length, not-a-knot), with
+/// joint velocity limits 2 rad/s and acceleration limits ±5 rad/s², rest to rest: the long
+/// path of issue 15 (a new user's first try on a recorded or planned path).
+pub fn random_walk_problem(m: usize, seed: u64) -> Problem {
+    let mut x = seed;
+    let mut uniform = || {
+        x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = x;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut q = [0.0; WALK_DOF];
+    let mut waypoints = Vec::with_capacity(m * WALK_DOF);
+    for _ in 0..m {
+        for qj in q.iter_mut() {
+            *qj += uniform() - 0.5;
+        }
+        waypoints.extend_from_slice(&q);
+    }
+    let path = CubicSpline::through_waypoints(&waypoints, WALK_DOF, &SplineOptions::default()).expect("a walk fits");
+    Problem::new(Arc::new(path))
+        .with(VelocityLimits::new(vec![2.0; WALK_DOF]).expect("positive"))
+        .with(AccelerationLimits::symmetric(vec![5.0; WALK_DOF]).expect("positive"))
+}
+
+/// Joints of [`random_walk_problem`].
+pub const WALK_DOF: usize = 3;

@@ -2,7 +2,10 @@
 //!
 //! - `socp_limits/N`: the 6-axis spline through 8 waypoints with joint velocity and
 //!   acceleration limits, `Backend::Socp` forced, N = 100, 1 000, 10 000 intervals;
-//! - `scp_thesis_models/1000`: the same path with the thesis's IRB140 joint models (SCP).
+//! - `scp_thesis_models/1000`: the same path with the thesis's IRB140 joint models (SCP);
+//! - `long_paths/M`: `pvc_opt::solve` with its defaults (grid from the path, refinement to
+//!   a dense check ≤ 1e-3, `Backend::Auto`) on seeded random walks of M = 8, 1 000, 10 000
+//!   waypoints (`pvc_benches::random_walk_problem`, issue 15).
 //!
 //! Each case is measured twice: in wall time (`wall/…`) and in CPU time of the benchmark
 //! thread (`cpu/…`, `pvc_benches::thread_cpu_ns`), which stays meaningful when
@@ -16,7 +19,7 @@ use std::time::Duration;
 
 use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use pvc_benches::{limits_problem, thesis_problem, thread_cpu_ns, SCP_INTERVALS, SOCP_INTERVALS};
+use pvc_benches::{limits_problem, random_walk_problem, thesis_problem, thread_cpu_ns, SCP_INTERVALS, SOCP_INTERVALS};
 use pvc_opt::problem::Problem;
 use pvc_opt::solve::{solve, Backend, SolveSettings};
 
@@ -135,9 +138,40 @@ fn scp_thesis_models<M: Measurement + 'static>(c: &mut Criterion<M>, prefix: &st
     group.finish();
 }
 
+/// Waypoint counts of the long-path benchmark (issue 15).
+const WALK_WAYPOINTS: [usize; 3] = [8, 1_000, 10_000];
+
+fn long_paths(c: &mut Criterion<WallTime>) {
+    let mut group = c.benchmark_group("wall/long_paths");
+    for m in WALK_WAYPOINTS {
+        let problem = random_walk_problem(m, 1);
+        let st = SolveSettings::default();
+        match solve(&problem, &st) {
+            Ok(sol) => eprintln!(
+                "long_paths/{m}: N = {}, T = {:.4} s, status {:?}, backend {:?}, rounds {}, dense {:.2e}, certified {}, gap {:?}, {:.1} ms",
+                sol.intervals(),
+                sol.traversal_time,
+                sol.status,
+                sol.backend,
+                sol.refinement.as_ref().map_or(0, |r| r.rounds),
+                sol.check.dense_max,
+                sol.optimality.certified,
+                sol.optimality.gap_bound,
+                sol.solve_time.as_secs_f64() * 1e3
+            ),
+            Err(e) => eprintln!("long_paths/{m}: solve failed (timed anyway): {e}"),
+        }
+        let samples = if m > 100 { 10 } else { 30 };
+        group.sample_size(samples).measurement_time(Duration::from_secs(5)).warm_up_time(Duration::from_secs(1));
+        group.bench_with_input(BenchmarkId::from_parameter(m), &st, |b, st| b.iter(|| solve(&problem, st)));
+    }
+    group.finish();
+}
+
 fn wall(c: &mut Criterion<WallTime>) {
     socp_limits(c, "wall", true);
     scp_thesis_models(c, "wall", true);
+    long_paths(c);
 }
 
 fn cpu(c: &mut Criterion<ThreadCpuTime>) {

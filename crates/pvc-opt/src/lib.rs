@@ -29,6 +29,7 @@
 mod check;
 pub mod error;
 pub mod grid;
+mod model_error;
 pub mod models;
 pub mod path;
 pub mod path_grid;

@@ -5,7 +5,7 @@
 //! (eq. 2.14). Every model here writes one row per joint at every path point; units are SI
 //! and radians (`s` dimensionless, `a` in 1/s², `b` in 1/s²).
 
-use crate::error::ModelError;
+use crate::model_error::ModelError;
 use crate::rows::{Constraint, PathPoint, Row, RowKind, RowLabel};
 
 fn check_len(what: &'static str, v: &[f64], n: usize) -> Result<(), ModelError> {
@@ -101,6 +101,10 @@ impl JointModels {
 }
 
 impl Constraint for JointModels {
+    fn validate(&self) -> Result<(), ModelError> {
+        JointModels::validate(self)
+    }
+
     fn num_rows(&self) -> usize {
         self.k.len()
     }
@@ -319,6 +323,10 @@ impl VelocityLimits {
 }
 
 impl Constraint for VelocityLimits {
+    fn validate(&self) -> Result<(), ModelError> {
+        VelocityLimits::validate(self)
+    }
+
     fn num_rows(&self) -> usize {
         self.qd_max.len()
     }
@@ -374,6 +382,10 @@ impl AccelerationLimits {
 }
 
 impl Constraint for AccelerationLimits {
+    fn validate(&self) -> Result<(), ModelError> {
+        AccelerationLimits::new(self.qdd_min.clone(), self.qdd_max.clone()).map(|_| ())
+    }
+
     fn num_rows(&self) -> usize {
         self.qdd_min.len().min(self.qdd_max.len())
     }

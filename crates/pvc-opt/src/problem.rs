@@ -3,13 +3,11 @@
 //! Built with a small builder: `Problem::new(path).with(model).with(limits)
 //! .boundary_speeds(0.0, 0.0)`. Nothing is evaluated until [`crate::solve::solve`].
 
-use std::any::Any;
 use std::sync::Arc;
 
 use pvc_core::path::PathEval;
 
-use crate::error::ModelError;
-use crate::models::{AccelerationLimits, JointModels, VelocityLimits};
+use crate::model_error::ModelError;
 use crate::rows::{Constraint, GridRows};
 
 /// A path, its constraints and boundary speeds `ṡ(s0)`, `ṡ(sf)` (1/s, rest by default).
@@ -41,20 +39,19 @@ impl Problem {
         Self { path, constraints: Vec::new(), sd_start: 0.0, sd_end: 0.0, invalid: None }
     }
 
-    /// Adds a constraint (model or limit). The library's own models are validated here; an
+    /// Adds a constraint (model or limit), checked by its [`Constraint::validate`]; an
     /// inconsistent one is reported by [`crate::solve::solve`] as `SolveError::Model`.
-    pub fn with(mut self, c: impl Constraint + 'static) -> Self {
+    pub fn with(self, c: impl Constraint + 'static) -> Self {
+        self.with_shared(Arc::new(c))
+    }
+
+    /// Adds a shared constraint, checked like [`with`](Self::with).
+    pub fn with_shared(mut self, c: Arc<dyn Constraint>) -> Self {
         if self.invalid.is_none() {
-            if let Err(e) = validate_known(&c) {
+            if let Err(e) = c.validate() {
                 self.invalid = Some((c.name().to_string(), e));
             }
         }
-        self.constraints.push(Arc::new(c));
-        self
-    }
-
-    /// Adds a shared constraint.
-    pub fn with_shared(mut self, c: Arc<dyn Constraint>) -> Self {
         self.constraints.push(c);
         self
     }
@@ -102,17 +99,4 @@ impl Problem {
     pub(crate) fn constraint_refs(&self) -> Vec<&dyn Constraint> {
         self.constraints.iter().map(|c| &**c).collect()
     }
-}
-
-fn validate_known(c: &dyn Any) -> Result<(), ModelError> {
-    if let Some(m) = c.downcast_ref::<JointModels>() {
-        return m.validate();
-    }
-    if let Some(v) = c.downcast_ref::<VelocityLimits>() {
-        return v.validate();
-    }
-    if let Some(a) = c.downcast_ref::<AccelerationLimits>() {
-        return AccelerationLimits::new(a.qdd_min.clone(), a.qdd_max.clone()).map(|_| ());
-    }
-    Ok(())
 }

@@ -20,6 +20,8 @@
 
 use pvc_core::path::PathEval;
 
+use crate::model_error::ModelError;
+
 /// What a row limits, for error messages and reports.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -103,6 +105,11 @@ pub trait Constraint: Send + Sync {
     /// Short name for error messages ("joint models", "velocity limits", …).
     fn name(&self) -> &str {
         "constraint"
+    }
+    /// Checks the constraint's own numbers; called when it is added to a
+    /// [`Problem`](crate::Problem), reported by the solver as `SolveError::Model`. Default: valid.
+    fn validate(&self) -> Result<(), ModelError> {
+        Ok(())
     }
 }
 
