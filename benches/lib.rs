@@ -232,3 +232,15 @@ pub fn random_walk_problem(m: usize, seed: u64) -> Problem {
 
 /// Joints of [`random_walk_problem`].
 pub const WALK_DOF: usize = 3;
+
+/// The recorded lead-through path `examples/irb140_path.csv` (header `q1..q6`, rad) fitted
+/// at 1 mrad as `examples/irb140.toml` does, with the thesis's joint models, rest to rest.
+pub fn irb140_recording_problem() -> Problem {
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/irb140_path.csv");
+    let text = std::fs::read_to_string(file).expect("examples/irb140_path.csv is readable");
+    let samples: Vec<f64> =
+        text.lines().skip(1).flat_map(|l| l.split(',').map(|x| x.trim().parse::<f64>().expect("a number"))).collect();
+    let fit = pvc_opt::path::FitOptions::with_tolerance(1e-3);
+    let path = CubicSpline::fit_recording(&samples, DOF, &fit).expect("the recording fits").0;
+    Problem::new(Arc::new(path)).with(JointModels::irb140())
+}

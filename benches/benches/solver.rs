@@ -4,8 +4,9 @@
 //!   acceleration limits, `Backend::Socp` forced, N = 100, 1 000, 10 000 intervals;
 //! - `scp_thesis_models/1000`: the same path with the thesis's IRB140 joint models (SCP);
 //! - `long_paths/M`: `pvc_opt::solve` with its defaults (grid from the path, refinement to
-//!   a dense check ≤ 1e-3, `Backend::Auto`) on seeded random walks of M = 8, 1 000, 10 000
-//!   waypoints (`pvc_benches::random_walk_problem`, issue 15).
+//!   a dense check ≤ 1e-3) and the sweep forced, on seeded random walks of M = 8, 1 000
+//!   waypoints (`pvc_benches::random_walk_problem`, issue 15); M = 10 000 and the recorded
+//!   IRB140 path are reported once, not timed.
 //!
 //! Each case is measured twice: in wall time (`wall/…`) and in CPU time of the benchmark
 //! thread (`cpu/…`, `pvc_benches::thread_cpu_ns`), which stays meaningful when
@@ -138,32 +139,47 @@ fn scp_thesis_models<M: Measurement + 'static>(c: &mut Criterion<M>, prefix: &st
     group.finish();
 }
 
-/// Waypoint counts of the long-path benchmark (issue 15).
+/// Waypoint counts of the long-path benchmark (issue 15); the largest is reported, not timed
+/// (minutes per solve).
 const WALK_WAYPOINTS: [usize; 3] = [8, 1_000, 10_000];
 
+/// One line on a solve with the defaults (`backend` aside): grid, status, rounds, certificate.
+fn report_long(name: &str, problem: &Problem, st: &SolveSettings) {
+    match solve(problem, st) {
+        Ok(sol) => eprintln!(
+            "{name} ({:?}): N = {}, T = {:.4} s, status {:?}, backend {:?}, rounds {}, dense {:.2e}, certified {}, gap {:?} s, {:.1} ms",
+            st.backend,
+            sol.intervals(),
+            sol.traversal_time,
+            sol.status,
+            sol.backend,
+            sol.refinement.as_ref().map_or(0, |r| r.rounds),
+            sol.check.dense_max,
+            sol.optimality.certified,
+            sol.optimality.gap_bound,
+            sol.solve_time.as_secs_f64() * 1e3
+        ),
+        Err(e) => eprintln!("{name}: solve failed: {e}"),
+    }
+}
+
+/// `long_paths/M`: the defaults with the sweep forced (`Backend::Auto` hands an uncertified
+/// sweep to the SOCP, minutes at 63 000 intervals: reported once, not timed), and the
+/// recorded IRB140 path with the thesis models and the defaults (reported: refinement rounds).
 fn long_paths(c: &mut Criterion<WallTime>) {
+    let irb140 = pvc_benches::irb140_recording_problem();
+    report_long("irb140_recording", &irb140, &SolveSettings::default());
     let mut group = c.benchmark_group("wall/long_paths");
     for m in WALK_WAYPOINTS {
         let problem = random_walk_problem(m, 1);
-        let st = SolveSettings::default();
-        match solve(&problem, &st) {
-            Ok(sol) => eprintln!(
-                "long_paths/{m}: N = {}, T = {:.4} s, status {:?}, backend {:?}, rounds {}, dense {:.2e}, certified {}, gap {:?}, {:.1} ms",
-                sol.intervals(),
-                sol.traversal_time,
-                sol.status,
-                sol.backend,
-                sol.refinement.as_ref().map_or(0, |r| r.rounds),
-                sol.check.dense_max,
-                sol.optimality.certified,
-                sol.optimality.gap_bound,
-                sol.solve_time.as_secs_f64() * 1e3
-            ),
-            Err(e) => eprintln!("long_paths/{m}: solve failed (timed anyway): {e}"),
+        let st = SolveSettings { backend: Backend::Reachability, ..SolveSettings::default() };
+        report_long(&format!("long_paths/{m}"), &problem, &st);
+        if m <= 1000 {
+            report_long(&format!("long_paths/{m}"), &problem, &SolveSettings::default());
+            let samples = if m > 100 { 10 } else { 30 };
+            group.sample_size(samples).measurement_time(Duration::from_secs(5)).warm_up_time(Duration::from_secs(1));
+            group.bench_with_input(BenchmarkId::from_parameter(m), &st, |b, st| b.iter(|| solve(&problem, st)));
         }
-        let samples = if m > 100 { 10 } else { 30 };
-        group.sample_size(samples).measurement_time(Duration::from_secs(5)).warm_up_time(Duration::from_secs(1));
-        group.bench_with_input(BenchmarkId::from_parameter(m), &st, |b, st| b.iter(|| solve(&problem, st)));
     }
     group.finish();
 }

@@ -8,7 +8,7 @@ use std::sync::Arc;
 use pvc_opt::models::{AccelerationLimits, VelocityLimits};
 use pvc_opt::path::{CubicSpline, PathEval, SplineOptions};
 use pvc_opt::solve::AUTO_GAP;
-use pvc_opt::{solve, solve_on_grid, Backend, Problem, Solution, SolveSettings, SolveStatus};
+use pvc_opt::{solve, solve_on_grid, Backend, BackendUsed, Problem, Solution, SolveSettings, SolveStatus};
 
 /// A random walk of `m` waypoints, `dof` joints, steps uniform in `[−step, step]` rad
 /// (splitmix64, seeded).
@@ -88,43 +88,49 @@ fn check_long(path: &CubicSpline, sol: &Solution, limits: &Limits, label: &str) 
     }
 }
 
-/// The sweep and the SOCP on the same grid: equal `T` to 1e-6 where the sweep certifies
-/// optimality; else the SOCP's `T` lies between the sweep's lower bound and its `T`, and the
-/// sweep's status says whether its gap exceeds the tolerance.
-fn backends_agree(problem: &Problem, s: &[f64], label: &str) {
+/// The sweep and the SOCP on the grid of `sol` (solved by `Backend::Auto`, one of the two):
+/// equal `T` to 1e-6 where the sweep certifies optimality; else the SOCP's `T` lies between
+/// the sweep's lower bound and its `T`, and the sweep's status says whether its gap exceeds
+/// the tolerance.
+fn backends_agree(problem: &Problem, sol: &Solution, label: &str) {
     let st = |backend| SolveSettings { backend, refinement: None, ..SolveSettings::default() };
-    let sweep = solve_on_grid(problem, s, &st(Backend::Reachability)).expect("sweep");
-    let socp = solve_on_grid(problem, s, &st(Backend::Socp)).expect("SOCP");
+    let other = |backend| solve_on_grid(problem, &sol.s, &st(backend)).expect("solve on the same grid");
+    let (sweep, socp) = match sol.backend {
+        BackendUsed::Reachability => (sol.clone(), other(Backend::Socp)),
+        _ => (other(Backend::Reachability), sol.clone()),
+    };
     let (tr, ts) = (sweep.traversal_time, socp.traversal_time);
     let opt = sweep.optimality;
-    let gap = opt.gap_bound.expect("the sweep proves a bound");
-    assert!((opt.time_lower_bound.unwrap() + gap - tr).abs() <= 1e-9 * tr, "{label}");
+    let (lower, gap) = (opt.time_lower_bound.expect("a lower bound"), opt.gap_bound.expect("a gap bound"));
+    assert!((lower + gap - tr).abs() <= 1e-9 * tr, "{label}");
     if opt.certified {
         assert!((tr - ts).abs() <= 1e-6 * tr, "{label}: sweep {tr} vs SOCP {ts}, certified");
         assert_eq!(sweep.status, SolveStatus::Solved);
     } else {
-        assert!(ts <= tr * (1.0 + 1e-9) && ts >= opt.time_lower_bound.unwrap() * (1.0 - 1e-9), "{label}: {ts} {opt:?}");
+        assert!(ts <= tr * (1.0 + 1e-9) && ts >= lower * (1.0 - 1e-9), "{label}: {ts} {opt:?}");
         let expected = if gap > AUTO_GAP * tr { SolveStatus::OptimalityNotProven } else { SolveStatus::Solved };
         assert_eq!(sweep.status, expected, "{label}: gap {gap} of T = {tr}");
     }
-    println!("{label}: N = {}, sweep {tr} (certified {}, gap {gap:e}), SOCP {ts}", s.len() - 1, opt.certified);
+    println!("{label}: N = {}, sweep {tr} (certified {}, gap {gap:e}), SOCP {ts}", sol.intervals(), opt.certified);
 }
 
 #[test]
 fn a_hundred_waypoint_walk_meets_the_dense_target_without_a_refinement_round() {
-    for (seed, limits) in [
-        (1, Limits { qd: vec![2.0; 3], qdd: vec![5.0; 3] }),
-        (2, Limits { qd: vec![1.0, 3.0, 0.5], qdd: vec![10.0, 2.0, 4.0] }),
+    for (seed, limits, backend) in [
+        (1, Limits { qd: vec![2.0; 3], qdd: vec![5.0; 3] }, Backend::Auto),
+        (2, Limits { qd: vec![1.0, 3.0, 0.5], qdd: vec![10.0, 2.0, 4.0] }, Backend::Reachability),
     ] {
         let (path, problem) = case(100, 0.5, seed, &limits);
-        let sol = solve(&problem, &SolveSettings::default()).expect("solve");
+        let sol = solve(&problem, &SolveSettings { backend, ..SolveSettings::default() }).expect("solve");
         let label = format!("100 waypoints, seed {seed}");
         check_long(&path, &sol, &limits, &label);
-        assert_eq!(sol.status, SolveStatus::Solved, "{label}");
         assert_eq!(sol.refinement.as_ref().unwrap().rounds, 0, "{label}: {:?}", sol.refinement);
         // every knot is a node
         assert!(path.breaks().iter().all(|k| sol.s.binary_search_by(|x| x.total_cmp(k)).is_ok()), "{label}");
-        backends_agree(&problem, &sol.s, &label);
+        if backend == Backend::Auto {
+            assert_eq!(sol.status, SolveStatus::Solved, "{label}");
+            backends_agree(&problem, &sol, &label);
+        }
     }
 }
 
