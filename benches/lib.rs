@@ -159,6 +159,48 @@ pub fn thread_cpu_ns() -> u64 {
     START.get_or_init(std::time::Instant::now).elapsed().as_nanos() as u64
 }
 
+/// A seeded random walk of `m` waypoints and [`WALK_DOF`] joints, steps uniform in
+/// `[−0.5, 0.5]` rad per joint (splitmix64), as a spline (chord length, not-a-knot), with
+/// joint velocity limits 2 rad/s and acceleration limits ±5 rad/s², rest to rest: the long
+/// path of issue 15 (a new user's first try on a recorded or planned path).
+pub fn random_walk_problem(m: usize, seed: u64) -> Problem {
+    let mut x = seed;
+    let mut uniform = || {
+        x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = x;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut q = [0.0; WALK_DOF];
+    let mut waypoints = Vec::with_capacity(m * WALK_DOF);
+    for _ in 0..m {
+        for qj in q.iter_mut() {
+            *qj += uniform() - 0.5;
+        }
+        waypoints.extend_from_slice(&q);
+    }
+    let path = CubicSpline::through_waypoints(&waypoints, WALK_DOF, &SplineOptions::default()).expect("a walk fits");
+    Problem::new(Arc::new(path))
+        .with(VelocityLimits::new(vec![2.0; WALK_DOF]).expect("positive"))
+        .with(AccelerationLimits::symmetric(vec![5.0; WALK_DOF]).expect("positive"))
+}
+
+/// Joints of [`random_walk_problem`].
+pub const WALK_DOF: usize = 3;
+
+/// The recorded lead-through path `examples/irb140_path.csv` (header `q1..q6`, rad) fitted
+/// at 1 mrad as `examples/irb140.toml` does, with the thesis's joint models, rest to rest.
+pub fn irb140_recording_problem() -> Problem {
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/irb140_path.csv");
+    let text = std::fs::read_to_string(file).expect("examples/irb140_path.csv is readable");
+    let samples: Vec<f64> =
+        text.lines().skip(1).flat_map(|l| l.split(',').map(|x| x.trim().parse::<f64>().expect("a number"))).collect();
+    let fit = pvc_opt::path::FitOptions::with_tolerance(1e-3);
+    let path = CubicSpline::fit_recording(&samples, DOF, &fit).expect("the recording fits").0;
+    Problem::new(Arc::new(path)).with(JointModels::irb140())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -201,46 +243,4 @@ mod tests {
         assert!(vel > 0.98, "largest |q̇|/q̇max = {vel}");
         assert!(acc > 0.98, "largest |q̈|/q̈max = {acc}");
     }
-}
-
-/// A seeded random walk of `m` waypoints and [`WALK_DOF`] joints, steps uniform in
-/// `[−0.5, 0.5]` rad per joint (splitmix64), as a spline (chord length, not-a-knot), with
-/// joint velocity limits 2 rad/s and acceleration limits ±5 rad/s², rest to rest: the long
-/// path of issue 15 (a new user's first try on a recorded or planned path).
-pub fn random_walk_problem(m: usize, seed: u64) -> Problem {
-    let mut x = seed;
-    let mut uniform = || {
-        x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = x;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let mut q = [0.0; WALK_DOF];
-    let mut waypoints = Vec::with_capacity(m * WALK_DOF);
-    for _ in 0..m {
-        for qj in q.iter_mut() {
-            *qj += uniform() - 0.5;
-        }
-        waypoints.extend_from_slice(&q);
-    }
-    let path = CubicSpline::through_waypoints(&waypoints, WALK_DOF, &SplineOptions::default()).expect("a walk fits");
-    Problem::new(Arc::new(path))
-        .with(VelocityLimits::new(vec![2.0; WALK_DOF]).expect("positive"))
-        .with(AccelerationLimits::symmetric(vec![5.0; WALK_DOF]).expect("positive"))
-}
-
-/// Joints of [`random_walk_problem`].
-pub const WALK_DOF: usize = 3;
-
-/// The recorded lead-through path `examples/irb140_path.csv` (header `q1..q6`, rad) fitted
-/// at 1 mrad as `examples/irb140.toml` does, with the thesis's joint models, rest to rest.
-pub fn irb140_recording_problem() -> Problem {
-    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/irb140_path.csv");
-    let text = std::fs::read_to_string(file).expect("examples/irb140_path.csv is readable");
-    let samples: Vec<f64> =
-        text.lines().skip(1).flat_map(|l| l.split(',').map(|x| x.trim().parse::<f64>().expect("a number"))).collect();
-    let fit = pvc_opt::path::FitOptions::with_tolerance(1e-3);
-    let path = CubicSpline::fit_recording(&samples, DOF, &fit).expect("the recording fits").0;
-    Problem::new(Arc::new(path)).with(JointModels::irb140())
 }
