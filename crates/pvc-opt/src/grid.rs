@@ -1,4 +1,4 @@
-//! Grids for [`crate::solve`]: the uniform grid, and refinement driven by the dense check
+//! Grids for [`crate::solve()`]: the uniform grid, and refinement driven by the dense check
 //! (the first grid of a solve is built from the path, [`crate::path_grid`]).
 //!
 //! The discretisation of [`crate::rows`] holds every row exactly at both ends of every
@@ -36,7 +36,7 @@ pub struct RefinementSettings {
     pub target: f64,
     /// Re-solves at most (each on a refined grid). Default 6.
     pub max_rounds: usize,
-    /// Intervals at most on a refined grid (and on the grid [`crate::solve`] builds from the
+    /// Intervals at most on a refined grid (and on the grid [`crate::solve()`] builds from the
     /// path, beyond its knots); the worst intervals are split first. Default 200 000 (a
     /// 1000-waypoint random walk at 2 rad/s, 5 rad/s² needs about 63 000 for 1e-3).
     pub max_intervals: usize,

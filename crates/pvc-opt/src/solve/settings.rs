@@ -1,0 +1,106 @@
+//! The settings of [`super::solve`]: backend, smoothing, grid, tolerances, refinement.
+
+use crate::grid::RefinementSettings;
+
+/// Which backend solves the time-optimal stage.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Backend {
+    /// The reachability sweep when no row has a `d` term, smoothing is off and the sweep
+    /// succeeds with a proven gap of at most [`AUTO_GAP`]·T; the SOCP otherwise (the
+    /// discrete optimum either way). An infeasibility the sweep locates is returned as
+    /// [`SolveError::Infeasible`](crate::SolveError::Infeasible) with its node, `s` and row.
+    #[default]
+    Auto,
+    /// The Clarabel SOCP (with SCP where `d ≠ 0`).
+    Socp,
+    /// The reachability sweep only (an error where it does not apply; its infeasibility as
+    /// [`SolveError::Infeasible`](crate::SolveError::Infeasible)). Its result may lie above the optimum by the gap bound
+    /// the sweep proves.
+    Reachability,
+}
+
+/// Settings of the smoothing stage (thesis §4.3).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SmoothingSettings {
+    /// Allowed relative increase of the traversal time: `T ≤ (1+ε)·T*`. Default 0.02 (the
+    /// thesis's 2 %).
+    pub epsilon: f64,
+    /// Weight of the squared differences of `a`, relative to their time-optimal value.
+    /// Default 1.
+    pub weight_acceleration: f64,
+    /// Weight of the squared differences of the normalised inputs, relative to their
+    /// time-optimal value. Default 1.
+    pub weight_input: f64,
+    /// Convex solves at most in this stage where `d ≠ 0` (each re-linearised at the last
+    /// iterate; every one is feasible and within the time budget, later ones only let the
+    /// tangent points follow the smoother profile). Default 2.
+    pub max_iterations: usize,
+}
+
+impl Default for SmoothingSettings {
+    fn default() -> Self {
+        Self { epsilon: 0.02, weight_acceleration: 1.0, weight_input: 1.0, max_iterations: 2 }
+    }
+}
+
+/// Settings of [`solve`](super::solve); every default is documented with its unit.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SolveSettings {
+    /// The *minimum* number of grid intervals `N`, ≥ 1. [`solve`](super::solve) builds its grid from the
+    /// path ([`crate::path_grid`]): every knot is a node, each segment gets its share of
+    /// `intervals` by length (at least one), and is split further where the limits need it
+    /// to hold `refinement.target` between the nodes; refinement then adds intervals where
+    /// the dense check still needs them. Ignored by [`solve_on_grid`](super::solve_on_grid). Default 1000.
+    pub intervals: usize,
+    /// Backend of the time-optimal stage. Default [`Backend::Auto`].
+    pub backend: Backend,
+    /// SCP stops when the traversal time changes by at most this fraction between two
+    /// iterates (dimensionless). Default 1e-5. Every iterate is feasible and `T` decreases
+    /// monotonically; convergence is fast near the optimum (on the IRB140 example the
+    /// changes run 2e-4, 1.5e-6, 1e-10), so the remaining gap is far below the tolerance.
+    pub scp_tolerance: f64,
+    /// SCP iterations at most; if reached, the (feasible) last iterate is returned with
+    /// `iterations.scp_converged = false`. Default 30.
+    pub scp_max_iterations: usize,
+    /// Sub-intervals per interval of the dense check, ≥ 1 (1: no dense check). Default 10.
+    pub dense_factor: usize,
+    /// Second stage; `None` (default) returns the time-optimal profile.
+    pub smoothing: Option<SmoothingSettings>,
+    /// Clarabel's interior-point iteration limit per convex solve. Default 200.
+    pub max_clarabel_iterations: u32,
+    /// Clarabel's gap and feasibility tolerances. Default 1e-8.
+    pub solver_tolerance: f64,
+    /// Accept Clarabel's `AlmostSolved` when the check proves the constraints hold; the
+    /// solution's status then says `AlmostSolved`. Default true.
+    pub accept_almost_solved: bool,
+    /// Largest relative violation of the exact rows at a collocation point for a solution
+    /// to be returned (else `SolveError::Violated`). Default 1e-6.
+    pub feasibility_tolerance: f64,
+    /// Grid refinement driven by the dense check ([`crate::grid`]); `None` solves on the
+    /// given grid only. Default on: target 1e-3 of the bound, 6 rounds, 200 000 intervals.
+    /// [`solve`](super::solve) also uses its target to build the first grid ([`crate::path_grid`]).
+    pub refinement: Option<RefinementSettings>,
+}
+
+impl Default for SolveSettings {
+    fn default() -> Self {
+        Self {
+            intervals: 1000,
+            backend: Backend::Auto,
+            scp_tolerance: 1e-5,
+            scp_max_iterations: 30,
+            dense_factor: 10,
+            smoothing: None,
+            max_clarabel_iterations: 200,
+            solver_tolerance: 1e-8,
+            accept_almost_solved: true,
+            feasibility_tolerance: 1e-6,
+            refinement: Some(RefinementSettings::default()),
+        }
+    }
+}
+
+/// Relative optimality gap bound of the reachability sweep above which [`Backend::Auto`]
+/// solves the SOCP instead (dimensionless).
+pub const AUTO_GAP: f64 = 1e-6;

@@ -1,0 +1,132 @@
+//! Checks before any solve: the settings, the problem (models, dimensions, boundary speeds),
+//! a user's grid, the path and the rows, each error naming what and where.
+
+use super::SolveSettings;
+use crate::error::SolveError;
+use crate::problem::Problem;
+use crate::rows::GridRows;
+
+pub(super) fn validate_settings(st: &SolveSettings) -> Result<(), SolveError> {
+    let bad = |name: &'static str, reason: &str| Err(SolveError::InvalidSettings { name, reason: reason.into() });
+    if st.intervals < 1 {
+        return bad("intervals", "must be ≥ 1");
+    }
+    if st.intervals > (u32::MAX as usize) / 64 {
+        return bad("intervals", "too large");
+    }
+    if st.dense_factor < 1 {
+        return bad("dense_factor", "must be ≥ 1");
+    }
+    for (name, v) in [
+        ("scp_tolerance", st.scp_tolerance),
+        ("solver_tolerance", st.solver_tolerance),
+        ("feasibility_tolerance", st.feasibility_tolerance),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return bad(name, "must be finite and > 0");
+        }
+    }
+    if st.scp_max_iterations < 1 || st.max_clarabel_iterations < 1 {
+        return bad("scp_max_iterations / max_clarabel_iterations", "must be ≥ 1");
+    }
+    if let Some(rf) = st.refinement {
+        if !(rf.target.is_finite() && rf.target > 0.0) {
+            return bad("refinement.target", "must be finite and > 0");
+        }
+        if rf.max_intervals > (u32::MAX as usize) / 64 {
+            return bad("refinement.max_intervals", "too large");
+        }
+    }
+    if let Some(sm) = st.smoothing {
+        if !(sm.epsilon.is_finite() && sm.epsilon > 0.0) {
+            return bad("smoothing.epsilon", "must be finite and > 0");
+        }
+        let w_ok = |w: f64| w.is_finite() && w >= 0.0;
+        if !w_ok(sm.weight_acceleration) || !w_ok(sm.weight_input) || sm.weight_acceleration + sm.weight_input == 0.0 {
+            return bad("smoothing weights", "must be finite, ≥ 0 and not both 0");
+        }
+        if sm.max_iterations < 1 {
+            return bad("smoothing.max_iterations", "must be ≥ 1");
+        }
+    }
+    Ok(())
+}
+
+/// Model errors, dimensions, boundary speeds; returns `(b_0, b_N)`.
+pub(super) fn validate_problem(p: &Problem) -> Result<(f64, f64), SolveError> {
+    if let Some((name, e)) = p.model_error() {
+        return Err(SolveError::Model { constraint: name.clone(), source: e.clone() });
+    }
+    let dof = p.path().dof();
+    for c in p.constraints() {
+        if let Some(found) = c.dof() {
+            if found != dof {
+                return Err(SolveError::DimensionMismatch { constraint: c.name().to_string(), expected: dof, found });
+            }
+        }
+    }
+    let (sd0, sdn) = p.boundary();
+    for (name, v) in [("sd_start", sd0), ("sd_end", sdn)] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(SolveError::BoundarySpeed { name, value: v });
+        }
+    }
+    Ok((sd0 * sd0, sdn * sdn))
+}
+
+/// A user's grid: at least 2 points, finite, strictly increasing, inside the path's range,
+/// the path finite at every node.
+pub(super) fn validate_grid(p: &Problem, s: &[f64]) -> Result<(), SolveError> {
+    let bad = |reason: String| Err(SolveError::InvalidSettings { name: "grid", reason });
+    if s.len() < 2 {
+        return bad(format!("needs at least 2 points, got {}", s.len()));
+    }
+    let (s0, sf) = p.path().s_range();
+    for (k, &sk) in s.iter().enumerate() {
+        if !sk.is_finite() || sk < s0 || sk > sf {
+            return bad(format!("point {k} (s = {sk}) is not finite or outside the path's range [{s0}, {sf}]"));
+        }
+        if k > 0 && sk <= s[k - 1] {
+            return bad(format!("point {k} (s = {sk}) is not above point {} (s = {})", k - 1, s[k - 1]));
+        }
+    }
+    path_finite_at(p, s)
+}
+
+pub(super) fn path_finite_at(p: &Problem, s: &[f64]) -> Result<(), SolveError> {
+    let dof = p.path().dof();
+    let (mut q, mut dq, mut ddq) = (vec![0.0; dof], vec![0.0; dof], vec![0.0; dof]);
+    for &sk in s {
+        p.path().eval(sk, &mut q, &mut dq, &mut ddq);
+        if q.iter().chain(&dq).chain(&ddq).any(|v| !v.is_finite()) {
+            return Err(SolveError::PathNonFinite { s: sk });
+        }
+    }
+    Ok(())
+}
+
+pub(super) fn validate_rows(rows: &GridRows) -> Result<(), SolveError> {
+    for (k, &sk) in rows.s.iter().enumerate() {
+        for r in rows.node(k) {
+            let bad = |reason: String| Err(SolveError::BadRow { s: sk, index: k, label: r.label, reason });
+            if ![r.m, r.c, r.d, r.g].iter().all(|v| v.is_finite()) {
+                return bad(format!("non-finite coefficient (m {}, c {}, d {}, g {})", r.m, r.c, r.d, r.g));
+            }
+            if r.lo.is_nan() || r.hi.is_nan() || r.lo == f64::INFINITY || r.hi == f64::NEG_INFINITY {
+                return bad(format!("bad bounds [{}, {}]", r.lo, r.hi));
+            }
+            if r.lo >= r.hi {
+                return bad(format!("lower bound {} is not below upper bound {}", r.lo, r.hi));
+            }
+        }
+    }
+    if let Some(k) = rows.b_cap.iter().position(|c| c.is_nan()) {
+        return Err(SolveError::Infeasible {
+            s: rows.s[k],
+            index: k,
+            label: None,
+            reason: "velocity cap is NaN".into(),
+        });
+    }
+    Ok(())
+}
