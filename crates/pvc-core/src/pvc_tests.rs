@@ -293,23 +293,46 @@ fn after_the_stopper_the_pvc_reports_stopped_at_sf() {
 }
 
 #[test]
-fn unusable_inputs_hold_the_last_bounds_and_say_so() {
+fn unusable_inputs_hold_the_last_bounds_and_latch_a_fault_stop() {
     let (s, v1, v2) = flat();
     let p = Profile::new(&s, &v1, &v2).unwrap();
     let mut pvc = Pvc::new(linear(PvcSettings::default()), (0.0, 10.0)).unwrap();
     // before any usable input: σ̈ ≤ 0
     let o = pvc.step(&p, &[f64::NAN], &[0.0], &[-1.0], &[2.0]);
     assert_eq!((o.reason, o.sigma_ddot, o.upper), (Reason::InvalidInput, 0.0, 0.0));
-    pvc.step(&p, &[1.0], &[0.0], &[-1.0], &[2.0]);
+    assert!(pvc.faulted());
+    pvc.clear_fault();
+    for _ in 0..200 {
+        pvc.step(&p, &[1.0], &[0.0], &[-1.0], &[2.0]);
+    }
+    assert!(pvc.sigma_dot() > 0.5, "moving before the fault: σ̇ = {}", pvc.sigma_dot());
     for bad in [[f64::INFINITY, 0.0], [1.0, f64::NAN], [1.0, f64::NEG_INFINITY]] {
         let o = pvc.step(&p, &[bad[0]], &[bad[1]], &[-1.0], &[2.0]);
-        assert_eq!((o.reason, o.lower, o.upper, o.sigma_ddot), (Reason::InvalidInput, -1.0, 2.0, 2.0));
+        // the last usable bounds are held, and the PVC brakes within them
+        assert_eq!((o.reason, o.lower, o.upper), (Reason::InvalidInput, -1.0, 2.0));
+        assert!((-1.0..0.0).contains(&o.sigma_ddot), "σ̈ = {}", o.sigma_ddot);
     }
+    // valid input again: still braking until told to resume
+    let o = pvc.step(&p, &[1.0], &[0.0], &[-1.0], &[2.0]);
+    assert_eq!(o.reason, Reason::FaultStop);
+    assert!(o.sigma_ddot < 0.0);
     let o = pvc.step(&p, &[1.0, 1.0], &[0.0], &[-1.0], &[2.0]);
-    assert_eq!((o.reason, o.sigma_ddot), (Reason::InvalidInput, 2.0));
+    assert_eq!(o.reason, Reason::InvalidInput);
     let many = [1.0; MAX_DOF + 1];
     let o = pvc.step(&p, &many, &[0.0; MAX_DOF + 1], &[-1.0; MAX_DOF + 1], &[2.0; MAX_DOF + 1]);
     assert_eq!(o.reason, Reason::InvalidInput);
+    for _ in 0..2000 {
+        pvc.step(&p, &[1.0], &[0.0], &[-1.0], &[2.0]);
+    }
+    assert_eq!((pvc.sigma_dot(), pvc.speed_scale()), (0.0, 0.0), "at rest after the fault stop");
+    let o = pvc.step(&p, &[1.0], &[0.0], &[-1.0], &[2.0]);
+    assert_eq!((o.reason, o.sigma_ddot), (Reason::FaultStop, 0.0));
+    pvc.clear_fault();
+    for _ in 0..300 {
+        pvc.step(&p, &[1.0], &[0.0], &[-1.0], &[2.0]);
+    }
+    assert_eq!(pvc.speed_scale(), 1.0);
+    assert!(pvc.sigma_dot() > 0.5, "resumed: σ̇ = {}", pvc.sigma_dot());
 }
 
 #[test]
@@ -532,4 +555,55 @@ fn hardest_joint_ignores_a_joint_that_sigma_ddot_barely_moves() {
     assert!((brake.upper + 1000.0).abs() < 1e-9 && brake.limiting_joint == Some(0), "{brake:?}");
     assert_eq!(brake.sigma_ddot, -1.0 / 0.004);
     assert_eq!(Reason::BoundsInverted.to_string(), "bounds_inverted");
+}
+
+/// A PVC on `p` at `σ = 0` moving at `σ̇ = 1`.
+fn moving_at_full_speed(p: &Profile<'_>) -> Pvc {
+    let mut pvc = Pvc::for_profile(PvcSettings::default(), p).unwrap();
+    pvc.set_state(0.0, 1.0, 1.0);
+    pvc
+}
+
+/// A constant profile `v1 = 1`, `v2 = 0` (consistent) and a double integrator with wide
+/// limits: an override of 0.5 ramps the speed down at `override_rate` and holds it at exactly
+/// 0.5 (the tracking command lands on `κ v1` each period, unsaturated).
+#[test]
+fn a_speed_override_scales_the_path_speed_exactly() {
+    let (s, v1, v2) = (vec![0.0, 100.0], vec![1.0, 1.0], vec![0.0, 0.0]);
+    let p = Profile::new(&s, &v1, &v2).unwrap();
+    let mut pvc = moving_at_full_speed(&p);
+    pvc.set_speed_override(0.5);
+    // 0.5 / (2/s · 0.004 s) = 62.5 periods of ramp
+    for k in 0..100 {
+        let o = pvc.step(&p, &[1.0], &[0.0], &[-100.0], &[100.0]);
+        assert!(o.sigma_ddot <= 0.0, "period {k}");
+    }
+    assert_eq!(pvc.speed_scale(), 0.5);
+    assert!((pvc.sigma_dot() - 0.5).abs() < 1e-12, "σ̇ = {}", pvc.sigma_dot());
+    let o = pvc.step(&p, &[1.0], &[0.0], &[-100.0], &[100.0]);
+    assert_eq!((o.reason, o.sigma_ddot.abs() < 1e-9), (Reason::Nominal, true));
+}
+
+/// Override 0: brakes to rest, then holds with [`Reason::Paused`] and never reports a stall;
+/// back to 1 it leaves the rest point again.
+#[test]
+fn an_override_of_zero_pauses_without_stalling_and_one_resumes() {
+    let (s, v1, v2) = (vec![0.0, 100.0], vec![1.0, 1.0], vec![0.0, 0.0]);
+    let p = Profile::new(&s, &v1, &v2).unwrap();
+    let mut pvc = moving_at_full_speed(&p);
+    pvc.set_speed_override(0.0);
+    for _ in 0..200 {
+        pvc.step(&p, &[1.0], &[0.0], &[-100.0], &[100.0]);
+    }
+    let sigma = pvc.sigma();
+    for _ in 0..100 {
+        let o = pvc.step(&p, &[1.0], &[0.0], &[-100.0], &[100.0]);
+        assert_eq!((o.reason, o.sigma, o.sigma_dot), (Reason::Paused, sigma, 0.0));
+    }
+    assert!(!pvc.stalled());
+    pvc.set_speed_override(1.0);
+    for _ in 0..200 {
+        pvc.step(&p, &[1.0], &[0.0], &[-100.0], &[100.0]);
+    }
+    assert!((pvc.sigma_dot() - 1.0).abs() < 1e-12, "σ̇ = {}", pvc.sigma_dot());
 }
