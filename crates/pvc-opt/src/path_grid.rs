@@ -15,14 +15,27 @@
 //!    the midpoint's deviation of a coefficient from the mean of its ends, `Δc` its change
 //!    over the interval, and `A` the largest `|a|` admissible at the ends at speed `b`; the
 //!    estimate is the worst over `b ∈ {0, B/2, B}`, `B` the largest admissible `b` at the
-//!    ends (the maximum-velocity curve). The deviation shrinks like `h²` on a
-//!    smooth segment, so that estimate is handed to [`crate::grid::refine`] as if it were a
-//!    measured violation: the interval is split into about `√(estimate / (MARK·target))`
-//!    pieces, graded. Refinement after the solve corrects what the estimate missed.
+//!    ends (the maximum-velocity curve). This bounds the violation of the worst profile, not
+//!    of the optimum (whose rows are rarely all at their bounds at those speeds), so it is
+//!    divided by [`ESTIMATE_RATIO`], its typical ratio to the measured violation. The
+//!    deviation shrinks like `h²` on a smooth segment, so that value is handed to
+//!    [`crate::grid::refine`] as if it were a measured violation: the interval is split into
+//!    about `√(estimate / (ESTIMATE_RATIO·MARK·target))` pieces, graded. Refinement after the
+//!    solve splits the intervals where the estimate was tight and the dense check fails.
 
 use crate::grid;
 use crate::problem::Problem;
 use crate::rows::{b_upper, Row, RowSampler};
+
+/// The estimate (step 3) divided by this before the split: the typical ratio of the estimate
+/// to the measured dense violation of the solution on the resulting grid. Measured per
+/// interval (`benches/examples/grid_calibration.rs`): median 11–13 on seeded random walks of
+/// 8 to 1 000 waypoints (velocity and acceleration limits; smallest 1.4), 29 on the recorded
+/// IRB140 path with the thesis's joint models, 430 with smoothing (its slack keeps rows off
+/// their bounds). Undivided, the IRB140 example started from 4 197 intervals (dense 1e-5 for
+/// a target of 1e-3) where 1 193 meet it; the intervals where the estimate is tight are
+/// left to refinement ([`crate::grid`]), which splits only those.
+pub const ESTIMATE_RATIO: f64 = 16.0;
 
 /// Bisection steps for the largest admissible `b` of a node (relative precision 2⁻³⁰).
 const SPEED_BISECTIONS: usize = 30;
@@ -34,7 +47,7 @@ const SPEED_BISECTIONS: usize = 30;
 pub fn from_path(problem: &Problem, min_intervals: usize, target: Option<f64>, max_intervals: usize) -> Vec<f64> {
     let base = by_length(&knots(problem), min_intervals);
     let Some(target) = target else { return base };
-    let estimate = estimated_violations(problem, &base);
+    let estimate: Vec<f64> = estimated_violations(problem, &base).into_iter().map(|v| v / ESTIMATE_RATIO).collect();
     grid::refine(&base, &estimate, target, max_intervals.max(base.len() - 1)).unwrap_or(base)
 }
 
@@ -80,9 +93,9 @@ fn by_length(knots: &[f64], min_intervals: usize) -> Vec<f64> {
     s
 }
 
-/// Per interval of `s`, the estimated relative violation of the rows between its nodes
-/// (module docs, step 3).
-fn estimated_violations(problem: &Problem, s: &[f64]) -> Vec<f64> {
+/// Per interval of `s`, the a-priori estimate of the relative violation of the rows between
+/// its nodes (module docs, step 3; before the division by [`ESTIMATE_RATIO`]).
+pub fn estimated_violations(problem: &Problem, s: &[f64]) -> Vec<f64> {
     let constraints = problem.constraint_refs();
     let mut sampler = RowSampler::new(problem.path(), &constraints);
     let mut at = |x: f64| {

@@ -115,7 +115,7 @@ fn backends_agree(problem: &Problem, sol: &Solution, label: &str) {
 }
 
 #[test]
-fn a_hundred_waypoint_walk_meets_the_dense_target_without_a_refinement_round() {
+fn a_hundred_waypoint_walk_meets_the_dense_target_within_the_refinement_rounds() {
     for (seed, limits, backend) in [
         (1, Limits { qd: vec![2.0; 3], qdd: vec![5.0; 3] }, Backend::Auto),
         (2, Limits { qd: vec![1.0, 3.0, 0.5], qdd: vec![10.0, 2.0, 4.0] }, Backend::Reachability),
@@ -124,7 +124,14 @@ fn a_hundred_waypoint_walk_meets_the_dense_target_without_a_refinement_round() {
         let sol = solve(&problem, &SolveSettings { backend, ..SolveSettings::default() }).expect("solve");
         let label = format!("100 waypoints, seed {seed}");
         check_long(&path, &sol, &limits, &label);
-        assert_eq!(sol.refinement.as_ref().unwrap().rounds, 0, "{label}: {:?}", sol.refinement);
+        // Not "no refinement round": the first grid aims at the typical ratio of the a-priori
+        // estimate to the measured violation (path_grid::ESTIMATE_RATIO), so the few intervals
+        // where the estimate is tight are split by refinement. Measured on seed 1 (release):
+        // 3 rounds to 3 007 intervals in 0.74 s, where the undivided estimate gave 10 016 in
+        // 2.05 s without a round — fewer intervals and less time for the user.
+        let report = sol.refinement.as_ref().unwrap();
+        assert!(report.target_met(), "{label}: {report:?}");
+        assert!(sol.intervals() < 6_000, "{label}: {} intervals", sol.intervals());
         // every knot is a node
         assert!(path.breaks().iter().all(|k| sol.s.binary_search_by(|x| x.total_cmp(k)).is_ok()), "{label}");
         if backend == Backend::Auto {
