@@ -6,7 +6,8 @@
 //! - `long_paths/M`: `pvc_opt::solve` with its defaults (grid from the path, refinement to
 //!   a dense check ≤ 1e-3) and the sweep forced, on seeded random walks of M = 8, 1 000
 //!   waypoints (`pvc_benches::random_walk_problem`, issue 15); M = 10 000 and the recorded
-//!   IRB140 path are reported once, not timed.
+//!   IRB140 path are reported once, not timed (a quicker equivalent, one solve per case:
+//!   `cargo run --release -p pvc-benches --example grid_calibration`).
 //!
 //! Each case is measured twice: in wall time (`wall/…`) and in CPU time of the benchmark
 //! thread (`cpu/…`, `pvc_benches::thread_cpu_ns`), which stays meaningful when
