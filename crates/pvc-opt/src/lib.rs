@@ -29,9 +29,11 @@
 mod check;
 pub mod error;
 pub mod grid;
+mod model_error;
 pub mod models;
 pub mod names;
 pub mod path;
+pub mod path_grid;
 pub mod plan_writer;
 pub mod problem;
 pub mod reach;
@@ -48,5 +50,5 @@ pub mod trajectory;
 pub use error::{ModelError, SolveError};
 pub use grid::{RefinementOutcome, RefinementReport, RefinementSettings};
 pub use problem::Problem;
-pub use solution::{BackendUsed, ConstraintCheck, Solution, SolveStatus, SolverIterations};
+pub use solution::{BackendUsed, ConstraintCheck, Optimality, Solution, SolveStatus, SolverIterations};
 pub use solve::{solve, solve_on_grid, Backend, SmoothingSettings, SolveSettings};

@@ -26,6 +26,8 @@ names!(SolveStatus, "solve status",
     NumericalError => "numerical_error",
     InsufficientProgress => "insufficient_progress",
     CallbackTerminated => "callback_terminated",
+    RefinementTargetMissed => "refinement_target_missed",
+    OptimalityNotProven => "optimality_not_proven",
 );
 
 names!(Parametrisation, "parametrisation", ChordLength => "chord_length", Uniform => "uniform");

@@ -43,6 +43,13 @@ impl PathEval for JointPath {
             JointPath::Spline(sp) => sp.eval(s, q, dq, ddq),
         }
     }
+
+    fn breakpoints(&self) -> &[f64] {
+        match self {
+            JointPath::Line(l) => l.breakpoints(),
+            JointPath::Spline(s) => s.breakpoints(),
+        }
+    }
 }
 
 impl HintedPath for JointPath {
