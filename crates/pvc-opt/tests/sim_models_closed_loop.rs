@@ -28,7 +28,10 @@ fn ratio(r: &Row) -> f64 {
 
 #[test]
 fn nominal_runs_follow_their_profiles_in_the_optimisers_time_with_inputs_within_limits() {
-    // measured T/T* 1.0003, 0.9995, 1.0022; joint errors 0.36, 0.72, 0.79 mrad
+    // measured T/T* 1.0003, 1.0006, 1.0022; joint errors 0.36, 1.35, 0.79 mrad. The linear
+    // model's error depends on the grid: 0.72 mrad on the uniform grid refined by the old
+    // solve, 1.35 mrad on the path-driven grid and on a plain uniform 300 (its profile's s̈
+    // steps are sharper); the bound is a regression bound on the PD's tracking (ω = 20 rad/s)
     for model in [
         Model::JointLimits { heavier: 1.0 },
         Model::Linear { heavier: 1.0 },
@@ -39,7 +42,7 @@ fn nominal_runs_follow_their_profiles_in_the_optimisers_time_with_inputs_within_
         assert_eq!(m.outcome, Some(Outcome::ReachedEnd), "{model:?}");
         assert!((ratio(&r) - 1.0).abs() < 0.005, "{model:?}: T/T* = {}", ratio(&r));
         assert!(r.max_input_ratio_consistent <= 1.0 + 1e-9, "{model:?}: τ/τmax {}", r.max_input_ratio_consistent);
-        assert!(m.max_joint_error < 1e-3, "{model:?}: joint error {} rad", m.max_joint_error);
+        assert!(m.max_joint_error < 1.5e-3, "{model:?}: joint error {} rad", m.max_joint_error);
         // bounds invert only for a few periods, where a joint's f' crosses 0 with its
         // acceleration on the limit (thesis §4.7): measured 4, 5, 0 of ~800
         let inverted = m.count(Reason::BoundsInverted);
