@@ -47,6 +47,10 @@ pub struct ResultFile {
     pub status: String,
     /// Backend (`socp`, `scp`, `reachability`).
     pub backend: String,
+    /// What is proven about optimality in the discrete problem: `certified`, and where known
+    /// `time_lower_bound` and `gap_bound` (s). Absent in result files of older versions.
+    #[serde(default)]
+    pub optimality: Option<pvc_opt::Optimality>,
     /// Grid intervals `N`.
     pub intervals: usize,
     /// Joints.
@@ -152,6 +156,7 @@ impl ResultFile {
             time_optimal: sol.time_optimal,
             status: sol.status.to_string(),
             backend: sol.backend.to_string(),
+            optimality: Some(sol.optimality),
             intervals: sol.intervals(),
             dof: sol.dof,
             scp_iterations: sol.iterations.scp,

@@ -52,6 +52,17 @@ pub fn run_solver(spec: &Spec, quiet: bool) -> Result<Solution, CliError> {
         let t = pvc_io::Num(sol.traversal_time);
         return Err(CliError::Solve(format!("the traversal time is {t} s, not a finite time: a limit is too small")));
     }
+    if !sol.status.is_success() {
+        // a qualified result (refinement target missed, optimality not proven) is no profile
+        // to hand to a robot: no output is written, and the exit code says so
+        let (dense, n) = (pvc_io::Num(sol.check.dense_max), sol.intervals());
+        let gap = sol.optimality.gap_bound.map(|g| format!(", optimality gap up to {} s", pvc_io::Num(g)));
+        return Err(CliError::Solve(format!(
+            "status {}: dense check {dense} of the bound at N = {n}{}; raise `grid.intervals` or relax the target",
+            sol.status,
+            gap.unwrap_or_default()
+        )));
+    }
     Ok(sol)
 }
 

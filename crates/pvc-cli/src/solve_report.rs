@@ -23,6 +23,12 @@ pub fn summary_entries(r: &ResultFile) -> BTreeMap<String, String> {
     m.insert("backend".into(), r.backend.clone());
     m.insert("intervals".into(), r.intervals.to_string());
     m.insert("dense_check_max".into(), format!("{}", r.check.dense_max));
+    if let Some(o) = &r.optimality {
+        m.insert("optimality_certified".into(), o.certified.to_string());
+        if let Some(gap) = o.gap_bound {
+            m.insert("optimality_gap_bound".into(), format!("{gap}"));
+        }
+    }
     m
 }
 

@@ -370,3 +370,20 @@ fn a_result_file_for_another_problem_is_refused_before_the_run() {
         .stderr(predicate::str::contains("r.json").and(predicate::str::contains("2 joints")));
     assert!(!dir.path().join("run.mcap").exists());
 }
+
+#[test]
+fn a_refinement_target_that_is_not_met_is_a_failed_solve_with_no_output() {
+    // one refinement round cannot bring a 20-interval grid to a 1e-12 dense violation
+    let dir = tempfile::tempdir().unwrap();
+    let example = std::fs::read_to_string(repo().join("examples/03_six_axis_waypoints.toml")).unwrap();
+    let head = example.split("[grid]").next().unwrap();
+    let grid = "[grid]\nintervals = 20\n\n[grid.refinement]\ntarget = 1e-12\nmax_rounds = 1\n";
+    let problem = write(dir.path(), "p.toml", &format!("{head}{grid}"));
+    let out = dir.path().join("r.json");
+    cli()
+        .args(["solve", problem.to_str().unwrap(), "-o", out.to_str().unwrap()])
+        .assert()
+        .code(3)
+        .stderr(predicate::str::contains("status refinement_target_missed"));
+    assert!(!out.exists(), "no result is written for a target that was not met");
+}

@@ -581,6 +581,17 @@ impl SolveResult {
         d.set_item("history", history)?;
         Ok(Some(d))
     }
+    /// What is proven about optimality in the discrete problem: a dict with `certified`
+    /// (bool), `time_lower_bound` and `gap_bound` (s, or None where no bound is known).
+    #[getter]
+    fn optimality<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        let o = &self.solution.optimality;
+        let d = pyo3::types::PyDict::new(py);
+        d.set_item("certified", o.certified)?;
+        d.set_item("time_lower_bound", o.time_lower_bound)?;
+        d.set_item("gap_bound", o.gap_bound)?;
+        Ok(d)
+    }
     /// `(Σ (a_{k+1} - a_k)², Σ Σ (τ̂_{k+1} - τ̂_k)²)`: the smoothing stage's measures.
     fn roughness(&self) -> (f64, f64) {
         self.solution.roughness()

@@ -539,6 +539,10 @@ class Result:
         ``"solve_failed"``), ``error`` (of a failed re-solve) and ``history``: ``(intervals,
         dense_violation, T)`` of every solve, the last being this result's."""
     @property
+    def optimality(self) -> dict[str, object]:
+        """What is proven about optimality in the discrete problem: ``certified`` (bool),
+        ``time_lower_bound`` and ``gap_bound`` (s, or None where no bound is known)."""
+    @property
     def dof(self) -> int: ...
     @property
     def intervals(self) -> int:
