@@ -32,7 +32,7 @@ def test_generic_coefficient_form_reproduces_linear_dynamics(spline):
     generic = pvc.GridConstraint(s, m, c, d, g, lo=-2.0, hi=2.0)
     builtin = pvc.LinearDynamics(M, D, -2.0, 2.0)
     ours = pvc.solve(spline, generic, refinement=False)  # solved on the coefficient grid
-    ref = pvc.solve(spline, builtin, intervals=n_int, refinement=False)
+    ref = pvc.solve(spline, builtin, grid=s, refinement=False)
     assert ours.intervals == n_int == generic.intervals
     np.testing.assert_allclose(ours.s, s, atol=1e-15)
     # rows are identical at every collocation point, so the two problems are the same
@@ -76,10 +76,13 @@ def test_irb140_example_solves_with_the_thesis_models():
     r = pvc.solve(path, models, intervals=200)
     assert r.backend == "scp" and r.scp_converged
     assert r.collocation_violation <= 1e-6
-    # refinement (on by default) splits intervals until the limits hold between nodes too
+    # the first grid holds every knot of the fit and at least the 200 intervals asked for, split
+    # where the limits need it (issue 15); refinement then meets the target (measured: one
+    # round for this unsmoothed solve, none for examples/02_irb140.toml with its smoothing)
     rf = r.refinement
     assert rf["outcome"] == "target_met" and r.dense_violation <= rf["target"] == 1e-3
-    assert rf["history"][0][0] == 200 and rf["history"][-1] == (r.intervals, r.dense_violation, r.T)
+    assert set(path.breaks) <= set(r.s)
+    assert rf["history"][0][0] >= 200 and rf["history"][-1] == (r.intervals, r.dense_violation, r.T)
     assert len(rf["history"]) == rf["rounds"] + 1
     assert np.all(np.diff(r.s) > 0) and r.s[0] == 0.0 and r.s[-1] == 1.0
     coarse = pvc.solve(path, models, intervals=200, refinement=False)

@@ -37,7 +37,9 @@ def spline(waypoints):
 
 @pytest.fixture(scope="module")
 def ours(spline):
-    return pvc.solve(spline, pvc.VelocityLimits(QD_MAX), pvc.AccelerationLimits(QDD_MAX), intervals=N, refinement=False)
+    # toppra's uniform grid (pvc.solve's own grid follows the path's knots and limits)
+    grid = np.linspace(0.0, 1.0, N + 1)
+    return pvc.solve(spline, pvc.VelocityLimits(QD_MAX), pvc.AccelerationLimits(QDD_MAX), grid=grid, refinement=False)
 
 
 @pytest.fixture(scope="module")

@@ -371,11 +371,12 @@ def solve(
     "auto", ``solver.scp_tolerance`` 1e-5, …).
 
     constraints: models and limits (or lists of them), at least one.
-    intervals: grid intervals N, uniform in s. grid: the grid itself instead (strictly
+    intervals: at least N grid intervals, shared out by segment length with every knot of
+    the path a node, then split where the limits need it. grid: the grid itself instead (strictly
     increasing, inside the path's range, need not be uniform); with neither, a
     GridConstraint's own grid is used if one is given. refinement: after the first solve,
     split the intervals where the dense check finds the limits broken between nodes and
-    re-solve — True (the defaults: target 1e-3 of the bound, at most 4 rounds and 20 000
+    re-solve — True (the defaults: target 1e-3 of the bound, at most 6 rounds and 200 000
     intervals), False (solve on the first grid only), or a dict with any of ``target``,
     ``max_rounds``, ``max_intervals``; so ``Result.s`` may be non-uniform and longer than
     ``intervals + 1``. s_dot_start / s_dot_end: boundary path speeds in 1/s (rest to rest by
