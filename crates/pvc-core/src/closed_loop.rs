@@ -234,7 +234,7 @@ pub struct RunMetrics {
     pub steps: u64,
     /// Largest `|q_ref − q|` over joints and periods (rad), and the joint (from 0).
     pub max_joint_error: f64,
-    /// The joint of [`max_joint_error`](Self::max_joint_error).
+    /// The joint of [`max_joint_error`](Self::max_joint_error), 0-based (`q1` is 0).
     pub max_joint_error_joint: usize,
     /// Largest TCP error norm (mm) while moving (`None` without kinematics).
     pub max_tcp_error_mm: Option<f64>,
