@@ -1389,6 +1389,32 @@ for name, expect, body in [
 ]:
     py_case(name, expect, body)
 
+# pvc.Follower (a driver's plan follower): argument errors raise, bad measurements fault-stop
+FOLLOWER = "plan = pvc.solve(line, models, intervals=50).plan_bytes()\nf = pvc.Follower(plan)\n"
+for name, expect, body in [
+    ("follower_of_a_string", "`Follower('x.plan')`: PvcError naming plan (bytes, a Plan or a Result)",
+     "refused(lambda: pvc.Follower('x.plan'), 'plan')"),
+    ("follower_flipped_byte", "`Follower(plan with one payload bit flipped)`: PvcError naming plan, 'corrupted'",
+     FOLLOWER + "b = bytearray(plan); b[len(b) // 2] ^= 1\nrefused(lambda: pvc.Follower(bytes(b)), 'plan', 'corrupted')"),
+    ("follower_step_wrong_length", "`Follower.step([0]*3, [0]*3)` on 2 joints: PvcError naming q and 2 values",
+     FOLLOWER + "refused(lambda: f.step([0.0] * 3, [0.0] * 3), 'q', '2 values')"),
+    ("follower_kappa_nan", "`Follower.set_speed_override(nan)`: PvcError naming kappa",
+     FOLLOWER + "refused(lambda: f.set_speed_override(math.nan), 'kappa')"),
+    ("follower_kappa_2", "`Follower.set_speed_override(2)`: PvcError naming kappa and [0, 1]",
+     FOLLOWER + "refused(lambda: f.set_speed_override(2.0), 'kappa', '[0, 1]')"),
+    ("follower_position_step_negative", "`Follower(plan, max_position_step=-1)`: PvcError naming max_position_step",
+     FOLLOWER + "refused(lambda: pvc.Follower(plan, max_position_step=-1.0), 'max_position_step')"),
+]:
+    py_case(name, expect, body)
+
+py_case("follower_nan_measurement", "`Follower.step([nan, 0], [0, 0])`: no exception; a fault stop naming q1", """
+    plan = pvc.solve(line, models, intervals=50).plan_bytes()
+    f = pvc.Follower(plan)
+    sp = f.step([math.nan, 0.0], [0.0, 0.0])
+    if sp.reason != "fault_stop" or "q1" not in (sp.issue or "") or not f.faulted:
+        print(f"FAIL reason {sp.reason!r}, issue {sp.issue!r}"); sys.exit(1)
+""")
+
 py_case("write_mcap_dev_null", "`Run.write_mcap(a /dev/null device)`: succeeds; the device stays a device", """
     import stat
     os.mknod('dev-null', 0o666 | stat.S_IFCHR, os.makedev(1, 3))

@@ -38,6 +38,8 @@ def test_python_and_rust_examples_print_the_same_solution(script, tmp_path):
     rs = _run([str(_rust(script.stem))])
     assert " T = " in py[0]
     assert py[0] == rs[0]  # the same problem, the same T to the printed digits
+    if script.stem == "06_follower":
+        assert py[1] == rs[1]  # pvc.Follower is pvc-core's follower: the same run
     if len(rs) > 1 and rs[1].startswith("simulated"):
         assert py[1] == rs[1]
         assert (tmp_path / f"{script.stem}.mcap").stat().st_size > 1000

@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 
 pub mod arrays;
 pub mod errors;
+pub mod follower;
 pub mod models;
 pub mod paths;
 pub mod plan;
@@ -35,6 +36,7 @@ fn _pvc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     solve::register(m)?;
     pvc::register(m)?;
     plan::register(m)?;
+    follower::register(m)?;
     simulate::register(m)?;
     robot::register(m)?;
     Ok(())

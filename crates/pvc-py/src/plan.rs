@@ -50,6 +50,13 @@ pub struct Plan {
     bytes: Vec<u8>,
 }
 
+impl Plan {
+    /// The checked file's bytes.
+    pub fn bytes(&self) -> &[u8] {
+        &self.bytes
+    }
+}
+
 #[pymethods]
 impl Plan {
     /// Format version.

@@ -712,6 +712,142 @@ class Pvc:
     def s_range(self) -> tuple[float, float]: ...
     def __len__(self) -> int: ...
 
+# ---------------------------------------------------------------- follower (robot drivers)
+
+class Setpoint:
+    """One control period of a :class:`Follower`: the setpoint to send to the robot."""
+
+    @property
+    def q_ref(self) -> FloatArray:
+        """``q_ref = f(σ)`` (rad), shape ``(n,)``."""
+    @property
+    def qd_ref(self) -> FloatArray:
+        """``q̇_ref = f'(σ) σ̇`` (rad/s)."""
+    @property
+    def qdd_ref(self) -> FloatArray:
+        """``q̈_ref = f'(σ) σ̈ + f''(σ) σ̇²`` (rad/s²)."""
+    @property
+    def input(self) -> FloatArray:
+        """The controller's input ``τ = β1 σ̈ + β2`` in the plan model's unit: the model's
+        feed-forward ``K⁻¹(T q̈_ref + q̇_ref)`` for joint models (rad/s for the thesis's; a
+        diagonal ``linear`` model's plan carries its own input unit, e.g. N·m:
+        docs/plan-format.md), ``q̈_ref`` (rad/s²) for joint acceleration; with ``controller="pid"`` the thesis's feed-forward + PID. In a fault
+        stop always the model's feed-forward."""
+    @property
+    def pvc(self) -> PvcOutput:
+        """The PVC's output of the period (σ, σ̇, σ̈, γ, bounds, reason)."""
+    @property
+    def reason(self) -> str:
+        """The PVC's reason, as :attr:`PvcOutput.reason`."""
+    @property
+    def sigma(self) -> float:
+        """``σ`` at the start of the period (the reference is ``f(σ)``)."""
+    @property
+    def sigma_dot(self) -> float: ...
+    @property
+    def sigma_ddot(self) -> float: ...
+    @property
+    def progress(self) -> float:
+        """``(σ − s0)/(sf − s0)`` at the start of the period, in [0, 1]."""
+    @property
+    def speed_scale(self) -> float:
+        """The speed scale at the end of the period, in [0, 1]."""
+    @property
+    def state(self) -> str:
+        """What the follower does after this period (as :attr:`Follower.state`)."""
+    @property
+    def issue(self) -> Optional[str]:
+        """Why the measurement was refused (it latched a fault stop), e.g. ``"measurement of
+        q2 is not finite"``, ``"measurement is stale (…)"``; None for a good one."""
+
+class Follower:
+    """A plan file followed one control period at a time, as a robot driver does (pvc-core's
+    ``Follower``): measured state in, setpoint out. What an operator does maps to
+    :meth:`set_speed_override`, :meth:`pause` / :meth:`resume` and :meth:`start_at`; the path
+    is never left (every setpoint is ``f(σ)`` with the PVC's ``σ̇, σ̈``).
+
+    A measurement that is not finite, older than ``max_measurement_age``, moved more than
+    ``max_position_step`` since the last good one, or lies farther than ``max_tracking_error``
+    from the reference does not raise: it latches a **fault stop** (``Setpoint.issue`` says
+    why, the reason is ``"fault_stop"``), braking along the path to rest on the model alone,
+    until :meth:`resume`. Arguments of the wrong shape or type raise InputError.
+
+    ``plan``: the bytes of a plan file (:meth:`Result.plan_bytes`, ``pvc-cli solve --plan``),
+    a :class:`Plan` (:func:`load_plan`) or a :class:`Result`.
+
+    ``controller``: ``"feedforward"`` (the plan model's feed-forward; the robot's servo closes
+    the loop) or ``"pid"`` (the thesis's feed-forward + PID on a joint-models plan, what
+    :func:`simulate` runs) with gains ``kp``, ``ki``, ``kv`` (a scalar or one per joint, each
+    in [0, 1e9]; default the thesis's §4.5, as :func:`simulate`).
+
+    Measurement checks (None: pvc-core's ``FollowerSettings::default()``, listed by
+    :attr:`checks`): ``max_measurement_age`` (0.012 s), ``max_position_step`` (0.1 rad),
+    ``max_tracking_error`` (0.1 rad). ``**settings``: the PVC's, as for :class:`Pvc`
+    (``h`` = 0.004 s, ``alpha``, ``k``, …). Out-of-range values raise ControllerError, a bad
+    plan InputError with the loader's reason.
+    """
+
+    def __init__(
+        self,
+        plan: Union[bytes, bytearray, Plan, Result],
+        *,
+        controller: str = "feedforward",
+        kp: Optional[ArrayLike] = None,
+        ki: Optional[ArrayLike] = None,
+        kv: Optional[ArrayLike] = None,
+        max_measurement_age: Optional[float] = None,
+        max_position_step: Optional[float] = None,
+        max_tracking_error: Optional[float] = None,
+        **settings: object,
+    ) -> None: ...
+    def step(self, q: ArrayLike, qd: ArrayLike, age: float = 0.0) -> Setpoint:
+        """One control period: the measured joint positions ``q`` (rad) and velocities ``qd``
+        (rad/s), each of shape ``(n,)``, measured ``age`` s ago; returns this period's
+        setpoint and advances ``σ`` by ``h``. Raises InputError for a wrong length or dtype
+        (the follower's state is left as it was)."""
+    def set_speed_override(self, kappa: float) -> None:
+        """The speed override ``κ`` in [0, 1], reached at the PVC's override rate with the
+        setpoint within the limits; held while paused. A NaN or a value outside [0, 1] raises
+        InputError."""
+    def pause(self) -> None:
+        """Brakes along the path to rest within the limits (state ``"pausing"``, then
+        ``"paused"``)."""
+    def resume(self) -> None:
+        """Ends a pause or a fault stop: back to the speed override from where the path is.
+        A measurement that is still bad latches the fault stop again."""
+    def start_at(self, sigma: float, sigma_dot: float) -> None:
+        """Takes over the path at ``σ`` (clamped to the path) moving at ``σ̇ >= 0`` (1/s): the
+        speed scale starts at ``σ̇ / v1(σ)`` and ramps to the override. Non-finite values or a
+        negative ``σ̇`` raise InputError."""
+    @property
+    def state(self) -> str:
+        """``"running"``, ``"pausing"``, ``"paused"``, ``"fault_stopping"``,
+        ``"fault_stopped"`` or ``"finished"``."""
+    @property
+    def sigma(self) -> float: ...
+    @property
+    def sigma_dot(self) -> float: ...
+    @property
+    def speed_scale(self) -> float: ...
+    @property
+    def speed_override(self) -> float:
+        """The override the speed scale ramps to (0 while paused)."""
+    @property
+    def faulted(self) -> bool:
+        """Whether a fault stop is latched."""
+    @property
+    def dof(self) -> int: ...
+    @property
+    def s_range(self) -> tuple[float, float]: ...
+    @property
+    def h(self) -> float: ...
+    @property
+    def checks(self) -> dict[str, float]:
+        """The measurement checks in use (``max_measurement_age``, ``max_position_step``,
+        ``max_tracking_error``)."""
+    def __len__(self) -> int:
+        """The plan's profile grid points."""
+
 # ---------------------------------------------------------------- closed loop
 
 def simulate(
