@@ -4,7 +4,7 @@
 //! not go with it, and the path has the model's joints.
 //!
 //! A URDF error is located at `robot.urdf` and names the file and the URDF element (link or
-//! joint name) through pvc-opt's [`RobotError`](pvc_opt::robot::RobotError).
+//! joint name) through pvc-opt's [`RobotError`].
 
 use std::sync::Arc;
 

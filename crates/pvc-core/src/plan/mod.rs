@@ -1,5 +1,5 @@
 //! Plan files: everything the online side needs from the planner, in one checked byte slice
-//! (layout in [`format`] and docs/plan-format.md).
+//! (layout in [`format`](mod@format) and docs/plan-format.md).
 //!
 //! A plan holds the path (a piecewise cubic, [`CubicSplineRef`]'s layout), the profile
 //! tables `s, v1, v2` ([`Profile`]), the model and limits the PVC's bounds and the
