@@ -27,6 +27,7 @@
 //! restrictions of SCP in `scp`, the smoothing objective in `smooth`, the checks in `check`.
 
 mod check;
+pub mod chord;
 pub mod error;
 pub mod grid;
 mod model_error;

@@ -100,6 +100,11 @@ impl JointModels {
 }
 
 impl Constraint for JointModels {
+    /// Its rows involve `a` through `m = f'`-weighted terms: none limits `b` alone between
+    /// the nodes (only where `f' = 0` exactly, which the nodes' own rows cover), so the
+    /// chord sampling skips them.
+    fn b_only_rows(&self, _: &PathPoint<'_>, _: &mut Vec<Row>) {}
+
     fn validate(&self) -> Result<(), ModelError> {
         JointModels::validate(self)
     }
@@ -185,6 +190,11 @@ fn mat_vec(a: &[f64], n: usize, x: &[f64], i: usize) -> f64 {
 }
 
 impl Constraint for LinearDynamics {
+    /// Its rows involve `a` through `m = f'`-weighted terms: none limits `b` alone between
+    /// the nodes (only where `f' = 0` exactly, which the nodes' own rows cover), so the
+    /// chord sampling skips them.
+    fn b_only_rows(&self, _: &PathPoint<'_>, _: &mut Vec<Row>) {}
+
     fn num_rows(&self) -> usize {
         self.n
     }
@@ -256,6 +266,11 @@ impl<R: RigidBodyDynamics> RigidBody<R> {
 }
 
 impl<R: RigidBodyDynamics> Constraint for RigidBody<R> {
+    /// Its rows involve `a` through `m = f'`-weighted terms: none limits `b` alone between
+    /// the nodes (only where `f' = 0` exactly, which the nodes' own rows cover), so the
+    /// chord sampling skips them.
+    fn b_only_rows(&self, _: &PathPoint<'_>, _: &mut Vec<Row>) {}
+
     fn num_rows(&self) -> usize {
         self.dynamics.dof()
     }
@@ -381,6 +396,11 @@ impl AccelerationLimits {
 }
 
 impl Constraint for AccelerationLimits {
+    /// Its rows involve `a` through `m = f'`-weighted terms: none limits `b` alone between
+    /// the nodes (only where `f' = 0` exactly, which the nodes' own rows cover), so the
+    /// chord sampling skips them.
+    fn b_only_rows(&self, _: &PathPoint<'_>, _: &mut Vec<Row>) {}
+
     fn validate(&self) -> Result<(), ModelError> {
         AccelerationLimits::new(self.qdd_min.clone(), self.qdd_max.clone()).map(|_| ())
     }

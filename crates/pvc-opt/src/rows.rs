@@ -13,13 +13,17 @@
 //! (so a node in the interior is constrained with `a_{k-1}` and `a_k`). Midpoint-only
 //! collocation breaks the limits between nodes by several percent near rest; this keeps the
 //! violation on a 10× denser grid below 1e-3 of the bound at N ≥ 1000.
-//! Rows that involve only `b` (`m = d = 0`: velocity limits) are also summarised per interval
-//! as `b_cap[k]`, the smallest admissible `b` sampled over the whole interval, and both
-//! `b_k, b_{k+1} ≤ b_cap[k]` hold: `b` is linear in `s` on an interval, so it stays below the
-//! cap between nodes too.
+//! Rows that involve only `b` (`m = d = 0`: velocity limits, the tool speed) are also sampled
+//! at [`CHORD_SAMPLES`] points per interval and held between the nodes by chord cuts
+//! ([`crate::chord`]): `b` is linear in `s` on an interval, so "`b ≤ bmax(s)` at the samples"
+//! is a few half-planes `x·b_k + y·b_{k+1} ≤ rhs` ([`GridRows::chords`]). Both backends hold
+//! them through caps on the nodes ([`GridRows::cap`]: the chord between the node limits,
+//! lowered parallel to itself until it touches the samples' lower hull, so every `b` below the
+//! caps satisfies the cuts), which keep the sweep's stages monotone.
 
 use pvc_core::path::PathEval;
 
+use crate::chord::{self, ChordCap, ChordCut, Sample};
 use crate::model_error::ModelError;
 
 /// What a row limits, for error messages and reports.
@@ -104,6 +108,14 @@ pub trait Constraint: Send + Sync {
     fn num_rows(&self) -> usize;
     /// Writes exactly [`num_rows`](Self::num_rows) rows for the path point into `out`.
     fn rows(&self, point: &PathPoint<'_>, out: &mut Vec<Row>);
+    /// Writes the rows that can limit `b` alone (`m = d = 0`) at a point between nodes, for the
+    /// chord cuts; the caller keeps only those with `m = d = 0`. Default: all rows (right for
+    /// any constraint). Constraints whose rows always involve `a` (or `√b`) override it with
+    /// nothing, those made of `b`-only rows with their rows: sampling between the nodes then
+    /// evaluates only what can bound `b` there (a torque model costs an RNEA per point).
+    fn b_only_rows(&self, point: &PathPoint<'_>, out: &mut Vec<Row>) {
+        self.rows(point, out);
+    }
     /// Number of joints the constraint is written for, if it has one: the solver checks it
     /// against the path's before it evaluates any row (a mismatch is an error, not a panic).
     fn dof(&self) -> Option<usize> {
@@ -143,6 +155,15 @@ impl<'a> RowSampler<'a> {
             c.rows(&point, out);
         }
     }
+
+    /// Appends the [`Constraint::b_only_rows`] of every constraint at `s` to `out`.
+    pub(crate) fn b_only_rows_at(&mut self, s: f64, out: &mut Vec<Row>) {
+        self.path.eval(s, &mut self.q, &mut self.dq, &mut self.ddq);
+        let point = PathPoint { s, q: &self.q, dq: &self.dq, ddq: &self.ddq };
+        for c in self.constraints {
+            c.b_only_rows(&point, out);
+        }
+    }
 }
 
 /// Rows of all constraints on a grid: what a backend consumes.
@@ -154,14 +175,19 @@ pub struct GridRows {
     pub rows_per_node: usize,
     /// Row `j` of node `k` is `rows[k * rows_per_node + j]`.
     pub rows: Vec<Row>,
-    /// Per interval `k` (length N): the smallest admissible `b` over the interval from the
-    /// `b`-only rows, sampled at [`B_CAP_SAMPLES`] points per interval including both ends;
-    /// `+∞` when nothing caps `b`.
-    pub b_cap: Vec<f64>,
+    /// The chord cuts of every interval, flat: interval `k` owns
+    /// `chord_cuts[chord_offsets[k]..chord_offsets[k + 1]]` ([`GridRows::chords`]).
+    pub chord_cuts: Vec<ChordCut>,
+    /// Offsets into `chord_cuts`, length N + 1.
+    pub chord_offsets: Vec<usize>,
+    /// Per node (length N + 1): the tightest cap the chord cuts of its two intervals put on
+    /// it ([`chord::interval_caps`]), `None` where the node's own rows already hold them.
+    pub chord_caps: Vec<Option<ChordCap>>,
 }
 
-/// Points per interval (both ends included) at which `b`-only rows are sampled for `b_cap`.
-pub const B_CAP_SAMPLES: usize = 11;
+/// Points per interval (both ends included) at which `b`-only rows are sampled for the chord
+/// cuts.
+pub const CHORD_SAMPLES: usize = 11;
 
 impl GridRows {
     /// Number of intervals `N`.
@@ -180,33 +206,79 @@ impl GridRows {
         self.rows.iter().any(|r| r.d != 0.0)
     }
 
-    /// Evaluates every constraint on the grid `s` of `path`.
+    /// The chord cuts `x·b_k + y·b_{k+1} ≤ rhs` of interval `k` (see [`crate::chord`]).
+    pub fn chords(&self, k: usize) -> &[ChordCut] {
+        &self.chord_cuts[self.chord_offsets[k]..self.chord_offsets[k + 1]]
+    }
+
+    /// The largest `b` the `b`-only limits admit at node `k`: its own rows and the chord caps
+    /// of its intervals (`+∞` if nothing bounds it). What both backends impose on `b_k`.
+    pub fn cap(&self, k: usize) -> f64 {
+        let own = bmax_of(self.node(k)).0;
+        self.chord_caps[k].map_or(own, |c| own.min(c.b))
+    }
+
+    /// [`cap`](Self::cap) of every node, length N + 1.
+    pub fn caps(&self) -> Vec<f64> {
+        (0..self.s.len()).map(|k| self.cap(k)).collect()
+    }
+
+    /// Evaluates every constraint on the grid `s` of `path`, and the `b`-only rows at the
+    /// interior samples of every interval for its chord cuts.
     pub fn build(path: &dyn PathEval, constraints: &[&dyn Constraint], s: &[f64]) -> Self {
         let rows_per_node: usize = constraints.iter().map(|c| c.num_rows()).sum();
         let mut rows = Vec::with_capacity(rows_per_node * s.len());
-        let mut scratch = Vec::new();
         let mut sampler = RowSampler::new(path, constraints);
         for &sk in s {
             sampler.rows_at(sk, &mut rows);
         }
-        // the interval's end samples are its nodes: take their caps from the rows just built
-        let cap_of =
-            |rows: &[Row], cap: f64| rows.iter().filter(|r| r.is_b_only()).fold(cap, |cap, r| cap.min(b_upper(r)));
-        let node_cap: Vec<f64> = rows.chunks(rows_per_node.max(1)).map(|node| cap_of(node, f64::INFINITY)).collect();
-        let cap_at = |k: usize| node_cap.get(k).copied().unwrap_or(f64::INFINITY);
-        let mut b_cap = Vec::with_capacity(s.len().saturating_sub(1));
+        // the interval's end samples are its nodes: take them from the rows just built
+        let node = |k: usize| bmax_of(&rows[k * rows_per_node..(k + 1) * rows_per_node]);
+        let (mut scratch, mut hull) = (Vec::new(), Vec::new());
+        let mut samples = Vec::with_capacity(CHORD_SAMPLES);
+        let mut chord_cuts = Vec::new();
+        let mut chord_offsets = Vec::with_capacity(s.len());
+        chord_offsets.push(0);
+        let mut chord_caps = vec![None; s.len()];
+        let mut left = node(0);
         for (k, w) in s.windows(2).enumerate() {
-            let mut cap = cap_at(k).min(cap_at(k + 1));
-            for i in 1..B_CAP_SAMPLES - 1 {
-                let t = i as f64 / (B_CAP_SAMPLES - 1) as f64;
+            let right = node(k + 1);
+            samples.clear();
+            samples.push(Sample { t: 0.0, bmax: left.0, label: left.1 });
+            for i in 1..CHORD_SAMPLES - 1 {
+                let t = i as f64 / (CHORD_SAMPLES - 1) as f64;
                 scratch.clear();
-                sampler.rows_at(w[0] + t * (w[1] - w[0]), &mut scratch);
-                cap = cap_of(&scratch, cap);
+                sampler.b_only_rows_at(w[0] + t * (w[1] - w[0]), &mut scratch);
+                let (bmax, label) = bmax_of(&scratch);
+                samples.push(Sample { t, bmax, label });
             }
-            b_cap.push(cap);
+            samples.push(Sample { t: 1.0, bmax: right.0, label: right.1 });
+            let first = chord_cuts.len();
+            chord::cuts(&samples, w[0], w[1] - w[0], &mut hull, &mut chord_cuts);
+            chord_offsets.push(chord_cuts.len());
+            let ([x, y], cut) = chord::interval_caps(&chord_cuts[first..], left.0, right.0);
+            chord_caps[k] = chord::tighter(chord_caps[k], x, k, cut);
+            chord_caps[k + 1] = chord::tighter(chord_caps[k + 1], y, k, cut);
+            left = right;
         }
-        Self { s: s.to_vec(), rows_per_node, rows, b_cap }
+        Self { s: s.to_vec(), rows_per_node, rows, chord_cuts, chord_offsets, chord_caps }
     }
+}
+
+/// The smallest [`b_upper`] of the `b`-only rows and its row (`+∞`, `None` if none bounds
+/// `b`; NaN if one is NaN).
+fn bmax_of(rows: &[Row]) -> (f64, Option<RowLabel>) {
+    let mut best = (f64::INFINITY, None);
+    for r in rows.iter().filter(|r| r.is_b_only()) {
+        let u = b_upper(r);
+        if u.is_nan() {
+            return (f64::NAN, Some(r.label));
+        }
+        if u < best.0 {
+            best = (u, Some(r.label));
+        }
+    }
+    best
 }
 
 /// The largest `b` a `b`-only row admits (`lo ≤ c·b + g ≤ hi`), `+∞` if unbounded above.

@@ -129,10 +129,10 @@ fn random_problems_agree_or_are_both_infeasible() {
         let n = 200;
         let path = Arc::new(spline);
         // half the cases start moving and a quarter end moving, at 80–100 % of the speed allowed
-        // on the first / last interval: braking or accelerating for it may be impossible
-        let caps = Problem::new(path.clone()).with(vel.clone()).grid_rows(&grid(n)).b_cap;
+        // at the first / last node: braking or accelerating for it may be impossible
+        let caps = Problem::new(path.clone()).with(vel.clone()).grid_rows(&grid(n)).caps();
         let sd0 = if case % 2 == 0 { caps[0].sqrt() * rng.uniform(0.8, 1.0) } else { 0.0 };
-        let sdn = if case % 4 == 1 { caps[n - 1].sqrt() * rng.uniform(0.8, 1.0) } else { 0.0 };
+        let sdn = if case % 4 == 1 { caps[n].sqrt() * rng.uniform(0.8, 1.0) } else { 0.0 };
         let problem = Problem::new(path).with(vel).with(acc).boundary_speeds(sd0, sdn);
         let socp = solve_on_grid(&problem, &grid(n), &settings(n, Backend::Socp));
         let direct = reach::solve(&problem.grid_rows(&grid(n)), sd0 * sd0, sdn * sdn);

@@ -163,7 +163,7 @@ fn print_solve_times_in_release() {
 
 #[test]
 fn socp_and_reachability_agree_on_the_same_discrete_problem() {
-    // two independent backends of the same discretisation (rows at both interval ends, b_cap)
+    // two independent backends of the same discretisation (rows at both interval ends, chord cuts)
     let p = Problem::new(spline())
         .with(VelocityLimits::new(IRB140_MAX_JOINT_SPEED.to_vec()).unwrap())
         .with(AccelerationLimits::symmetric(vec![20.0, 20.0, 25.0, 30.0, 30.0, 40.0]).unwrap());

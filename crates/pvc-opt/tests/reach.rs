@@ -116,7 +116,8 @@ fn rows(path: &dyn PathEval, cs: &[&dyn Constraint], n: usize) -> GridRows {
 
 // ---------- independent checks ----------
 
-/// Largest relative violation of every row at both ends of every interval, the caps and
+/// Largest relative violation of every row at both ends of every interval, the chord cuts and
+/// caps and
 /// `b ≥ 0`, evaluated here from the rows (not from the backend's own check).
 fn violation(g: &GridRows, b: &[f64]) -> f64 {
     let mut worst = 0.0f64;
@@ -126,7 +127,13 @@ fn violation(g: &GridRows, b: &[f64]) -> f64 {
             for r in g.node(node) {
                 worst = worst.max(r.relative_violation(a, b[node]));
             }
-            worst = worst.max((b[node] - g.b_cap[k]) / g.b_cap[k].abs().max(1e-300)).max(-b[node]);
+            worst = worst.max(-b[node]);
+            if let Some(c) = g.chord_caps[node] {
+                worst = worst.max((b[node] - c.b) / c.b.abs().max(1e-300));
+            }
+        }
+        for c in g.chords(k) {
+            worst = worst.max((c.value(b[k], b[k + 1]) - c.rhs) / c.rhs.abs().max(1e-300));
         }
     }
     worst
@@ -145,7 +152,7 @@ fn solve_ok(g: &GridRows, b0: f64, bn: f64) -> ReachSolution {
 }
 
 /// The linear constraints of the discrete problem as `A x ≤ h` over `x = b_0..b_N`
-/// (rows at both ends of every interval, caps, `b ≥ 0`) plus the two boundary equalities.
+/// (rows at both ends of every interval, chord caps, `b ≥ 0`) plus the two boundary equalities.
 fn lp_model(g: &GridRows, b0: f64, bn: f64) -> (Vec<Vec<f64>>, Vec<f64>, usize) {
     let n = g.intervals();
     let mut a = vec![];
@@ -173,12 +180,14 @@ fn lp_model(g: &GridRows, b0: f64, bn: f64) -> (Vec<Vec<f64>>, Vec<f64>, usize) 
                     h.push(r.g - r.lo);
                 }
             }
-            if g.b_cap[k].is_finite() {
-                let mut row = vec![0.0; n + 1];
-                row[node] = 1.0;
-                a.push(row);
-                h.push(g.b_cap[k]);
-            }
+        }
+    }
+    for (k, cap) in g.chord_caps.iter().enumerate() {
+        if let Some(c) = cap {
+            let mut row = vec![0.0; n + 1];
+            row[k] = 1.0;
+            a.push(row);
+            h.push(c.b);
         }
     }
     for k in 0..=n {
@@ -514,8 +523,8 @@ fn velocity_linear_terms_and_bad_input_are_refused() {
     g.s[2] = g.s[1];
     assert!(matches!(reach::solve(&g, 0.0, 0.0), Err(ReachError::BadGrid { index: 2, .. })));
     g.s[2] = 0.5;
-    g.b_cap.pop();
-    assert!(matches!(reach::solve(&g, 0.0, 0.0), Err(ReachError::Shape { what: "b_cap", .. })));
+    g.chord_caps.pop();
+    assert!(matches!(reach::solve(&g, 0.0, 0.0), Err(ReachError::Shape { what: "chord_caps", .. })));
 }
 
 #[test]

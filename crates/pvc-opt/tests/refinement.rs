@@ -301,7 +301,7 @@ fn auto_reports_the_sweeps_located_infeasibility() {
     let n = 200;
     let base = fixtures::limits_problem();
     let s = pvc_opt::grid::uniform(0.0, 1.0, n);
-    let cap = base.grid_rows(&s).b_cap[90..110].iter().fold(0.0f64, |m, &c| m.max(c));
+    let cap = base.grid_rows(&s).caps()[90..=110].iter().fold(0.0f64, |m, &c| m.max(c));
     let problem = base.with(MinSpeed { from: 0.45, to: 0.55, b_min: 2.0 * cap });
     let Err(reach::ReachError::Infeasible { index, s: s_at, causes }) = reach::solve(&problem.grid_rows(&s), 0.0, 0.0)
     else {

@@ -1,9 +1,9 @@
 //! Two-variable linear programs by Seidel's incremental algorithm, for the stages of the
 //! reachability sweep.
 //!
-//! A stage's feasible set in `(x, y) = (b_k, b_{k+1})` is a box (the `b`-only bounds, the
-//! speed cap, `b ≥ 0` and the neighbour's controllable set) cut by half-planes
-//! `ax·x + ay·y ≤ r` (the rows with an `a` term). [`maximize`] returns a vertex maximising
+//! A stage's feasible set in `(x, y) = (b_k, b_{k+1})` is a box (the nodes' `b`-only bounds,
+//! `b ≥ 0` and the neighbour's controllable set) cut by half-planes `ax·x + ay·y ≤ r` (the
+//! rows with an `a` term and the chord cuts). [`maximize`] returns a vertex maximising
 //! `c·(x, y)` over it, or a certificate of infeasibility: at most three constraints (the
 //! new half-plane and the two that bound its line from either side) whose intersection is
 //! already empty. The constraints are visited in the caller's order — put the previous

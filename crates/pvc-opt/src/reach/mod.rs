@@ -3,7 +3,8 @@
 //! (`d = 0` in every row), in O(N·rows) time and memory.
 //!
 //! What it solves: grid `s_0 < … < s_N`, `b_k ≥ 0`, `a_k = (b_{k+1} − b_k)/(2Δs_k)`, interval
-//! `k` imposing the rows of both end nodes with its own `a_k` and `b_k, b_{k+1} ≤ b_cap[k]`,
+//! `k` imposing the rows of both end nodes with its own `a_k`, and `b_k ≤` the node's chord
+//! cap (the `b`-only limits between the nodes, [`GridRows::cap`]),
 //! `b_0 = b0`, `b_N = bn`; minimise `T = Σ 2Δs_k/(√b_k + √b_{k+1})` (s). Exactly the
 //! problem of the SOCP backend, which is the general solver (velocity-linear terms, smoothing);
 //! the solver's automatic backend choice calls [`solve`] when this one applies.
@@ -23,7 +24,7 @@
 //!    *is* the envelope and the result is proven optimal; where a joint reverses within an
 //!    interval (`f'_i ≈ 0`, coarse grids) it may fall below it: the result then reports how
 //!    many nodes do and the bound `T(b) − T(u)` on the distance to the optimum.
-//! 4. Check: every row at both ends of every interval, the caps and `b ≥ 0`, re-evaluated on
+//! 4. Check: every row at both ends of every interval, the chord caps and `b ≥ 0`, re-evaluated on
 //!    the answer with [`Row::relative_violation`](crate::rows::Row::relative_violation).
 //!
 //! Rounding is handled explicitly, not by a safety margin (toppra scales every step by
@@ -90,8 +91,9 @@ pub enum Binding {
     Row { node: usize, s: f64, label: RowLabel, bound: Bound },
     /// `b ≥ 0` at a node.
     NonNegative { node: usize },
-    /// The speed cap `b_cap` of an interval.
-    SpeedCap { interval: usize },
+    /// The chord cap a cut of an interval puts on a node: the `b`-only limit of row `label`
+    /// at `s` between the interval's nodes (the joint whose velocity limit binds there).
+    Chord { interval: usize, s: f64, label: RowLabel },
     /// The controllable set of a node: everything downstream of it up to `b_N = bn`.
     Downstream { node: usize },
     /// The set reachable at a node from `b_0 = b0`: everything upstream of it.
@@ -114,7 +116,13 @@ impl fmt::Display for Binding {
                 write!(f, "{side} {kind} limit of joint {} at node {node} (s = {s})", label.joint)
             }
             Binding::NonNegative { node } => write!(f, "b >= 0 at node {node}"),
-            Binding::SpeedCap { interval } => write!(f, "speed cap of interval {interval}"),
+            Binding::Chord { interval, s, label } => {
+                write!(
+                    f,
+                    "{label} limit at s = {s} inside interval {interval} (between nodes {interval} and {})",
+                    interval + 1
+                )
+            }
             Binding::Downstream { node } => write!(f, "controllable set of node {node} (the path after it)"),
             Binding::Upstream { node } => write!(f, "set reachable at node {node} from the start"),
             Binding::Unbounded => write!(f, "nothing bounds b"),
@@ -135,7 +143,7 @@ pub enum ReachError {
     /// `s` not finite and strictly increasing.
     #[error("grid point {index} (s = {s}) is not finite or not above the previous one")]
     BadGrid { index: usize, s: f64 },
-    /// `rows.rows` or `rows.b_cap` of the wrong length.
+    /// `rows.rows` or `rows.chord_caps` of the wrong length.
     #[error("grid rows are inconsistent: {what} has {got} entries, expected {expected}")]
     Shape { what: &'static str, got: usize, expected: usize },
     /// A row with a velocity-linear term: use the SOCP backend.
@@ -161,7 +169,7 @@ pub enum ReachError {
     /// start and end speeds are incompatible over the whole path).
     #[error("start b0 = {b0} is outside the controllable set [{lo}, {hi}] of node 0")]
     StartNotControllable { b0: f64, lo: f64, hi: f64 },
-    /// Nothing limits `b` on some interval (no speed cap and no row with an `a` term).
+    /// Nothing limits `b` on some interval (no `b`-only row and no row with an `a` term).
     #[error("unbounded: nothing limits b near node {index} (s = {s})")]
     Unbounded { index: usize, s: f64 },
     /// The fastest profile still stands still on interval `index` (`b = 0` at both its

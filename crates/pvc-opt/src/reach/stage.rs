@@ -3,9 +3,9 @@
 //!
 //! Rows with an `a` term become half-planes (node `k`'s row `m·a + c·b_k + g` reads
 //! `(c − m h)·x + m h·y + g`; node `k+1`'s reads `−m h·x + (m h + c)·y + g`), each finite
-//! bound one half-plane. Rows in `b` alone are folded once per node into an interval
-//! ([`NodeBox`]), which together with `b ≥ 0`, the interval's `b_cap` and the neighbours'
-//! sets forms the stage's box. Slots number the half-planes so that the same joint's row has
+//! bound one half-plane. Rows in `b` alone and the node's chord cap ([`GridRows::cap`]: the
+//! `b`-only limits between the nodes) are folded once per node into an interval
+//! ([`NodeBox`]), which together with `b ≥ 0` and the neighbours' sets forms the stage's box. Slots number the half-planes so that the same joint's row has
 //! the same slot at every stage (warm starts) and errors can name the row.
 
 use super::lp2::{self, Box2, HalfPlane, Lp, NONE};
@@ -28,8 +28,10 @@ pub enum Src {
     NonNegative {
         node: usize,
     },
-    SpeedCap {
+    /// The chord cap of a node, set by cut `cut` of interval `interval`.
+    Chord {
         interval: usize,
+        cut: usize,
     },
     Downstream {
         node: usize,
@@ -42,13 +44,13 @@ pub enum Src {
 }
 
 impl Src {
-    /// The node this source belongs to, if any (a speed cap: the interval's first node).
+    /// The node this source belongs to, if any (a chord cut: its interval's first node).
     pub fn node(self) -> Option<usize> {
         match self {
             Src::Row { node, .. } | Src::NonNegative { node } | Src::Downstream { node } | Src::Upstream { node } => {
                 Some(node)
             }
-            Src::SpeedCap { interval } => Some(interval),
+            Src::Chord { interval, .. } => Some(interval),
             Src::Big => None,
         }
     }
@@ -63,7 +65,10 @@ impl Src {
                 bound: if upper { Bound::Upper } else { Bound::Lower },
             },
             Src::NonNegative { node } => Binding::NonNegative { node },
-            Src::SpeedCap { interval } => Binding::SpeedCap { interval },
+            Src::Chord { interval, cut } => {
+                let c = &rows.chords(interval)[cut];
+                Binding::Chord { interval, s: c.s, label: c.label }
+            }
             Src::Downstream { node } => Binding::Downstream { node },
             Src::Upstream { node } => Binding::Upstream { node },
             Src::Big => Binding::Unbounded,
@@ -100,7 +105,7 @@ impl Side {
     }
 }
 
-/// The interval of `b` admitted at a node by its `b`-only rows and `b ≥ 0`.
+/// The interval of `b` admitted at a node by its `b`-only rows, its chord cap and `b ≥ 0`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NodeBox {
     pub lo: Side,
@@ -108,7 +113,8 @@ pub struct NodeBox {
 }
 
 /// Checks the rows of node `k` (finite coefficients, `d = 0`, `lo ≤ hi`) and folds its
-/// `b`-only ones and `b ≥ 0` into one interval; an empty interval is an infeasibility.
+/// `b`-only ones, its chord cap and `b ≥ 0` into one interval; an empty interval is an
+/// infeasibility.
 pub fn node_box(rows: &GridRows, k: usize) -> Result<NodeBox, ReachError> {
     let mut lo = Side { v: 0.0, src: Src::NonNegative { node: k } };
     let mut hi = Side { v: BIG, src: Src::Big };
@@ -129,6 +135,9 @@ pub fn node_box(rows: &GridRows, k: usize) -> Result<NodeBox, ReachError> {
         } else if r.g < r.lo {
             (lo, hi) = (Side { v: 1.0, src: dn }, Side { v: 0.0, src: dn });
         }
+    }
+    if let Some(c) = rows.chord_caps[k] {
+        hi = hi.min(c.b, Src::Chord { interval: c.interval, cut: c.cut });
     }
     if lo.v - hi.v > super::lp2::REL_TOL * (lo.v.abs() + hi.v.abs()) {
         let causes = vec![lo.src.binding(rows), hi.src.binding(rows)];

@@ -14,13 +14,9 @@ struct StageBox {
 }
 
 impl StageBox {
-    /// Node `k`'s and node `k+1`'s `b`-only intervals, cut by the speed cap of interval `k`.
-    fn of(rows: &GridRows, boxes: &[NodeBox], k: usize) -> Self {
-        let cap = Src::SpeedCap { interval: k };
-        let c = rows.b_cap[k];
-        let x = [boxes[k].lo, boxes[k].hi.min(c, cap)];
-        let y = [boxes[k + 1].lo, boxes[k + 1].hi.min(c, cap)];
-        Self { x, y }
+    /// Node `k`'s and node `k+1`'s `b`-only intervals (with their chord caps).
+    fn of(boxes: &[NodeBox], k: usize) -> Self {
+        Self { x: [boxes[k].lo, boxes[k].hi], y: [boxes[k + 1].lo, boxes[k + 1].hi] }
     }
 
     /// Restricts `x` (axis 0) or `y` (axis 1) to `[lo, hi]`.
@@ -118,8 +114,8 @@ fn validate(rows: &GridRows, b0: f64, bn: f64) -> Result<(), ReachError> {
     if rows.rows.len() != expected {
         return Err(ReachError::Shape { what: "rows", got: rows.rows.len(), expected });
     }
-    if rows.b_cap.len() != np - 1 {
-        return Err(ReachError::Shape { what: "b_cap", got: rows.b_cap.len(), expected: np - 1 });
+    if rows.chord_caps.len() != np {
+        return Err(ReachError::Shape { what: "chord_caps", got: rows.chord_caps.len(), expected: np });
     }
     if rows.rows_per_node * 4 > u16::MAX as usize {
         return Err(ReachError::Shape {
@@ -128,7 +124,7 @@ fn validate(rows: &GridRows, b0: f64, bn: f64) -> Result<(), ReachError> {
             expected: u16::MAX as usize / 4,
         });
     }
-    if let Some(k) = rows.b_cap.iter().position(|c| c.is_nan()) {
+    if let Some(k) = rows.chord_caps.iter().position(|c| c.is_some_and(|c| c.b.is_nan())) {
         return Err(ReachError::BadGrid { index: k, s: rows.s[k] });
     }
     for (which, value) in [("b0", b0), ("bn", bn)] {
@@ -172,7 +168,7 @@ fn backward(rows: &GridRows, bn: f64, stage: &mut Stage) -> Result<Sets, ReachEr
     let (mut hint_max, mut hint_min) = ([NONE; 2], [NONE; 2]);
     for k in (0..n).rev() {
         boxes[k] = node_box(rows, k).map_err(|e| first_node_error(rows, k, e))?;
-        let mut sb = StageBox::of(rows, &boxes, k);
+        let mut sb = StageBox::of(&boxes, k);
         sb.restrict(1, ctrl[k + 1][0], ctrl[k + 1][1], Src::Downstream { node: k + 1 });
         if let Some((axis, srcs)) = sb.empty_side() {
             return Err(infeasible(rows, k + axis, srcs));
@@ -196,7 +192,7 @@ fn backward(rows: &GridRows, bn: f64, stage: &mut Stage) -> Result<Sets, ReachEr
 }
 
 /// Greedy profile and envelope, forwards from `b_0 = b0`, and the largest relative violation
-/// of any row, cap or `b ≥ 0` with its node (each stage checked while its rows are at hand).
+/// of any row, chord cap or `b ≥ 0` with its node (each stage checked while its rows are at hand).
 type Forward = (Vec<f64>, Vec<f64>, (f64, usize));
 fn forward(
     rows: &GridRows,
@@ -213,7 +209,7 @@ fn forward(
     let mut hint = [NONE; 2];
     let mut worst = (0.0, 0);
     for k in 0..n {
-        let mut sb = StageBox::of(rows, boxes, k);
+        let mut sb = StageBox::of(boxes, k);
         stage.build(rows, k);
         let [klo, khi] = ctrl[k + 1];
         let top = (b[k] >= ctrl[k][1] * (1.0 - CERT_TOL)).then_some(partner[k]);
@@ -284,7 +280,7 @@ fn greedy_step(stage: &Stage, sb: &StageBox, x: f64, [klo, khi]: [f64; 2], top: 
 fn locate_start(rows: &GridRows, boxes: &[NodeBox], b0: f64, stage: &mut Stage) -> Option<ReachError> {
     let mut reach = [b0, b0];
     for k in 0..rows.intervals() {
-        let mut sb = StageBox::of(rows, boxes, k);
+        let mut sb = StageBox::of(boxes, k);
         sb.restrict(0, reach[0], reach[1], Src::Upstream { node: k });
         if let Some((axis, srcs)) = sb.empty_side() {
             return Some(infeasible(rows, k + axis, srcs));
@@ -312,13 +308,12 @@ fn traversal_time(s: &[f64], b: &[f64]) -> f64 {
 }
 
 /// Raises `worst` (value, node) to the largest relative violation of interval `k` with
-/// `b_k = x`, `b_{k+1} = y`: every row at both ends, the cap, `b ≥ 0` (NaN counts as ∞).
+/// `b_k = x`, `b_{k+1} = y`: every row at both ends, the chord caps, `b ≥ 0` (NaN counts as ∞).
 fn stage_violation(rows: &GridRows, k: usize, x: f64, y: f64, worst: &mut (f64, usize)) {
     let a = (y - x) * 0.5 / (rows.s[k + 1] - rows.s[k]);
-    let cap = rows.b_cap[k];
     for (node, bk) in [(k, x), (k + 1, y)] {
         let mut v = rows.node(node).iter().fold(0.0f64, |v, r| v.max(r.relative_violation(a, bk)));
-        if bk > cap {
+        if let Some(cap) = rows.chord_caps[node].map(|c| c.b).filter(|&c| bk > c) {
             v = v.max((bk - cap) / if cap == 0.0 { 1.0 } else { cap.abs() });
         }
         if bk < 0.0 || bk.is_nan() {

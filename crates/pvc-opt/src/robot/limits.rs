@@ -63,6 +63,9 @@ impl JointRanges {
 }
 
 impl Constraint for JointRanges {
+    /// Its rows do not involve the motion (`m = c = d = 0`): none limits `b`.
+    fn b_only_rows(&self, _: &PathPoint<'_>, _: &mut Vec<Row>) {}
+
     fn num_rows(&self) -> usize {
         self.model.dof()
     }

@@ -54,6 +54,11 @@ impl TorqueLimits {
 }
 
 impl Constraint for TorqueLimits {
+    /// Its rows involve `a` through `m = f'`-weighted terms: none limits `b` alone between
+    /// the nodes (only where `f' = 0` exactly, which the nodes' own rows cover), so the
+    /// chord sampling skips them.
+    fn b_only_rows(&self, _: &PathPoint<'_>, _: &mut Vec<Row>) {}
+
     fn num_rows(&self) -> usize {
         self.tau_max.len()
     }

@@ -185,7 +185,7 @@ mod tests {
         let lin = vec![0.3; n + 1];
         let mut iv = Intervals::default();
         crate::scp::lower(&rows, &lin, 0.0, 0.0, &mut iv);
-        let prep = prepare(&iv, &rows.b_cap, 0.0, 0.0).unwrap();
+        let prep = prepare(&iv, &rows.caps(), 0.0, 0.0).unwrap();
         assert!(prep.kept.ineqs.len() < iv.ineqs.len() / 2, "{} of {}", prep.kept.ineqs.len(), iv.ineqs.len());
         let full = Prepared { upper: prep.upper.clone(), box_needed: vec![true; n + 1], kept: iv.clone() };
         let ds = vec![1.0 / n as f64; n];
@@ -262,7 +262,7 @@ mod tests {
             iv.ineqs.extend_from_slice(&[lin(-1.0, 1.0, h, 0), lin(1.0, -1.0, h, 2)]);
             iv.offsets.push(iv.ineqs.len());
         }
-        let prep = prepare(&iv, &vec![0.9; n], 0.0, 0.0).unwrap();
+        let prep = prepare(&iv, &vec![0.9; n + 1], 0.0, 0.0).unwrap();
         let opt = ClarabelOptions { max_iter: 200, tolerance: 1e-8 };
         let res = solve(&prep, &ds, &Stage::default(), opt).unwrap();
         assert_eq!((res.iterations, res.status), (0, SolveStatus::Solved));

@@ -153,10 +153,12 @@ impl Clipper {
     }
 }
 
-/// Bounds, prunes and checks the intervals (module docs). `cap[k]` bounds both `b_k` and
-/// `b_{k+1}` (the `b`-only rows' `b_cap`); `big` replaces an infinite bound while clipping.
+/// Bounds, prunes and checks the intervals (module docs). `cap[k]` bounds `b_k` (the
+/// `b`-only limits with the chord caps, [`GridRows::caps`](crate::rows::GridRows::caps),
+/// length N + 1);
+/// `big` replaces an infinite bound while clipping.
 pub(crate) fn prepare(iv: &Intervals, cap: &[f64], b0: f64, bn: f64) -> Result<Prepared, PrepareError> {
-    let n = cap.len();
+    let n = cap.len() - 1;
     let finite_max = cap.iter().copied().filter(|c| c.is_finite()).fold(b0.max(bn).max(1.0), f64::max);
     let big = 1e9 * finite_max;
     let mut cl = Clipper { poly: Vec::with_capacity(16), tmp: Vec::with_capacity(16) };
@@ -164,9 +166,9 @@ pub(crate) fn prepare(iv: &Intervals, cap: &[f64], b0: f64, bn: f64) -> Result<P
     let mut fwd = vec![0.0; n + 1];
     fwd[0] = b0;
     for k in 0..n {
-        let c = cap[k].min(big);
-        let x = if k == 0 { [b0, b0] } else { [0.0, fwd[k].min(c)] };
-        let y = if k + 1 == n { [bn, bn] } else { [0.0, c] };
+        let (cx, cy) = (cap[k].min(big), cap[k + 1].min(big));
+        let x = if k == 0 { [b0, b0] } else { [0.0, fwd[k].min(cx)] };
+        let y = if k + 1 == n { [bn, bn] } else { [0.0, cy] };
         cl.run(iv.interval(k), x, y).map_err(|src| PrepareError::Empty { interval: k, src })?;
         fwd[k + 1] = cl.max(1);
     }
@@ -177,9 +179,9 @@ pub(crate) fn prepare(iv: &Intervals, cap: &[f64], b0: f64, bn: f64) -> Result<P
     let mut pieces: Vec<Vec<Ineq>> = vec![Vec::new(); n];
     let mut box_needed = vec![false; n + 1];
     for k in (0..n).rev() {
-        let c = cap[k].min(big);
-        let x = if k == 0 { [b0, b0] } else { [0.0, fwd[k].min(c)] };
-        let y = if k + 1 == n { [bn, bn] } else { [0.0, upper[k + 1].min(c)] };
+        let (cx, cy) = (cap[k].min(big), cap[k + 1].min(big));
+        let x = if k == 0 { [b0, b0] } else { [0.0, fwd[k].min(cx)] };
+        let y = if k + 1 == n { [bn, bn] } else { [0.0, upper[k + 1].min(cy)] };
         cl.run(iv.interval(k), x, y).map_err(|src| PrepareError::Empty { interval: k, src })?;
         upper[k] = if k == 0 { b0 } else { cl.max(0) };
         if k > 0 && upper[k] >= 0.5 * big {

@@ -25,12 +25,15 @@ pub(super) fn precheck(rows: &GridRows, b0: f64, bn: f64) -> Result<(), SolveErr
                 }
             }
         }
-        if rows.b_cap.get(k.min(n.saturating_sub(1))).is_some_and(|&c| c < 0.0) {
+    }
+    for (k, cap) in rows.chord_caps.iter().enumerate() {
+        if let Some(c) = cap.filter(|c| c.b < 0.0) {
+            let cut = &rows.chords(c.interval)[c.cut];
             return Err(SolveError::Infeasible {
-                s: sk,
+                s: cut.s,
                 index: k,
-                label: None,
-                reason: "the velocity limits admit no speed".into(),
+                label: Some(cut.label),
+                reason: format!("no speed satisfies this limit at s = {} (between the nodes)", cut.s),
             });
         }
     }
@@ -54,7 +57,6 @@ fn b_range(c: f64, g: f64, lo: f64, hi: f64) -> (f64, f64) {
 /// node and of the adjacent interval, and some `a` must satisfy every row.
 fn end_node_check(rows: &GridRows, k: usize, bk: f64, name: &str) -> Result<(), SolveError> {
     let sk = rows.s[k];
-    let interval = if k == 0 { 0 } else { k - 1 };
     let infeasible =
         |label: Option<RowLabel>, reason: String| Err(SolveError::Infeasible { s: sk, index: k, label, reason });
     let (mut alo, mut ahi) = (f64::NEG_INFINITY, f64::INFINITY);
@@ -98,15 +100,15 @@ fn end_node_check(rows: &GridRows, k: usize, bk: f64, name: &str) -> Result<(), 
             ),
         );
     }
-    let cap = rows.b_cap[interval];
-    if bk > cap * (1.0 + 1e-12) {
-        let label = rows.node(k).iter().find(|r| r.is_b_only() && crate::rows::b_upper(r) < bk).map(|r| r.label);
+    if let Some(c) = rows.chord_caps[k].filter(|c| bk > c.b * (1.0 + 1e-12)) {
+        let cut = &rows.chords(c.interval)[c.cut];
         return infeasible(
-            label,
+            Some(cut.label),
             format!(
-                "the {name} speed ṡ = {} 1/s is above the velocity limit ({} 1/s) next to s = {sk}",
+                "the {name} speed ṡ = {} 1/s is above the velocity limit ({} 1/s, held between the nodes up to s = {}) next to s = {sk}",
                 bk.sqrt(),
-                cap.sqrt()
+                c.b.max(0.0).sqrt(),
+                cut.s
             ),
         );
     }

@@ -13,17 +13,6 @@ pub(super) fn options(st: &SolveSettings) -> ClarabelOptions {
     ClarabelOptions { max_iter: st.max_clarabel_iterations, tolerance: st.solver_tolerance }
 }
 
-pub(super) fn node_caps(rows: &GridRows) -> Vec<f64> {
-    let n = rows.intervals();
-    (0..=n)
-        .map(|k| {
-            let l = if k > 0 { rows.b_cap[k - 1] } else { f64::INFINITY };
-            let r = if k < n { rows.b_cap[k] } else { f64::INFINITY };
-            l.min(r)
-        })
-        .collect()
-}
-
 pub(super) fn located(rows: &GridRows, e: PrepareError, iteration: usize, has_d: bool) -> SolveError {
     let note = if has_d { format!(" (convex restriction of SCP iteration {iteration})") } else { String::new() };
     match e {
@@ -33,7 +22,11 @@ pub(super) fn located(rows: &GridRows, e: PrepareError, iteration: usize, has_d:
                     let (off, ri, upper) = socp::decode_src(src);
                     (Some(rows.node(interval + off)[ri].label), interval + off, if upper { "upper" } else { "lower" })
                 }
-                None => (None, interval, "velocity"),
+                // the box: the b-only limits, named by the chord cut that caps a node if one does
+                None => {
+                    let cap = rows.chord_caps[interval].or(rows.chord_caps[interval + 1]);
+                    (cap.map(|c| rows.chords(c.interval)[c.cut].label), interval, "velocity")
+                }
             };
             let reason = format!(
                 "no speed on interval {interval} (s ∈ [{}, {}]) reachable from the start and able to reach the end satisfies the {side} bound{note}",
@@ -67,7 +60,7 @@ pub(super) fn convex(
     let ds: Vec<f64> = rows.s.windows(2).map(|w| w[1] - w[0]).collect();
     scp::lower(rows, lin, b0, bn, iv);
     let prep =
-        socp::prepare(iv, &rows.b_cap, b0, bn).map_err(|e| located(rows, e, iteration, rows.has_sqrt_terms()))?;
+        socp::prepare(iv, &rows.caps(), b0, bn).map_err(|e| located(rows, e, iteration, rows.has_sqrt_terms()))?;
     let res = socp::solve(&prep, &ds, stage, options(st)).map_err(SolveError::SolverSetup)?;
     let ok = res.status == SolveStatus::Solved || (res.status == SolveStatus::AlmostSolved && st.accept_almost_solved);
     if !ok {
@@ -119,7 +112,7 @@ pub(super) fn time_optimal(
         }
     }
     let run = Run { rows, b0, bn, st };
-    let mut lin = scp::first_point(rows, &node_caps(rows));
+    let mut lin = scp::first_point(rows, &rows.caps());
     let mut iv = Intervals::default();
     let mut t_prev = f64::INFINITY;
     let mut last = None;

@@ -120,12 +120,12 @@ pub(super) fn validate_rows(rows: &GridRows) -> Result<(), SolveError> {
             }
         }
     }
-    if let Some(k) = rows.b_cap.iter().position(|c| c.is_nan()) {
+    if let Some(k) = rows.chord_caps.iter().position(|c| c.is_some_and(|c| c.b.is_nan())) {
         return Err(SolveError::Infeasible {
             s: rows.s[k],
             index: k,
             label: None,
-            reason: "velocity cap is NaN".into(),
+            reason: "the velocity limit between the nodes is NaN".into(),
         });
     }
     Ok(())
