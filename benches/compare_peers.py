@@ -161,8 +161,9 @@ LAST_CPU = [math.nan]
 # ---------------------------------------------------------------------------------------
 
 
-def run_ours(binary: str, fixture: str, n: int, repeat: int, export: str) -> dict:
-    cmd = [binary, "--fixture", fixture, "--intervals", str(n), "--repeat", str(repeat), "--export", export]
+def run_ours(binary: str, fixture: str, n: int, repeat: int, export: str, backend: str = "socp") -> dict:
+    cmd = [binary, "--fixture", fixture, "--intervals", str(n), "--repeat", str(repeat), "--export", export,
+           "--backend", backend]
     out = subprocess.run(cmd, capture_output=True, text=True)
     if not out.stdout.strip():
         raise RuntimeError(f"{' '.join(cmd)} failed: {out.stderr.strip()}")
@@ -357,6 +358,8 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--binary", default=default_binary(), help="the solve_problem example (release)")
     ap.add_argument("--fixture", default="limits")
+    ap.add_argument("--backend", default="socp", choices=["socp", "auto", "reachability"],
+                    help="pvc's backend (solve_problem --backend)")
     ap.add_argument("--intervals", type=int, nargs="+", default=[100, 1000])
     ap.add_argument("--repeat", type=int, default=3, help="runs per tool; the minimum time is kept")
     ap.add_argument("--skip", nargs="*", default=[], help="tools to skip: toppra copp copp-ra cvxpy cvxpy-mid")
@@ -379,14 +382,15 @@ def main() -> int:
     for n in args.intervals:
         with tempfile.TemporaryDirectory() as tmp:
             export = os.path.join(tmp, "problem.json")
-            ours = run_ours(args.binary, args.fixture, n, args.repeat, export)
+            ours = run_ours(args.binary, args.fixture, n, args.repeat, export, args.backend)
             with open(export, encoding="utf-8") as fh:
                 prob = Problem.from_json(json.load(fh))
+        label = {"socp": "pvc (Clarabel SOCP)", "auto": "pvc (auto)", "reachability": "pvc (reachability)"}[args.backend]
         if ours["status"] == "error":
-            mine = Result("pvc (Clarabel SOCP)", n, ours["solve_time_s"], math.nan, "error", math.nan, ours["error"])
+            mine = Result(label, n, ours["solve_time_s"], math.nan, "error", math.nan, ours["error"])
         else:
             mine = Result(
-                "pvc (Clarabel SOCP)", n, ours["solve_time_s"], ours["traversal_time_s"], ours["status"],
+                label, n, ours["solve_time_s"], ours["traversal_time_s"], ours["status"],
                 dense_violation(prob, np.asarray(prob.ours["b"])),
                 f"{ours['clarabel_iterations']} it, own check {ours['dense_violation']:.2e}",
                 cpu_s=ours.get("cpu_time_s") or math.nan,

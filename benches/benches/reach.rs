@@ -3,7 +3,7 @@
 //! 1 000 and 10 000 intervals, timing separately
 //!
 //! - `reach_rows/N`: building the [`GridRows`] from the spline (`Problem::grid_rows`: path
-//!   evaluation at the nodes and at the `b_cap` samples, every constraint's rows), and
+//!   evaluation at the nodes and at the chord samples, every constraint's rows), and
 //! - `reach_sweep/N`: `pvc_opt::reach::solve` on those rows (backward pass, forward pass with
 //!   the optimality envelope and the check of every row),
 //!

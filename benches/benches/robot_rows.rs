@@ -7,8 +7,9 @@
 //!   placements), one RNEA with gravity, the fused 3-RNEA pass of the torque rows;
 //! - `robot_rows/nodes`: path evaluation and every row at the N + 1 nodes (the row producers'
 //!   own cost);
-//! - `robot_rows/grid_rows`: `Problem::grid_rows`, which also evaluates every constraint at
-//!   the 9 interior `b_cap` samples of each interval;
+//! - `robot_rows/grid_rows`: `Problem::grid_rows`, which also evaluates the `b`-only rows
+//!   (joint and tool speed; the torque rows skip it) at the 9 interior chord samples of each
+//!   interval;
 //! - `robot_solve/reachability`: the whole `solve` with the reachability backend (rows, sweep,
 //!   the collocation check and the 10× dense check; refinement on, not triggered here).
 //!

@@ -8,7 +8,7 @@
 //! ```
 //!
 //! Two times, each the minimum wall time over `K` runs, in seconds: `rows_time_s` builds the
-//! [`GridRows`] from the spline (path evaluation at the nodes and at the `b_cap` samples,
+//! [`GridRows`] from the spline (path evaluation at the nodes and at the chord samples,
 //! rows of every constraint), `sweep_time_s` is [`reach::solve`] on them (backward pass,
 //! forward pass, envelope, check); `rows_cpu_s`, `sweep_cpu_s` are the mean CPU time of this
 //! thread per run over the same `K` runs (Linux `/proc/thread-self/schedstat`; absent

@@ -10,15 +10,13 @@
 //!
 //! The backends do not take the cuts as half-planes: both coefficients are positive, so a cut
 //! lowers the largest `b_{k+1}` as `b_k` grows, and the reachability sweep's greedy forward
-//! pass is then no longer optimal (it alternates between the node limit and a deficit of
-//! `bmax'' Δs²` on a convex `bmax`, about twice the optimum's `bmax'' Δs²/4`, and its
-//! certificate fails on every interval where the limit binds). Instead each interval's cuts
-//! become caps on its two nodes ([`interval_caps`]): the chord between the nodes' own limits
-//! lowered parallel to itself until it touches the hull. Every `b` below the caps satisfies the
-//! cuts (their coefficients are non-negative), both backends keep boxes on `b` (the sweep stays
-//! monotone and certified), and the caps lie below the node limits by the hull's depth
-//! `O(bmax'' Δs²)` — against `O(bmax' Δs)` for the smallest `bmax` over the interval, the cap
-//! before. The chord may touch `bmax` at a sample but never crosses it there; between samples
+//! pass is then no longer optimal (on a convex `bmax` it alternates between the node limit
+//! and a deficit of `bmax'' Δs²/2`, twice the optimum's average, and its certificate fails on
+//! every interval where the limit binds). Instead each interval's cuts become caps on its two
+//! nodes ([`interval_caps`]). Every `b` below the caps satisfies the cuts (their coefficients
+//! are non-negative), both backends keep boxes on `b` (the sweep stays monotone and
+//! certified), and the caps lie below the node limits by `O(bmax'' Δs²)` — against
+//! `O(bmax' Δs)` for the smallest `bmax` over the interval, the cap before. The chord may touch `bmax` at a sample but never crosses it there; between samples
 //! it may cross by the sampling error `O((Δs/10)² bmax'')`, which the dense check measures.
 
 use crate::rows::RowLabel;
@@ -107,7 +105,7 @@ pub fn cuts(samples: &[Sample], s0: f64, ds: f64, hull: &mut Vec<usize>, out: &m
 /// From the flat chord at the smallest sample `L` (the smallest `rhs` or node limit: the
 /// interval's former cap), the caps move towards the node limits, `(L, L) + μ (xn − L, yn − L)`,
 /// as far as the cuts allow. They are never below `L`; on a convex `bmax` the end at the
-/// smaller limit stays there and the other lies below its limit by `≈ bmax'' Δs²`. With an
+/// smaller limit stays there and the other lies below its limit by `≈ bmax'' Δs²/2`. With an
 /// infinite node limit both caps are `L` capped by the node limits.
 pub fn interval_caps(cuts: &[ChordCut], xn: f64, yn: f64) -> ([f64; 2], Option<usize>) {
     if let Some(i) = cuts.iter().position(|c| c.rhs.is_nan()) {

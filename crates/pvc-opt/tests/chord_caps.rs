@@ -79,3 +79,52 @@ fn chord_caps_beat_the_interval_cap_and_hold_the_limits_between_the_nodes_at_n_1
     // … while holding them at 100 points per interval
     assert!(dense_new <= 1e-4, "velocity limits broken between the nodes by {dense_new:e}");
 }
+
+/// One joint, `f(s) = s + s²`: `bmax = 1/(1 + 2s)²` falls (convexly) over every interval, so
+/// each node's chord cap lies below its own limit.
+fn falling_limit_problem(sd0: f64) -> Problem {
+    let path = pvc_opt::path::FnPath::new(
+        1,
+        (0.0, 1.0),
+        |s, q| q[0] = s + s * s,
+        |s, q| q[0] = 1.0 + 2.0 * s,
+        |_, q| q[0] = 2.0,
+    )
+    .unwrap();
+    Problem::new(std::sync::Arc::new(path))
+        .with(pvc_opt::models::VelocityLimits::new(vec![1.0]).unwrap())
+        .with(pvc_opt::models::AccelerationLimits::symmetric(vec![1.0]).unwrap())
+        .boundary_speeds(sd0, 0.0)
+}
+
+#[test]
+fn a_start_speed_above_the_chord_cap_is_located_at_the_joint_and_interval() {
+    // ṡ0 = 1 meets q1's limit at s = 0 exactly, but not between the nodes of interval 0
+    let s = pvc_opt::grid::uniform(0.0, 1.0, 4);
+    let problem = falling_limit_problem(1.0);
+    let g = problem.grid_rows(&s);
+    let cap = g.chord_caps[0].expect("node 0 is capped by interval 0's cuts");
+    assert!(cap.b < 1.0 && cap.interval == 0, "{cap:?}");
+    match reach::solve(&g, 1.0, 0.0) {
+        Err(reach::ReachError::Infeasible { index: 0, causes, .. }) => {
+            let chord = causes.iter().find_map(|c| match c {
+                reach::Binding::Chord { interval, s, label } => Some((*interval, *s, *label)),
+                _ => None,
+            });
+            let (interval, at, label) = chord.unwrap_or_else(|| panic!("no chord cause in {causes:?}"));
+            assert_eq!((interval, label.joint, label.kind), (0, 0, pvc_opt::rows::RowKind::Velocity));
+            assert!(at > 0.0 && at < 0.25, "the binding sample lies inside interval 0: s = {at}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let settings = pvc_opt::SolveSettings { intervals: 4, refinement: None, ..Default::default() };
+    match pvc_opt::solve::solve_on_grid(&problem, &s, &settings) {
+        Err(pvc_opt::SolveError::Infeasible { index: 0, label: Some(label), reason, .. }) => {
+            assert_eq!(label.to_string(), "q1 velocity", "{reason}");
+            assert!(reason.contains("start speed") && reason.contains("between the nodes"), "{reason}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // just below the cap the start is admissible
+    assert!(reach::solve(&g, cap.b * (1.0 - 1e-9), 0.0).is_ok());
+}
