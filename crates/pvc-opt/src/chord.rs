@@ -16,8 +16,9 @@
 //! nodes ([`interval_caps`]). Every `b` below the caps satisfies the cuts (their coefficients
 //! are non-negative), both backends keep boxes on `b` (the sweep stays monotone and
 //! certified), and the caps lie below the node limits by `O(bmax'' Δs²)` — against
-//! `O(bmax' Δs)` for the smallest `bmax` over the interval, the cap before. The chord may touch `bmax` at a sample but never crosses it there; between samples
-//! it may cross by the sampling error `O((Δs/10)² bmax'')`, which the dense check measures.
+//! `O(bmax' Δs)` for the smallest `bmax` over the interval, the cap before. The chord may
+//! touch `bmax` at a sample but never crosses it there; between samples it may cross by the
+//! sampling error `O((Δs/10)² bmax'')`, which the dense check measures.
 
 use crate::rows::RowLabel;
 
@@ -152,7 +153,7 @@ pub struct ChordCap {
 /// The tighter of a node's cap and interval `interval`'s cap `b` from cut `cut`.
 pub fn tighter(cap: Option<ChordCap>, b: f64, interval: usize, cut: Option<usize>) -> Option<ChordCap> {
     match (cap, cut) {
-        (Some(c), _) if !(b < c.b) && !b.is_nan() => Some(c),
+        (Some(c), _) if b >= c.b => Some(c),
         (_, Some(cut)) => Some(ChordCap { b, interval, cut }),
         (c, None) => c,
     }

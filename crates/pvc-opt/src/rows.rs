@@ -17,9 +17,9 @@
 //! at [`CHORD_SAMPLES`] points per interval and held between the nodes by chord cuts
 //! ([`crate::chord`]): `b` is linear in `s` on an interval, so "`b ≤ bmax(s)` at the samples"
 //! is a few half-planes `x·b_k + y·b_{k+1} ≤ rhs` ([`GridRows::chords`]). Both backends hold
-//! them through caps on the nodes ([`GridRows::cap`]: the chord between the node limits,
-//! lowered parallel to itself until it touches the samples' lower hull, so every `b` below the
-//! caps satisfies the cuts), which keep the sweep's stages monotone.
+//! them through caps on the nodes ([`GridRows::cap`], [`chord::interval_caps`]: from the
+//! interval's smallest sample towards the node limits as far as the cuts allow, so every `b`
+//! below the caps satisfies the cuts), which keep the sweep's stages monotone.
 
 use pvc_core::path::PathEval;
 
