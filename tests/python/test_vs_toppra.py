@@ -4,11 +4,11 @@ toppra (Pham & Pham 2018, PyPI) is an independent implementation of the same dis
 problem: controllable sets swept backward, a greedy forward pass. Both impose the acceleration
 rows at both ends of every interval with the interval's constant s_ddot (toppra's
 "Interpolation" scheme, its default), so on the same grid the two minimum times agree closely.
-They differ in the velocity limits: toppra imposes them at the nodes only, pvc bounds b by the
-smallest velocity limit over each whole interval (b is linear in s there). pvc's admissible set
-is therefore a subset of toppra's: pvc is never faster, and on this path it is slower by
-~1.5e-4 of T, the price of keeping |qd| <= qd_max between the nodes, where toppra's profile
-exceeds it (by ~4e-5 here).
+They differ in the velocity limits: toppra imposes them at the nodes only, pvc also holds them
+at 11 samples per interval (b is linear in s there: chord caps on the nodes, below the node
+limits). pvc's admissible set is therefore a subset of toppra's: pvc is never faster, the price
+of keeping |qd| <= qd_max between the nodes, where toppra's profile exceeds it (by ~4e-5 here;
+with the former cap, the smallest limit over each whole interval, pvc was ~1.5e-4 of T slower).
 """
 import numpy as np
 import pytest
