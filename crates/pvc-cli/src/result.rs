@@ -5,7 +5,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use pvc_opt::rows::RowLabel;
+use pvc_opt::rows::{RowKind, RowLabel};
 use pvc_opt::solution::Solution;
 use pvc_opt::trajectory::TimeLaw;
 use serde::{Deserialize, Serialize};
@@ -51,6 +51,11 @@ pub struct ResultFile {
     /// `time_lower_bound` and `gap_bound` (s). Absent in result files of older versions.
     #[serde(default)]
     pub optimality: Option<pvc_opt::Optimality>,
+    /// Estimated discretisation error of `time_optimal`, `T*_N − T*_∞` (s), from the nested
+    /// grid with every other node removed; null when off or not available. Absent in result
+    /// files of older versions.
+    #[serde(default)]
+    pub t_error_estimate: Option<f64>,
     /// Grid intervals `N`.
     pub intervals: usize,
     /// Joints.
@@ -85,9 +90,14 @@ pub struct ResultFile {
     pub binding: Vec<Option<String>>,
 }
 
-/// `input q1`-style name of a row.
+/// `input q1`-style name of a row; without a joint the kind alone (`tool_speed`) or with the
+/// row's number (`tool_acceleration 2`, `user 1`).
 pub fn row_name(label: &RowLabel) -> String {
-    format!("{} q{}", label.kind, label.joint + 1)
+    match (label.joint(), label.kind) {
+        (Some(j), kind) => format!("{kind} q{}", j + 1),
+        (None, RowKind::ToolSpeed) => label.kind.to_string(),
+        (None, kind) => format!("{kind} {}", label.joint + 1),
+    }
 }
 
 /// Closeness to a bound, as a share of the half-range, at which an input row counts as
@@ -124,6 +134,7 @@ pub fn units(input_unit: &str) -> BTreeMap<String, String> {
     let pairs = [
         ("traversal_time", "s"),
         ("time_optimal", "s"),
+        ("t_error_estimate", "s"),
         ("solve_time", "s"),
         ("s", "1 (path parameter)"),
         ("b", "1/s^2"),
@@ -157,6 +168,7 @@ impl ResultFile {
             status: sol.status.to_string(),
             backend: sol.backend.to_string(),
             optimality: Some(sol.optimality),
+            t_error_estimate: sol.t_error_estimate,
             intervals: sol.intervals(),
             dof: sol.dof,
             scp_iterations: sol.iterations.scp,

@@ -23,6 +23,9 @@ pub fn summary_entries(r: &ResultFile) -> BTreeMap<String, String> {
     m.insert("backend".into(), r.backend.clone());
     m.insert("intervals".into(), r.intervals.to_string());
     m.insert("dense_check_max".into(), format!("{}", r.check.dense_max));
+    if let Some(e) = r.t_error_estimate {
+        m.insert("t_error_estimate".into(), format!("{e}"));
+    }
     if let Some(o) = &r.optimality {
         m.insert("optimality_certified".into(), o.certified.to_string());
         if let Some(gap) = o.gap_bound {
@@ -106,6 +109,9 @@ pub fn summary_text(spec: &Spec, r: &ResultFile) -> String {
         "T = {:.4} s (time-optimal {:.4} s)   grid N = {}   status {} ({})\n",
         r.traversal_time, r.time_optimal, r.intervals, r.status, r.backend
     );
+    if let Some(e) = r.t_error_estimate {
+        out += &format!("discretisation error of T* ≈ {e:+.2e} s (nested grid with every other node removed)\n");
+    }
     out += &format!(
         "iterations: {} convex solves ({} smoothing), {} interior-point   solve time {:.3} s\n",
         r.scp_iterations, r.smoothing_iterations, r.interior_point_iterations, r.solve_time
@@ -120,7 +126,21 @@ pub fn summary_text(spec: &Spec, r: &ResultFile) -> String {
         "dense check ({}× grid): max violation {:.2e} of the bound{worst}; at collocation points {:.2e}\n",
         r.check.dense_factor, r.check.dense_max, r.check.collocation_max
     );
+    let tabulated = interpolated_rows(spec);
+    if !tabulated.is_empty() {
+        out += &format!(
+            "  {}: checked as interpolated from the CSV's grid, not against the model it was sampled from\n",
+            tabulated.join(", ")
+        );
+    }
     out
+}
+
+/// The `constraint[i]` keys of the user rows: the dense check evaluates them by linear
+/// interpolation of their table, not the user's model.
+fn interpolated_rows(spec: &Spec) -> Vec<String> {
+    let kinds = spec.tables.constraints.iter().map(|c| c.kind());
+    kinds.enumerate().filter(|(_, k)| *k == "user_rows").map(|(i, _)| format!("constraint[{}]", i + 1)).collect()
 }
 
 /// The JSON summary of a solve (`--json`).
@@ -135,6 +155,7 @@ pub fn summary_json(spec: &Spec, r: &ResultFile) -> serde_json::Value {
         "path": spec.path.note,
         "traversal_time": r.traversal_time,
         "time_optimal": r.time_optimal,
+        "t_error_estimate": r.t_error_estimate,
         "intervals": r.intervals,
         "status": r.status,
         "backend": r.backend,
@@ -143,6 +164,7 @@ pub fn summary_json(spec: &Spec, r: &ResultFile) -> serde_json::Value {
         "interior_point_iterations": r.interior_point_iterations,
         "solve_time": r.solve_time,
         "check": r.check,
+        "check_interpolated_rows": interpolated_rows(spec),
         "binding": binding,
     })
 }

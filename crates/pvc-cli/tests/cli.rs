@@ -95,6 +95,33 @@ fn thesis_2axis_time_matches_the_closed_form_phase_plane_solution() {
     // the peak speed is v*
     let vmax = r["v1"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).fold(0.0, f64::max);
     assert!((vmax - v).abs() / v < 0.02, "peak v1 {vmax}, closed form {v}");
+    // the estimate of T's discretisation error against the true one (pvc-opt's test: 0.76)
+    let estimate = r["t_error_estimate"].as_f64().expect("an estimate in the result");
+    let ratio = estimate / (r["time_optimal"].as_f64().unwrap() - t_exact);
+    assert!((0.7..=1.0).contains(&ratio), "estimate {estimate} s, {ratio} of the error");
+}
+
+#[test]
+fn the_solve_mcap_summary_carries_the_error_estimate_and_the_certificate() {
+    let dir = tempfile::tempdir().unwrap();
+    let (json, mcap) = (dir.path().join("r.json"), dir.path().join("s.mcap"));
+    cli()
+        .arg("solve")
+        .arg(repo().join("examples/03_six_axis_waypoints.toml"))
+        .args(["--intervals", "100", "-q", "-o"])
+        .arg(&json)
+        .arg("--mcap")
+        .arg(&mcap)
+        .assert()
+        .success();
+    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let out = cli().arg("inspect").arg(&mcap).arg("--json").assert().success();
+    let info: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    let summary = &info["metadata"]["summary"];
+    let estimate: f64 = summary["t_error_estimate"].as_str().unwrap().parse().unwrap();
+    assert_eq!(estimate, r["t_error_estimate"].as_f64().unwrap());
+    assert!(estimate > 0.0, "a coarser grid is slower: {estimate}");
+    assert_eq!(summary["optimality_certified"], r["optimality"]["certified"].to_string());
 }
 
 #[test]

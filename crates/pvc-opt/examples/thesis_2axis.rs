@@ -3,7 +3,8 @@
 //!
 //! Solves it with the Clarabel SOCP (SCP for the damping terms) at a few grid sizes, then
 //! once more with the smoothing stage, and prints the traversal time, status, iterations,
-//! solve time and the largest violations of the exact constraints.
+//! solve time and the largest violations of the exact constraints, and the estimate of `T`'s
+//! discretisation error against the exact optimum with what the estimate costs.
 //!
 //! Run: `cargo run --release -p pvc-opt --example thesis_2axis`
 
@@ -12,6 +13,9 @@ use std::sync::Arc;
 use pvc_opt::models::LinearDynamics;
 use pvc_opt::path::Line;
 use pvc_opt::{solve, Backend, Problem, SmoothingSettings, Solution, SolveSettings};
+
+/// The exact optimum (phase-plane integration, `tests/reference`), s.
+const T_EXACT: f64 = 4.340154008;
 
 fn report(label: &str, sol: &Solution) {
     println!(
@@ -39,6 +43,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let settings = SolveSettings { intervals: n, backend: Backend::Socp, ..Default::default() };
         let sol = solve(&problem, &settings)?;
         report(&format!("N = {n}"), &sol);
+        // the cost of the error estimate: the same solve without it
+        let without = solve(&problem, &SolveSettings { error_estimate: false, ..settings })?;
+        println!(
+            "{:<22} T − T_exact = {:.3e} s, estimate {:.3e} s; solve {:.1} ms without the estimate",
+            "",
+            sol.time_optimal - T_EXACT,
+            sol.t_error_estimate.unwrap_or(f64::NAN),
+            without.solve_time.as_secs_f64() * 1e3,
+        );
     }
     let smoothing = SmoothingSettings { epsilon: 0.02, ..Default::default() };
     let settings = SolveSettings { intervals: 1000, smoothing: Some(smoothing), ..Default::default() };

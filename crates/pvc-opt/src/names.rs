@@ -12,7 +12,15 @@ use crate::{Backend, BackendUsed, RefinementOutcome, SolveStatus};
 
 names!(Backend, "backend", Auto => "auto", Socp => "socp", Reachability => "reachability");
 names!(BackendUsed, "backend", Socp => "socp", Scp => "scp", Reachability => "reachability");
-names!(RowKind, "row kind", Input => "input", Velocity => "velocity", Acceleration => "acceleration", Other => "other");
+names!(RowKind, "row kind",
+    Input => "input",
+    Velocity => "velocity",
+    Acceleration => "acceleration",
+    Other => "other",
+    ToolSpeed => "tool_speed",
+    ToolAcceleration => "tool_acceleration",
+    User => "user",
+);
 names!(SolveStatus, "solve status",
     Unsolved => "unsolved",
     Solved => "solved",
@@ -100,5 +108,18 @@ mod tests {
             assert_eq!(serde_name(n.parse::<BackendUsed>().unwrap()), *n);
         }
         assert_eq!(serde_name(RefinementOutcome::MaxRounds), RefinementOutcome::MaxRounds.as_str());
+    }
+
+    #[test]
+    fn rows_on_no_joint_are_named_without_one() {
+        use crate::rows::RowLabel;
+        let name = |kind, joint| RowLabel { kind, joint }.to_string();
+        assert_eq!(name(RowKind::Input, 1), "q2 input");
+        assert_eq!(name(RowKind::ToolSpeed, 0), "tool speed");
+        assert_eq!(name(RowKind::ToolAcceleration, 1), "tool acceleration 2");
+        assert_eq!(name(RowKind::User, 0), "user row 1");
+        let joints: Vec<bool> = RowKind::NAMES.iter().map(|n| n.parse::<RowKind>().unwrap().has_joint()).collect();
+        assert_eq!(joints, [true, true, true, true, false, false, false]);
+        assert_eq!(RowLabel { kind: RowKind::ToolSpeed, joint: 0 }.joint(), None);
     }
 }

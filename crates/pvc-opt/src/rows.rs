@@ -32,22 +32,52 @@ pub enum RowKind {
     Velocity,
     /// Joint acceleration `q̈`.
     Acceleration,
-    /// Anything a user adds.
+    /// Anything a user adds for a joint (and the URDF's joint ranges).
     Other,
+    /// The tool point's linear speed (one row, no joint).
+    ToolSpeed,
+    /// The tool point's linear acceleration along one direction (no joint; `joint` numbers
+    /// the direction: x, y, z per axis, 13 for the norm polytope).
+    ToolAcceleration,
+    /// A user's row that belongs to no joint (e.g. `b ≤ bmax(s)`); `joint` numbers it among
+    /// its constraint's rows.
+    User,
+}
+
+impl RowKind {
+    /// True when a row of this kind belongs to a joint (`RowLabel::joint` is a joint index);
+    /// false for the tool's rows and a user's rows without a joint.
+    pub fn has_joint(self) -> bool {
+        !matches!(self, Self::ToolSpeed | Self::ToolAcceleration | Self::User)
+    }
 }
 
 /// Which row: its kind and the joint it belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub struct RowLabel {
     pub kind: RowKind,
-    /// Joint index, 0-based.
+    /// Joint index, 0-based; for a kind without a joint ([`RowKind::has_joint`]) the row's
+    /// index among its constraint's rows.
     pub joint: usize,
 }
 
-/// `q2 input`: the joint 1-based, as every message names joints.
+impl RowLabel {
+    /// The joint (0-based), `None` for a kind without one.
+    pub fn joint(&self) -> Option<usize> {
+        self.kind.has_joint().then_some(self.joint)
+    }
+}
+
+/// `q2 input`: the joint 1-based, as every message names joints; without a joint
+/// `tool speed`, `tool acceleration 2`, `user row 1` (rows numbered 1-based).
 impl std::fmt::Display for RowLabel {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "q{} {}", self.joint + 1, self.kind)
+        match self.kind {
+            RowKind::ToolSpeed => f.write_str("tool speed"),
+            RowKind::ToolAcceleration => write!(f, "tool acceleration {}", self.joint + 1),
+            RowKind::User => write!(f, "user row {}", self.joint + 1),
+            _ => write!(f, "q{} {}", self.joint + 1, self.kind),
+        }
     }
 }
 

@@ -185,6 +185,13 @@ pub struct Solution {
     /// stopped); `None` when refinement was off. `s` is then non-uniform where it refined.
     #[serde(default)]
     pub refinement: Option<crate::grid::RefinementReport>,
+    /// Estimated discretisation error of the time-optimal `T*`, `T*_N − T*_∞` (s; positive:
+    /// the continuous optimum is faster), from the nested grid with every other node removed
+    /// (Richardson for the first-order scheme; see `solve/error_estimate.rs`). `None` when
+    /// off (`SolveSettings::error_estimate`), when the grid has no coarser nested grid, or
+    /// when the coarse problem fails.
+    #[serde(default)]
+    pub t_error_estimate: Option<f64>,
 }
 
 impl Solution {

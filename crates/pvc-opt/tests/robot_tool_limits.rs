@@ -65,6 +65,9 @@ fn tool_speed_limit_is_active_on_the_weld_and_holds_on_the_trajectory() {
     assert!(fastest <= v_max * (1.0 + 1e-3), "numerical TCP speed {fastest} m/s above {v_max}");
     let at_limit = speeds.iter().filter(|&&v| v >= v_max * (1.0 - 1e-3)).count();
     assert!(at_limit as f64 > 0.95 * speeds.len() as f64, "active at {at_limit} of {} samples", speeds.len());
+    // what binds is named as the tool's row, not a joint's
+    let label = sol.binding.iter().flatten().find(|l| l.kind == pvc_opt::rows::RowKind::ToolSpeed);
+    assert_eq!(label.map(|l| l.to_string()).as_deref(), Some("tool speed"), "{:?}", sol.binding);
 }
 
 fn accelerations(p: &[[f64; 3]]) -> Vec<[f64; 3]> {

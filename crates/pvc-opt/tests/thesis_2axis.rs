@@ -144,3 +144,19 @@ fn given_boundary_speeds_are_kept() {
     let rest = solve(&problem([0.5, 0.3]), &settings(200)).unwrap();
     assert!(sol.traversal_time < rest.traversal_time);
 }
+
+#[test]
+fn the_error_estimate_of_t_is_close_to_its_true_error() {
+    // T_N − T_∞ against the exact phase-plane T_∞. The scheme is first order but its observed
+    // order on this example is a little below 1 (errors 5.7e-2, 8.0e-3 s at N = 100, 1000),
+    // so the nested-grid estimate (exact for order 1) reads (2^p − 1) ≈ 0.8 of the error
+    let t_ref = phase_plane_time();
+    for n in [100, 1000] {
+        let sol = solve(&problem([0.5, 0.3]), &settings(n)).unwrap();
+        let error = sol.time_optimal - t_ref;
+        let estimate = sol.t_error_estimate.expect("an estimate");
+        println!("N = {n}: T − T_exact = {error:e}, estimate {estimate:e}, ratio {}", estimate / error);
+        // measured 0.76 and 0.83: an observed order p ∈ [0.8, 1] gives 2^p − 1 ∈ [0.74, 1]
+        assert!((0.7..=1.0).contains(&(estimate / error)), "N = {n}: estimate {estimate:e}, error {error:e}");
+    }
+}

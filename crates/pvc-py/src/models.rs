@@ -201,15 +201,27 @@ impl AccelerationLimits {
 }
 
 /// The generic form: coefficients `m, c, d, g` of `lo ≤ m·s̈ + c·ṡ² + d·ṡ + g ≤ hi` given on a
-/// grid `s` (shape `(N+1,)`), each of shape `(N+1, n)`; `lo`, `hi` scalars, `(n,)` or `(N+1, n)`.
+/// grid `s` (shape `(N+1,)`), each of shape `(N+1, n)` (one row per joint, or per entry of
+/// `joints`) or `(N+1,)` (a single row on no joint); `lo`, `hi` scalars, `(n,)` or `(N+1, n)`
+/// (`(N+1,)` for a single row). The dense check evaluates these rows by the same linear
+/// interpolation: it proves the interpolated rows, not the model they were sampled from.
 #[pyclass(extends = Constraint, frozen, module = "pvc")]
 pub struct GridConstraint {
     s: Vec<f64>,
 }
 
-/// A bound given as a scalar, `(n,)` or `(N+1, n)`, expanded to `(N+1) × n`.
-fn bound_table(obj: &Bound<'_, PyAny>, name: &str, points: usize, n: usize) -> PyResult<Vec<f64>> {
-    if ndim(obj, name)? == 2 {
+/// A bound given as a scalar, `(n,)` or `(N+1, n)` (for a single row also `(N+1,)`), expanded
+/// to `(N+1) × n`.
+fn bound_table(obj: &Bound<'_, PyAny>, name: &str, points: usize, n: usize, single: bool) -> PyResult<Vec<f64>> {
+    let dims = ndim(obj, name)?;
+    if single && dims == 1 {
+        return crate::arrays::vector(obj, name).and_then(|v| match v.len() {
+            1 => Ok(vec![v[0]; points]),
+            x if x == points => Ok(v),
+            x => Err(input_err(format!("{name}: expected {points} values (one per grid point), got {x}"))),
+        });
+    }
+    if dims == 2 {
         let m = crate::arrays::matrix_shape(obj, name, points, n, "(one row per grid point)")?;
         return Ok(m.data);
     }
@@ -220,7 +232,7 @@ fn bound_table(obj: &Bound<'_, PyAny>, name: &str, points: usize, n: usize) -> P
 #[pymethods]
 impl GridConstraint {
     #[new]
-    #[pyo3(signature = (s, m, c, d, g, lo, hi, *, kind="input"))]
+    #[pyo3(signature = (s, m, c, d, g, lo, hi, *, kind="input", joints=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         s: &Bound<'_, PyAny>,
@@ -231,29 +243,46 @@ impl GridConstraint {
         lo: &Bound<'_, PyAny>,
         hi: &Bound<'_, PyAny>,
         kind: &str,
+        joints: Option<Vec<Option<i64>>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         let s = vector(s, "s")?;
         if s.len() < 2 {
             return Err(input_err(format!("s: need at least 2 grid points, got {}", s.len())));
         }
         let points = s.len();
-        let mm = matrix(m, "m")?;
+        // m of shape (N+1,): one row, on no joint unless `joints` says otherwise
+        let single = ndim(m, "m")? == 1;
+        let mm = if single { Matrix { rows: points, cols: 1, data: vector(m, "m")? } } else { matrix(m, "m")? };
         let n = mm.cols;
-        if mm.rows != points || n == 0 {
+        if (single && mm.data.len() != points) || (!single && mm.rows != points) || n == 0 {
+            let got = if single { format!("({},)", mm.data.len()) } else { format!("({}, {n})", mm.rows) };
             return Err(input_err(format!(
-                "m: expected shape ({points}, n) for {points} grid points, got ({}, {n})",
-                mm.rows
+                "m: expected shape ({points}, n) or ({points},) for {points} grid points, got {got}"
             )));
         }
         let mut tables = vec![mm.data];
         for (obj, name) in [(c, "c"), (d, "d"), (g, "g")] {
-            tables.push(crate::arrays::matrix_shape(obj, name, points, n, "(like m)")?.data);
+            tables.push(if single {
+                crate::arrays::vector_n(obj, name, points)
+                    .map_err(|_| input_err(format!("{name}: expected shape ({points},) (like m)")))?
+            } else {
+                crate::arrays::matrix_shape(obj, name, points, n, "(like m)")?.data
+            });
         }
-        tables.push(bound_table(lo, "lo", points, n)?);
-        tables.push(bound_table(hi, "hi", points, n)?);
+        tables.push(bound_table(lo, "lo", points, n, single)?);
+        tables.push(bound_table(hi, "hi", points, n, single)?);
         let kind: RowKind = kind.parse().map_err(|e: UnknownName| input_err(format!("kind {kind:?}: {e}")))?;
         let t: [&[f64]; 6] = std::array::from_fn(|k| tables[k].as_slice());
-        let table = UserRows::new(s.clone(), n, t, kind).map_err(|e| ModelError::new_err(e.to_string()))?;
+        let placed = match joints {
+            Some(j) => Some(row_joints(&j)?),
+            None if single => Some(vec![None]),
+            None => None,
+        };
+        let err = |e: pvc_spec::user_rows::UserRowsError| ModelError::new_err(e.to_string());
+        let mut table = UserRows::new(s.clone(), n, t, kind).map_err(err)?;
+        if let Some(p) = placed {
+            table = table.with_joints(&p).map_err(err)?;
+        }
         Ok(Constraint::init(table).add_subclass(GridConstraint { s }))
     }
 
@@ -268,6 +297,17 @@ impl GridConstraint {
     fn intervals_py(&self) -> usize {
         self.intervals()
     }
+}
+
+/// `joints=[…]`: per row a joint index ≥ 0 or None.
+fn row_joints(joints: &[Option<i64>]) -> PyResult<Vec<Option<usize>>> {
+    let one = |j: &Option<i64>| match *j {
+        None => Ok(None),
+        Some(x) => usize::try_from(x)
+            .map(Some)
+            .map_err(|_| input_err(format!("joints: {x} is not a joint index (≥ 0) or None"))),
+    };
+    joints.iter().map(one).collect()
 }
 
 impl GridConstraint {

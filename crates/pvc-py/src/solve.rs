@@ -232,6 +232,7 @@ pub struct SettingArgs<'a, 'py> {
     pub solver_tolerance: Option<f64>,
     pub accept_almost_solved: Option<bool>,
     pub feasibility_tolerance: Option<f64>,
+    pub error_estimate: Option<bool>,
 }
 
 impl SettingArgs<'_, '_> {
@@ -263,6 +264,7 @@ impl SettingArgs<'_, '_> {
         st.solver_tolerance = self.solver_tolerance.unwrap_or(st.solver_tolerance);
         st.accept_almost_solved = self.accept_almost_solved.unwrap_or(st.accept_almost_solved);
         st.feasibility_tolerance = self.feasibility_tolerance.unwrap_or(st.feasibility_tolerance);
+        st.error_estimate = self.error_estimate.unwrap_or(st.error_estimate);
         Ok(st)
     }
 }
@@ -284,7 +286,7 @@ impl SettingArgs<'_, '_> {
     path, *constraints, intervals=None, grid=None, s_dot_start=None, s_dot_end=None, smoothing=None,
     refinement=None, backend=None, dense_factor=None, scp_tolerance=None, scp_max_iterations=None,
     max_clarabel_iterations=None, solver_tolerance=None, accept_almost_solved=None,
-    feasibility_tolerance=None
+    feasibility_tolerance=None, error_estimate=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn solve(
@@ -305,6 +307,7 @@ pub fn solve(
     solver_tolerance: Option<f64>,
     accept_almost_solved: Option<bool>,
     feasibility_tolerance: Option<f64>,
+    error_estimate: Option<bool>,
 ) -> PyResult<SolveResult> {
     let args = SettingArgs {
         intervals: crate::arrays::arg(intervals, "intervals", "an integer ≥ 2")?,
@@ -318,6 +321,7 @@ pub fn solve(
         solver_tolerance,
         accept_almost_solved,
         feasibility_tolerance,
+        error_estimate,
     };
     if let Ok(p) = path.cast::<Problem>() {
         if !constraints.is_empty() || grid.is_some() || s_dot_start.is_some() || s_dot_end.is_some() {
@@ -493,6 +497,11 @@ impl SolveResult {
     #[getter]
     fn time_optimal(&self) -> f64 {
         self.solution.time_optimal
+    }
+    /// Estimated discretisation error of `time_optimal`, `T*_N − T*_∞` (s), or None.
+    #[getter]
+    fn t_error_estimate(&self) -> Option<f64> {
+        self.solution.t_error_estimate
     }
     /// How the last convex solve ended: "solved" or an accepted "almost_solved".
     #[getter]

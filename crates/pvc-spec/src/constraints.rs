@@ -173,10 +173,12 @@ fn lower_one(
             out.dynamics = Some(Dynamics::Linear { mass: m, damping: d });
             Ok(true)
         }
-        ConstraintSpec::UserRows { file, row_kind } => {
-            let rows = crate::user_rows::read_csv(&ck.resolve(file), row_kind.unwrap_or(RowKind::Other))?;
-            if rows.joints() != n {
-                let m = format!("{} has rows for {} joints but the path has {n}", file.display(), rows.joints());
+        ConstraintSpec::UserRows { file, row_kind, joints } => {
+            let placed = joints.as_deref().map(|j| row_joints(&k("joints"), j, n, ck)).transpose()?;
+            let kind = row_kind.unwrap_or(RowKind::Other);
+            let rows = crate::user_rows::read_csv(&ck.resolve(file), kind, placed.as_deref())?;
+            if let Some(m) = rows.joints().filter(|&m| m != n) {
+                let m = format!("{} has rows for {m} joints but the path has {n} (or give `joints`)", file.display());
                 return Err(ck.error(&k("file"), m));
             }
             out.constraints.push(Arc::new(rows));
@@ -184,6 +186,18 @@ fn lower_one(
         }
         _ => Err(ck.error(&k("kind"), format!("`{}` needs a [robot] table", spec.kind()))),
     }
+}
+
+/// A user-rows `joints` list: `"q1"…"qn"` (0-based out) or `"none"`.
+fn row_joints(key: &str, names: &[String], n: usize, ck: &Checker<'_>) -> Result<Vec<Option<usize>>, SpecError> {
+    let one = |name: &String| match name.as_str() {
+        "none" => Ok(None),
+        x => match x.strip_prefix('q').and_then(|j| j.parse::<usize>().ok()) {
+            Some(j) if (1..=n).contains(&j) => Ok(Some(j - 1)),
+            _ => Err(ck.error(key, format!("`{name}` is neither a joint of the path (q1…q{n}) nor `none`"))),
+        },
+    };
+    names.iter().map(one).collect()
 }
 
 /// A square `n × n` matrix, row-major, from rows or a diagonal; finite.

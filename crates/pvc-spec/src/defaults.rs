@@ -37,6 +37,7 @@ pub fn defaults() -> Vec<(&'static str, Value)> {
         ("grid.refinement.target", Number(r.target)),
         ("grid.refinement.max_rounds", Number(r.max_rounds as f64)),
         ("grid.refinement.max_intervals", Number(r.max_intervals as f64)),
+        ("grid.error_estimate", Bool(s.error_estimate)),
         ("solver.scp_tolerance", Number(s.scp_tolerance)),
         ("solver.scp_max_iterations", Number(s.scp_max_iterations as f64)),
         ("solver.max_clarabel_iterations", Number(s.max_clarabel_iterations as f64)),

@@ -180,6 +180,9 @@ pub enum ConstraintSpec {
         /// (default).
         #[serde(default)]
         row_kind: Option<RowKind>,
+        /// Per row of the file, its joint (`"q2"`) or `"none"`; absent: one row per joint.
+        #[serde(default)]
+        joints: Option<Vec<String>>,
     },
     /// The `[robot]`'s rigid-body dynamics `M(q) q̈ + C(q, q̇) q̇ + g(q) + D q̇ + F_c sign(q̇) = τ`
     /// (damping `D` and Coulomb friction `F_c` from the URDF's `<dynamics>`) with torque
@@ -274,6 +277,9 @@ pub struct GridSpec {
     /// Grid refinement: `false` (off), `true` (defaults) or a table.
     #[serde(default)]
     pub refinement: Option<RefinementSpec>,
+    /// Estimate `T`'s discretisation error from the nested grid; default pvc-opt's (on).
+    #[serde(default)]
+    pub error_estimate: Option<bool>,
 }
 
 /// `refinement = true | false` or `[grid.refinement]` with any of its keys.

@@ -54,6 +54,9 @@ pub fn solve_settings(
             Some(r)
         }
     };
+    if let Some(on) = grid.error_estimate {
+        s.error_estimate = on;
+    }
     solver_keys(solver, &mut s, ck)?;
     if let Some(sm) = smoothing {
         s.smoothing = Some(smoothing_settings(sm, ck)?);

@@ -35,7 +35,7 @@ mod lp2;
 mod stage;
 mod sweep;
 
-use crate::rows::{GridRows, RowKind, RowLabel};
+use crate::rows::{GridRows, RowLabel};
 use std::fmt;
 
 pub use lp2::REL_TOL;
@@ -104,14 +104,8 @@ impl fmt::Display for Binding {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Binding::Row { node, s, label, bound } => {
-                let kind = match label.kind {
-                    RowKind::Input => "input",
-                    RowKind::Velocity => "velocity",
-                    RowKind::Acceleration => "acceleration",
-                    RowKind::Other => "other",
-                };
                 let side = if *bound == Bound::Upper { "upper" } else { "lower" };
-                write!(f, "{side} {kind} limit of joint {} at node {node} (s = {s})", label.joint)
+                write!(f, "{side} bound of {label} at node {node} (s = {s})")
             }
             Binding::NonNegative { node } => write!(f, "b >= 0 at node {node}"),
             Binding::SpeedCap { interval } => write!(f, "speed cap of interval {interval}"),

@@ -25,7 +25,7 @@ use crate::rows::{Constraint, PathPoint, Row, RowKind, RowLabel};
 /// edge and a corner direction is `(1, √2 − 1, √3 − √2)/|·|`).
 pub const NORM_POLYTOPE_SCALE: f64 = 0.886_451_886_282_891_3;
 
-/// `|tool velocity| ≤ v_max` (m/s): one `b`-only row, kind `Other`, joint index 0.
+/// `|tool velocity| ≤ v_max` (m/s): one `b`-only row, kind `ToolSpeed`.
 #[derive(Clone, Debug)]
 pub struct ToolSpeedLimit {
     shared: SharedModel,
@@ -78,7 +78,7 @@ impl Constraint for ToolSpeedLimit {
             g: 0.0,
             lo: f64::NEG_INFINITY,
             hi: self.v_max * self.v_max,
-            label: RowLabel { kind: RowKind::Other, joint: 0 },
+            label: RowLabel { kind: RowKind::ToolSpeed, joint: 0 },
         });
     }
 
@@ -92,7 +92,7 @@ impl Constraint for ToolSpeedLimit {
 }
 
 /// A bound on the tool point's linear acceleration (m/s²), per axis or on its norm (see the
-/// module docs). Rows of kind `Other`, joint index = direction index.
+/// module docs). Rows of kind `ToolAcceleration`, numbered by direction.
 #[derive(Clone, Debug)]
 pub struct ToolAccelerationLimit {
     shared: SharedModel,
@@ -178,7 +178,7 @@ impl Constraint for ToolAccelerationLimit {
                 g: 0.0,
                 lo: -self.bound,
                 hi: self.bound,
-                label: RowLabel { kind: RowKind::Other, joint: k },
+                label: RowLabel { kind: RowKind::ToolAcceleration, joint: k },
             });
         }
     }

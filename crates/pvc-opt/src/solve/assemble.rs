@@ -71,5 +71,6 @@ pub(super) fn finish(
         binding,
         time_optimal,
         refinement: None,
+        t_error_estimate: None,
     })
 }

@@ -7,7 +7,9 @@
 //! the collocation points and on a `dense_factor`× denser grid; then, while the dense check
 //! exceeds `refinement.target`, the violated intervals are split and all of it repeated on
 //! the finer, non-uniform grid ([`crate::grid`]; the solution's `refinement` says what was
-//! done and whether the target was met). Files: `settings.rs`, `validate.rs` (settings, problem,
+//! done and whether the target was met); last, `T`'s discretisation error is estimated from
+//! the nested grid with every other node removed (`error_estimate.rs`,
+//! [`Solution::t_error_estimate`]). Files: `settings.rs`, `validate.rs` (settings, problem,
 //! grid, rows), `precheck.rs` (located infeasibilities), `time_optimal.rs` (backend choice, the
 //! SCP loop), `smoothing.rs`, `assemble.rs` (the checked [`Solution`]); `socp.rs` (the conic
 //! program), `scp.rs` (convex restrictions), `smooth.rs` (second-stage objective), `check.rs`.
@@ -39,6 +41,7 @@
 //! normalised inputs (see [`Solution::roughness`]), still with the SCP restrictions.
 
 mod assemble;
+mod error_estimate;
 mod precheck;
 mod settings;
 mod smoothing;
@@ -84,13 +87,25 @@ pub fn solve_on_grid(problem: &Problem, s: &[f64], settings: &SolveSettings) -> 
     solve_refined(problem, s.to_vec(), settings, start)
 }
 
-/// The solve on `s`, then the refinement loop of [`crate::grid`].
+/// The solve on `s`, the refinement loop of [`crate::grid`], then the estimate of `T`'s
+/// discretisation error on the final grid.
 fn solve_refined(
     problem: &Problem,
     s: Vec<f64>,
     settings: &SolveSettings,
     start: Instant,
 ) -> Result<Solution, SolveError> {
+    let mut sol = refined(problem, s, settings, start)?;
+    if settings.error_estimate {
+        let (b0, bn) = validate_problem(problem)?;
+        sol.t_error_estimate = error_estimate::t_error_estimate(problem, &sol, b0, bn, settings);
+        sol.solve_time = start.elapsed();
+    }
+    Ok(sol)
+}
+
+/// The solve on `s`, then the refinement loop of [`crate::grid`].
+fn refined(problem: &Problem, s: Vec<f64>, settings: &SolveSettings, start: Instant) -> Result<Solution, SolveError> {
     let mut sol = solve_fixed(problem, &s, settings, start)?;
     let Some(rf) = settings.refinement else { return Ok(sol) };
     let round = |sol: &Solution| RefinementRound {
@@ -142,7 +157,7 @@ fn solve_refined(
 fn solve_fixed(problem: &Problem, s: &[f64], settings: &SolveSettings, start: Instant) -> Result<Solution, SolveError> {
     let (b0, bn) = validate_problem(problem)?;
     let rows = problem.grid_rows(s);
-    validate_rows(&rows)?;
+    validate_rows(&rows, problem.path().dof())?;
     precheck(&rows, b0, bn)?;
     let n = rows.intervals();
     if n == 1 && b0 + bn == 0.0 {

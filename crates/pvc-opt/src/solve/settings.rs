@@ -81,6 +81,16 @@ pub struct SolveSettings {
     /// given grid only. Default on: target 1e-3 of the bound, 6 rounds, 200 000 intervals.
     /// [`solve`](super::solve) also uses its target to build the first grid ([`crate::path_grid`]).
     pub refinement: Option<RefinementSettings>,
+    /// Estimate `T`'s discretisation error ([`Solution::t_error_estimate`](crate::Solution::t_error_estimate)):
+    /// the time-optimal stage solved once more on the final grid with every other node
+    /// removed (the knots kept), Richardson for a first-order scheme. It adds about 26 % to
+    /// a solve by the sweep and 40–60 % by the SOCP/SCP (benches/README.md). Default true.
+    #[serde(default = "yes")]
+    pub error_estimate: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 impl Default for SolveSettings {
@@ -97,6 +107,7 @@ impl Default for SolveSettings {
             accept_almost_solved: true,
             feasibility_tolerance: 1e-6,
             refinement: Some(RefinementSettings::default()),
+            error_estimate: true,
         }
     }
 }

@@ -105,10 +105,14 @@ pub(super) fn path_finite_at(p: &Problem, s: &[f64]) -> Result<(), SolveError> {
     Ok(())
 }
 
-pub(super) fn validate_rows(rows: &GridRows) -> Result<(), SolveError> {
+/// Finite coefficients, ordered bounds, and the joint of every row one of the path's `dof`.
+pub(super) fn validate_rows(rows: &GridRows, dof: usize) -> Result<(), SolveError> {
     for (k, &sk) in rows.s.iter().enumerate() {
         for r in rows.node(k) {
             let bad = |reason: String| Err(SolveError::BadRow { s: sk, index: k, label: r.label, reason });
+            if r.label.joint().is_some_and(|j| j >= dof) {
+                return bad(format!("the row is on joint q{}, but the path has {dof} joints", r.label.joint + 1));
+            }
             if ![r.m, r.c, r.d, r.g].iter().all(|v| v.is_finite()) {
                 return bad(format!("non-finite coefficient (m {}, c {}, d {}, g {})", r.m, r.c, r.d, r.g));
             }

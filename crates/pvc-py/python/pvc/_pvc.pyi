@@ -291,7 +291,10 @@ class GridConstraint(Constraint):
     Between grid points the coefficients are interpolated linearly in ``s`` (and held outside
     the grid). ``pvc.solve`` solves on this grid when given neither ``intervals`` nor
     ``grid``, so the rows are exact at the collocation points; refinement (on by default)
-    then adds nodes where the rows are interpolated. For rigid-body dynamics ``M(q) q̈ + C(q, q̇) q̇ + g(q) = τ``
+    then adds nodes where the rows are interpolated. The dense check (``Result.dense_violation``)
+    and refinement evaluate these rows by the same interpolation: they prove the interpolated
+    rows, not the model the coefficients were sampled from (sample it finely where it bends).
+    For rigid-body dynamics ``M(q) q̈ + C(q, q̇) q̇ + g(q) = τ``
     along ``q = f(s)``: ``m = M f'``, ``c = M f'' + C(q, f') f'``, ``d = D f'`` (viscous
     friction), ``g = g(q)``."""
 
@@ -306,10 +309,17 @@ class GridConstraint(Constraint):
         hi: ArrayLike,
         *,
         kind: str = "input",
+        joints: Optional[Sequence[Optional[int]]] = None,
     ) -> None:
         """``s``: shape ``(N+1,)``, strictly increasing; ``m, c, d, g``: shape ``(N+1, n)``
-        (row ``k`` at ``s[k]``, one column per joint); ``lo``, ``hi``: scalars, ``(n,)`` or
-        ``(N+1, n)`` with ``lo < hi`` (``±inf`` allowed for one side). ``kind``:
+        (row ``k`` at ``s[k]``, one column per constraint row), or ``(N+1,)`` for a single
+        row; ``lo``, ``hi``: scalars, ``(n,)`` or ``(N+1, n)`` (``(N+1,)`` for a single row)
+        with ``lo < hi`` (``±inf`` allowed for one side). ``joints``: per column the joint
+        it belongs to (0-based) or None for a row on no joint (e.g. one ``s_dot² <= bmax(s)``
+        row: ``m = d = g = 0``, ``c = 1``, ``hi = bmax``); left out, column ``j`` is joint
+        ``j`` and the path must have ``n`` joints — except for a single row given as
+        ``(N+1,)``, which is on no joint. Rows on no joint are labelled ``("user", k)``
+        (``user row k+1`` in messages) whatever ``kind``. ``kind`` of the rows on a joint:
         ``"input"`` (default: reported in ``Result.tau``), ``"velocity"``,
         ``"acceleration"`` or ``"other"``."""
     @property
@@ -360,6 +370,7 @@ def solve(
     solver_tolerance: Optional[float] = None,
     accept_almost_solved: Optional[bool] = None,
     feasibility_tolerance: Optional[float] = None,
+    error_estimate: Optional[bool] = None,
 ) -> Result:
     """The minimum-time speed profile along ``path`` under every constraint given — or of a
     :class:`Problem` loaded from a problem file (then no constraints, grid or boundary speeds:
@@ -388,7 +399,8 @@ def solve(
     caps it. max_clarabel_iterations, solver_tolerance: Clarabel's limits.
     accept_almost_solved: accept Clarabel's AlmostSolved when the check proves the
     constraints hold. feasibility_tolerance: largest relative violation at a collocation
-    point for a result to be returned.
+    point for a result to be returned. error_estimate: estimate T's discretisation error
+    (``Result.t_error_estimate``; default True, ``grid.error_estimate``).
 
     Releases the GIL while it runs. Raises InfeasibleError (where and which joint),
     ModelError (joint counts), SolveError (settings, solver status), InputError."""
@@ -499,6 +511,14 @@ class Result:
     def time_optimal(self) -> float:
         """The time-optimal ``T*`` before smoothing (s); equal to ``T`` without smoothing."""
     @property
+    def t_error_estimate(self) -> Optional[float]:
+        """The estimated discretisation error of ``time_optimal``, ``T*_N - T*_inf`` (s;
+        positive: the continuous optimum is faster): the time-optimal stage solved again on
+        the final grid with every other node removed (the path's knots kept), Richardson's
+        step for the first-order scheme (0.76-0.95 of the true error on the test problems).
+        None when off (``error_estimate=False``), when every node is a knot, or when the
+        coarser problem fails."""
+    @property
     def status(self) -> str:
         """How the last convex solve ended: ``"solved"`` or an accepted ``"almost_solved"``."""
     @property
@@ -523,16 +543,21 @@ class Result:
     @property
     def dense_violation(self) -> float:
         """Largest relative violation of the exact constraints on a grid ``dense_factor``×
-        denser than the solve grid (between grid points)."""
+        denser than the solve grid (between grid points). A ``GridConstraint``'s rows are
+        evaluated by their linear interpolation, not by the model they were sampled from."""
     @property
     def collocation_violation(self) -> float:
         """Largest relative violation at the collocation points."""
     @property
     def worst_violation(self) -> Optional[tuple[float, str, int]]:
-        """Where the largest dense violation is: ``(s, kind, joint)``, or None."""
+        """Where the largest dense violation is: ``(s, kind, joint)``, or None. ``joint`` is
+        0-based; for the kinds on no joint (``"tool_speed"``, ``"tool_acceleration"``,
+        ``"user"``) it numbers the row within its constraint (the direction of a tool
+        acceleration row)."""
     @property
     def binding(self) -> list[Optional[tuple[str, int]]]:
-        """Per node, the row closest to its bound as ``(kind, joint)``, or None."""
+        """Per node, the row closest to its bound as ``(kind, joint)`` (as in
+        ``worst_violation``), or None."""
     @property
     def refinement(self) -> Optional[dict[str, object]]:
         """What grid refinement did (None when off): ``target``, ``rounds``, ``outcome``
