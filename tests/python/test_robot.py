@@ -51,6 +51,7 @@ def test_the_tool_speed_from_differenced_forward_kinematics_holds_the_welding_sp
     speed = np.linalg.norm(positions[2:-1] - positions[:-3], axis=1) / (2 * dt)
     assert speed.max() <= v_max * (1 + 1e-3), speed.max()
     assert np.mean(speed >= v_max * (1 - 1e-3)) > 0.9  # the limit is active along the seam
+    assert ("tool_speed", 0) in result.binding  # the tool's row, named without a joint
     # the seam's length by the same forward kinematics: 0.4 m
     assert np.sum(np.linalg.norm(np.diff(positions, axis=0), axis=1)) == pytest.approx(0.4, rel=1e-4)
 

@@ -54,6 +54,40 @@ def test_generic_form_accepts_per_point_bounds_and_other_kinds(spline):
     assert a.tau.shape == (101, 0)
 
 
+def test_a_single_row_on_no_joint_or_on_one_joint_is_a_grid_constraint(spline):
+    # one b <= bmax(s) row on the 3-joint path: bmax = min_i qd_max_i^2 / f_i'^2, the velocity
+    # limits as one row; on the same grid the problem is the velocity limits' to the b-cap
+    s = np.linspace(0.0, 1.0, 101)
+    _, dq, _ = spline.evaluate(s)
+    bmax = np.min(QD_MAX**2 / np.maximum(dq**2, 1e-300), axis=1)
+    one, zero = np.ones_like(s), np.zeros_like(s)
+    cap = pvc.GridConstraint(s, zero, one, zero, zero, -np.inf, bmax)
+    acc = pvc.AccelerationLimits(QDD_MAX)
+    a = pvc.solve(spline, cap, acc, refinement=False)
+    b = pvc.solve(spline, pvc.VelocityLimits(QD_MAX), acc, grid=s, refinement=False)
+    assert a.T == pytest.approx(b.T, rel=2e-3)  # b-caps are interpolated between nodes
+    assert ("user", 0) in a.binding
+    # the same row placed on joint 2 (0-based 1): labelled with it, same problem
+    on_q2 = pvc.GridConstraint(s, zero[:, None], one[:, None], zero[:, None], zero[:, None], -np.inf, bmax[:, None], kind="velocity", joints=[1])
+    c = pvc.solve(spline, on_q2, acc, refinement=False)
+    assert c.T == a.T
+    assert ("velocity", 1) in c.binding
+    with pytest.raises(pvc.ModelError, match="2 joints given for 1 rows"):
+        pvc.GridConstraint(s, zero, one, zero, zero, -np.inf, bmax, joints=[None, 0])
+    with pytest.raises(pvc.SolveError, match="on joint q5, but the path has 3 joints"):
+        pvc.solve(spline, pvc.GridConstraint(s, zero, one, zero, zero, -np.inf, bmax, joints=[4]), acc)
+
+
+def test_every_result_estimates_its_discretisation_error(spline):
+    limits = (pvc.VelocityLimits(QD_MAX), pvc.AccelerationLimits(QDD_MAX))
+    coarse = pvc.solve(spline, *limits, intervals=100, refinement=False)
+    fine = pvc.solve(spline, *limits, intervals=4000, refinement=False, error_estimate=False)
+    assert fine.t_error_estimate is None
+    # first order: the estimate of the N = 100 error is within a factor 2 of T_100 - T_4000
+    error = coarse.time_optimal - fine.time_optimal
+    assert 0.5 < coarse.t_error_estimate / error < 2.0
+
+
 def test_smoothing_keeps_time_within_epsilon_and_is_smoother(spline):
     limits = (pvc.VelocityLimits(QD_MAX), pvc.AccelerationLimits(QDD_MAX))
     opt = pvc.solve(spline, *limits, intervals=200, backend="socp")
