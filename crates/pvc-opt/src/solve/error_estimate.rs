@@ -13,8 +13,9 @@
 //! The coarse solve repeats only the rows, the located pre-checks and the time-optimal stage
 //! (no smoothing, no dense check, no refinement): by the sweep where the sweep solved the
 //! fine grid (its gap bound accepted), else by the backend of the settings. Its cost
-//! (`benches/examples/error_estimate_cost.rs`, figures in benches/README.md) is 30–50 % of
-//! a solve on the SOCP path and less on the sweep's.
+//! (`benches/examples/error_estimate_cost.rs`, figures in benches/README.md) is about 26 %
+//! of a solve by the sweep and 40–60 % by the SOCP/SCP. Where SCP solves, both `T` carry its
+//! stopping error (`scp_tolerance`·T): an estimate below that is noise.
 
 use super::precheck::precheck;
 use super::time_optimal::time_optimal;
