@@ -14,6 +14,12 @@
 //! around each batch of iterations through criterion's `iter_custom`), which stays meaningful
 //! when other jobs share the cores; where that file is missing, wall time.
 //!
+//! `reach_sqrt_thesis/N` and `reach_sqrt_irb140/N` time the sweep on velocity-linear rows
+//! (issue 10): the thesis's damped 2-axis example (`M q̈ + D q̇ = τ` on a line) and the IRB140
+//! joint models on the fixture's spline, at N = 1 000 and 10 000, rows built outside the
+//! timing; `auto_sqrt_*` the solver's whole call on the uniform grid (`Backend::Auto`, no
+//! refinement: rows, sweep — or SCP where the sweep cannot certify — and dense check).
+//!
 //! Run: `cargo bench -p pvc-benches --bench reach`. Figures: `benches/README.md`.
 
 use std::hint::black_box;
@@ -21,10 +27,11 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use pvc_benches::{limits_problem, thread_cpu_ns, QDD_MAX, QD_MAX, WAYPOINTS};
-use pvc_opt::models::{AccelerationLimits, VelocityLimits};
-use pvc_opt::path::{CubicSpline, SplineOptions};
+use pvc_benches::{limits_problem, thesis_problem, thread_cpu_ns, QDD_MAX, QD_MAX, WAYPOINTS};
+use pvc_opt::models::{AccelerationLimits, LinearDynamics, VelocityLimits};
+use pvc_opt::path::{CubicSpline, Line, SplineOptions};
 use pvc_opt::reach;
+use pvc_opt::solve::{solve_on_grid, SolveSettings};
 use pvc_opt::Problem;
 
 /// CPU time of `iters` calls of `f` on this thread. The kernel's counter may advance only at
@@ -86,9 +93,38 @@ fn dof_scaling(c: &mut Criterion) {
     }
 }
 
+/// The thesis's 2-axis example: `M = diag(1, 1.5)`, `D = diag(0.5, 0.3)`, `|τ| ≤ 1`,
+/// `f(s) = [4, 1]·s`, rest to rest.
+fn thesis_2axis() -> Problem {
+    let model = LinearDynamics::diagonal(&[1.0, 1.5], &[0.5, 0.3], vec![-1.0; 2], vec![1.0; 2]).expect("valid model");
+    Problem::new(Arc::new(Line::new(&[0.0, 0.0], &[4.0, 1.0]).expect("a line"))).with(model).boundary_speeds(0.0, 0.0)
+}
+
+fn sqrt_sweep(c: &mut Criterion) {
+    for (name, problem) in [("thesis", thesis_2axis()), ("irb140", thesis_problem())] {
+        for n in [1_000usize, 10_000] {
+            let s = grid(n);
+            let rows = problem.grid_rows(&s);
+            let r = reach::solve(&rows, 0.0, 0.0).expect("the sweep solves");
+            println!("{name} N = {n}: T = {:.9} s, gap bound {:?}", r.time, r.optimality_gap_bound);
+            c.bench_with_input(BenchmarkId::new(format!("reach_sqrt_{name}"), n), &rows, |b, rows| {
+                b.iter_custom(|it| cpu_time(it, || reach::solve(black_box(rows), 0.0, 0.0).expect("the sweep solves")))
+            });
+            let st = SolveSettings { intervals: n, refinement: None, ..SolveSettings::default() };
+            let sol = solve_on_grid(&problem, &s, &st).expect("the solver solves");
+            println!("{name} N = {n}: Auto took {:?}, T = {:.9} s", sol.backend, sol.traversal_time);
+            if n <= 1_000 || sol.backend == pvc_opt::BackendUsed::Reachability {
+                c.bench_with_input(BenchmarkId::new(format!("auto_sqrt_{name}"), n), &s, |b, s| {
+                    b.iter_custom(|it| cpu_time(it, || solve_on_grid(&problem, black_box(s), &st).expect("solves")))
+                });
+            }
+        }
+    }
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).warm_up_time(Duration::from_millis(300)).measurement_time(Duration::from_secs(2));
-    targets = rows_and_sweep, dof_scaling
+    targets = rows_and_sweep, dof_scaling, sqrt_sweep
 }
 criterion_main!(benches);

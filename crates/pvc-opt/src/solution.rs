@@ -118,6 +118,12 @@ pub struct SolverIterations {
     pub smoothing: usize,
     /// Interior-point iterations summed over every Clarabel solve.
     pub clarabel_total: u32,
+    /// True when [`Backend::Auto`](crate::Backend::Auto) tried the reachability sweep on
+    /// velocity-linear rows and handed the problem to SCP: the sweep could not prove its
+    /// profile within `AUTO_GAP` of the optimum (non-monotone stages: a damped joint near
+    /// its cruise speed, coarse grids) or could not continue. Serialised only when true.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub reach_fallback: bool,
 }
 
 /// The largest violation of the exact nonlinear rows, relative to the bound (see

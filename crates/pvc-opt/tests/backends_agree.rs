@@ -162,15 +162,21 @@ fn random_problems_agree_or_are_both_infeasible() {
 }
 
 #[test]
-fn thesis_joint_models_are_left_to_the_socp() {
-    // the identified models have d ≠ 0 (the q̇ term): the sweep refuses, naming the row, and
-    // Auto takes the SOCP (SCP) path
-    let rows = fixtures::thesis_problem().grid_rows(&grid(10));
+fn thesis_joint_models_on_a_coarse_grid_are_left_to_scp() {
+    // the identified models have d ≠ 0 (the q̇ term): the sweep takes them, but at N = 10 it
+    // cannot prove its profile within AUTO_GAP of the optimum (or cannot continue), and Auto
+    // hands the problem to SCP and says so (tests/reach_sqrt.rs: where it can)
+    let problem = fixtures::thesis_problem();
+    let rows = problem.grid_rows(&grid(10));
     assert!(rows.has_sqrt_terms());
     match reach::solve(&rows, 0.0, 0.0) {
-        Err(reach::ReachError::SqrtTerm { index: 0, label, .. }) => {
-            assert_eq!(label.kind, pvc_opt::rows::RowKind::Input)
-        }
-        other => panic!("{other:?}"),
+        Ok(r) => assert!(r.optimality_gap_bound.is_some_and(|g| g > pvc_opt::solve::AUTO_GAP * r.time), "{r:?}"),
+        Err(e) => assert!(
+            matches!(e, reach::ReachError::NotControllable { .. } | reach::ReachError::Numerical { .. }),
+            "{e:?}"
+        ),
     }
+    let auto = solve_on_grid(&problem, &grid(10), &settings(10, Backend::Auto)).expect("SCP solves");
+    assert_eq!(auto.backend, BackendUsed::Scp);
+    assert!(auto.iterations.reach_fallback);
 }

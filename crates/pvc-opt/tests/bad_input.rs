@@ -170,14 +170,15 @@ fn solver_stopped_on_iterations_returns_its_status_not_a_result() {
 }
 
 #[test]
-fn reachability_backend_chosen_for_velocity_linear_terms_says_why() {
+fn reachability_backend_takes_velocity_linear_terms_and_auto_follows_its_certificate() {
+    // the sweep solves rows with d·√b (tests/reach_sqrt.rs compares it with SCP); Auto
+    // returns its answer where the gap it proves is within AUTO_GAP, SCP's otherwise
     let p = Problem::new(line(&[4.0, 1.0])).with(two_axis());
-    let st = SolveSettings { backend: Backend::Reachability, ..settings(20) };
-    match solve(&p, &st).unwrap_err() {
-        SolveError::Reach(e) => assert!(matches!(e, pvc_opt::reach::ReachError::SqrtTerm { .. }), "{e:?}"),
-        e => panic!("{e:?}"),
-    }
-    // Auto picks the SOCP/SCP instead and solves
-    let sol = solve(&p, &SolveSettings { backend: Backend::Auto, ..settings(20) }).unwrap();
-    assert_eq!(sol.backend, pvc_opt::BackendUsed::Scp);
+    let own = solve(&p, &SolveSettings { backend: Backend::Reachability, ..settings(20) }).unwrap();
+    assert_eq!(own.backend, pvc_opt::BackendUsed::Reachability);
+    let proven = own.optimality.gap_bound.is_some_and(|g| g <= pvc_opt::solve::AUTO_GAP * own.traversal_time);
+    let auto = solve(&p, &SolveSettings { backend: Backend::Auto, ..settings(20) }).unwrap();
+    let expected = if proven { pvc_opt::BackendUsed::Reachability } else { pvc_opt::BackendUsed::Scp };
+    assert_eq!(auto.backend, expected);
+    assert_eq!(auto.iterations.reach_fallback, !proven);
 }

@@ -505,9 +505,12 @@ fn velocity_linear_terms_and_bad_input_are_refused() {
     let mut g = rows(&line(&[1.0]), &[&Acc(vec![1.0])], 4);
     assert!(matches!(reach::solve(&g, -1.0, 0.0), Err(ReachError::BadBoundary { which: "b0", .. })));
     assert!(matches!(reach::solve(&g, 0.0, f64::NAN), Err(ReachError::BadBoundary { which: "bn", .. })));
-    g.rows[3].d = 0.1;
+    // a velocity-linear term needs an acceleration term in its row (the sweep takes d·√b
+    // with m ≠ 0: tests/reach_sqrt.rs)
+    let m3 = g.rows[3].m;
+    (g.rows[3].m, g.rows[3].d) = (0.0, 0.1);
     assert!(matches!(reach::solve(&g, 0.0, 0.0), Err(ReachError::SqrtTerm { index: 3, .. })));
-    g.rows[3].d = 0.0;
+    (g.rows[3].m, g.rows[3].d) = (m3, 0.0);
     g.rows[2].m = f64::NAN;
     assert!(matches!(reach::solve(&g, 0.0, 0.0), Err(ReachError::BadRow { index: 2, .. })));
     g.rows[2].m = 1.0;

@@ -198,7 +198,8 @@ fn non_uniform_grids_give_the_same_time_trend_on_the_thesis_line() {
     let t_ref = phase_plane_time();
     let mut prev = f64::INFINITY;
     for n in [50, 200, 400] {
-        let st = settings(n, None);
+        // SCP asked for explicitly: Auto may take the reachability sweep here (tests/reach_sqrt.rs)
+        let st = SolveSettings { backend: Backend::Socp, ..settings(n, None) };
         let on_graded = solve_on_grid(&problem, &graded(n), &st).expect("graded grid");
         let on_uniform = solve(&problem, &st).expect("uniform grid");
         assert_eq!(on_graded.backend, BackendUsed::Scp);

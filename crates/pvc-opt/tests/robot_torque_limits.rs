@@ -109,7 +109,8 @@ fn with_dynamics(damping: f64, friction: f64) -> String {
 #[test]
 fn viscous_friction_is_planned_by_scp_and_holds_between_grid_points() {
     let problem = |text: &str| Problem::new(planar_path()).with(TorqueLimits::from_urdf(planar(text)).unwrap());
-    let settings = SolveSettings { intervals: 200, ..Default::default() };
+    // SCP asked for explicitly: Auto may take the reachability sweep here (tests/reach_sqrt.rs)
+    let settings = SolveSettings { intervals: 200, backend: Backend::Socp, ..Default::default() };
     let smooth = solve(&problem(&planar_text()), &settings).unwrap();
     let rough = solve(&problem(&with_dynamics(2.0, 0.0)), &settings).unwrap();
     assert_eq!(rough.backend, BackendUsed::Scp);

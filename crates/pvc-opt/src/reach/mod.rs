@@ -1,6 +1,8 @@
 //! Reachability backend (TOPP-RA, Pham & Pham, IEEE T-RO 2018): the minimum-time `b = ṡ²`
-//! of the discretisation in [`crate::rows`] for problems without velocity-linear terms
-//! (`d = 0` in every row), in O(N·rows) time and memory.
+//! of the discretisation in [`crate::rows`], in O(N·rows) time and memory. Rows with
+//! velocity-linear terms (`d·√b`, damped and identified models) make the stages non-convex;
+//! `sqrt_sweep` runs the same passes on them with exact 1-D steps and relaxations that keep
+//! the certificate below (its module docs say how).
 //!
 //! What it solves: grid `s_0 < … < s_N`, `b_k ≥ 0`, `a_k = (b_{k+1} − b_k)/(2Δs_k)`, interval
 //! `k` imposing the rows of both end nodes with its own `a_k` and `b_k, b_{k+1} ≤ b_cap[k]`,
@@ -32,6 +34,8 @@
 //! [`FEAS_TOL`] (1e-9 relative); otherwise [`ReachError::Numerical`] says where.
 
 mod lp2;
+mod sqrt_stage;
+mod sqrt_sweep;
 mod stage;
 mod sweep;
 
@@ -138,9 +142,10 @@ pub enum ReachError {
     /// `rows.rows` or `rows.b_cap` of the wrong length.
     #[error("grid rows are inconsistent: {what} has {got} entries, expected {expected}")]
     Shape { what: &'static str, got: usize, expected: usize },
-    /// A row with a velocity-linear term: use the SOCP backend.
+    /// A row with a velocity-linear term but no acceleration term (`m = 0`, `d ≠ 0`): use
+    /// the SOCP backend.
     #[error(
-        "row {label:?} at node {index} (s = {s}) has d = {d}; the reachability backend needs d = 0 (use the SOCP)"
+        "row {label:?} at node {index} (s = {s}) has d = {d} and m = 0; the reachability backend needs m ≠ 0 where d ≠ 0 (use the SOCP)"
     )]
     SqrtTerm { index: usize, s: f64, label: RowLabel, d: f64 },
     /// A row with a non-finite coefficient or `lo > hi`.
@@ -168,13 +173,32 @@ pub enum ReachError {
     /// nodes, e.g. rest to rest over a single interval, or a zero speed limit): `T` is infinite.
     #[error("no motion: b = 0 at both ends of interval {index} (s = {s}), the traversal time is infinite")]
     NoMotion { index: usize, s: f64 },
+    /// Velocity-linear rows only: the forward pass found no admissible `b` at node `index`
+    /// inside the controllable set, whose hull the sweep computes on a relaxation of the
+    /// non-convex stages (a joint reversing within an interval, coarse grids). Nothing is
+    /// proven infeasible; the SOCP (SCP) backend solves such problems.
+    #[error(
+        "the reachability sweep cannot continue at node {index} (s = {s}): velocity-linear rows make the stage non-convex there (use the SOCP)"
+    )]
+    NotControllable { index: usize, s: f64 },
     /// Rounding beyond [`FEAS_TOL`]: the answer breaks a row by `violation` (relative).
     #[error("numerical trouble at node {index} (s = {s}): a row is violated by {violation:e} (relative)")]
     Numerical { index: usize, s: f64, violation: f64 },
 }
 
 /// Minimum-time `b` on the grid of `rows` with `b_0 = b0`, `b_N = bn` (the discretisation of
-/// [`crate::rows`]); `b0`, `bn` in 1/s² (`ṡ²`). Requires `!rows.has_sqrt_terms()`.
+/// [`crate::rows`]); `b0`, `bn` in 1/s² (`ṡ²`). Rows with a velocity-linear term go through
+/// the passes of `sqrt_sweep` (module docs); a `d ≠ 0` needs `m ≠ 0` in the same row.
 pub fn solve(rows: &GridRows, b0: f64, bn: f64) -> Result<ReachSolution, ReachError> {
-    sweep::run(rows, b0, bn)
+    if rows.has_sqrt_terms() {
+        sqrt_sweep::run(rows, b0, bn)
+    } else {
+        sweep::run(rows, b0, bn)
+    }
+}
+
+/// The speed cap of interval `k` (1/s²): both `b_k, b_{k+1}` lie below it. The one place
+/// the sweep reads [`GridRows::b_cap`].
+fn speed_cap(rows: &GridRows, k: usize) -> f64 {
+    rows.b_cap[k]
 }

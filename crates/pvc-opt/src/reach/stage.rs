@@ -107,7 +107,7 @@ pub struct NodeBox {
     pub hi: Side,
 }
 
-/// Checks the rows of node `k` (finite coefficients, `d = 0`, `lo ≤ hi`) and folds its
+/// Checks the rows of node `k` (finite coefficients, `d = 0` where `m = 0`, `lo ≤ hi`) and folds its
 /// `b`-only ones and `b ≥ 0` into one interval; an empty interval is an infeasibility.
 pub fn node_box(rows: &GridRows, k: usize) -> Result<NodeBox, ReachError> {
     let mut lo = Side { v: 0.0, src: Src::NonNegative { node: k } };
@@ -145,7 +145,7 @@ pub fn first_node_error(rows: &GridRows, last: usize, err: ReachError) -> ReachE
 
 fn check_row(rows: &GridRows, k: usize, r: &Row) -> Result<(), ReachError> {
     let s = rows.s[k];
-    if r.d != 0.0 {
+    if r.d != 0.0 && r.m == 0.0 {
         return Err(ReachError::SqrtTerm { index: k, s, label: r.label, d: r.d });
     }
     let finite = r.m.is_finite() && r.c.is_finite() && r.g.is_finite() && !r.lo.is_nan() && !r.hi.is_nan();
@@ -153,6 +153,13 @@ fn check_row(rows: &GridRows, k: usize, r: &Row) -> Result<(), ReachError> {
         return Err(ReachError::BadRow { index: k, s, label: r.label });
     }
     Ok(())
+}
+
+/// Where slot `slot` of interval `k` came from, with `per_node` rows per node.
+pub fn slot_src(per_node: usize, k: usize, slot: u32) -> Src {
+    let r2 = 2 * per_node;
+    let (role, rest) = (slot as usize / r2, slot as usize % r2);
+    Src::Row { node: k + role, row: rest / 2, upper: rest % 2 == 0 }
 }
 
 /// Scratch for one stage, allocated once per solve.
@@ -172,13 +179,6 @@ impl Stage {
     pub fn new(per_node: usize) -> Self {
         let n = 4 * per_node;
         Self { hps: Vec::with_capacity(n), pos_of_slot: vec![NONE; n], order: Vec::with_capacity(n), per_node }
-    }
-
-    /// Where a slot's half-plane came from.
-    pub fn slot_src(&self, k: usize, slot: u32) -> Src {
-        let r2 = 2 * self.per_node;
-        let (role, rest) = (slot as usize / r2, slot as usize % r2);
-        Src::Row { node: k + role, row: rest / 2, upper: rest % 2 == 0 }
     }
 
     /// Builds the half-planes of interval `k` (rows with an `a` term at both end nodes).

@@ -2,29 +2,29 @@
 //! sets, greedy forward pass with its optimality envelope, and the final check.
 
 use super::lp2::{Box2, Lp, BOX_X_HI, BOX_X_LO, BOX_Y_HI, BOX_Y_LO, NONE, REL_TOL};
-use super::stage::{first_node_error, node_box, NodeBox, Side, Src, Stage, BIG};
+use super::stage::{first_node_error, node_box, slot_src, NodeBox, Side, Src, Stage, BIG};
 use super::{Binding, ReachError, ReachSolution, CERT_TOL, FEAS_TOL};
 use crate::rows::GridRows;
 
 /// The box of a stage: `[x_lo, x_hi]` and `[y_lo, y_hi]` with their sources.
 #[derive(Clone, Copy, Debug)]
-struct StageBox {
-    x: [Side; 2],
-    y: [Side; 2],
+pub(super) struct StageBox {
+    pub(super) x: [Side; 2],
+    pub(super) y: [Side; 2],
 }
 
 impl StageBox {
     /// Node `k`'s and node `k+1`'s `b`-only intervals, cut by the speed cap of interval `k`.
-    fn of(rows: &GridRows, boxes: &[NodeBox], k: usize) -> Self {
+    pub(super) fn of(rows: &GridRows, boxes: &[NodeBox], k: usize) -> Self {
         let cap = Src::SpeedCap { interval: k };
-        let c = rows.b_cap[k];
+        let c = super::speed_cap(rows, k);
         let x = [boxes[k].lo, boxes[k].hi.min(c, cap)];
         let y = [boxes[k + 1].lo, boxes[k + 1].hi.min(c, cap)];
         Self { x, y }
     }
 
     /// Restricts `x` (axis 0) or `y` (axis 1) to `[lo, hi]`.
-    fn restrict(&mut self, axis: usize, lo: f64, hi: f64, src: Src) {
+    pub(super) fn restrict(&mut self, axis: usize, lo: f64, hi: f64, src: Src) {
         let s = if axis == 0 { &mut self.x } else { &mut self.y };
         s[0] = s[0].max(lo, src);
         s[1] = s[1].min(hi, src);
@@ -32,7 +32,7 @@ impl StageBox {
 
     /// The axis (0 = `x`, 1 = `y`) and sources of an empty side, if one is empty beyond
     /// rounding; collapses a side that is empty only by rounding onto its upper end.
-    fn empty_side(&mut self) -> Option<(usize, [Src; 2])> {
+    pub(super) fn empty_side(&mut self) -> Option<(usize, [Src; 2])> {
         for (axis, s) in [&mut self.x, &mut self.y].into_iter().enumerate() {
             if s[0].v > s[1].v {
                 if s[0].v - s[1].v > REL_TOL * (s[0].v.abs() + s[1].v.abs()) {
@@ -44,19 +44,19 @@ impl StageBox {
         None
     }
 
-    fn lp_box(&self) -> Box2 {
+    pub(super) fn lp_box(&self) -> Box2 {
         Box2 { lo: [self.x[0].v, self.y[0].v], hi: [self.x[1].v, self.y[1].v] }
     }
 
     /// The source of a slot id of [`lp2`] (box side or half-plane).
-    fn src(&self, stage: &Stage, k: usize, slot: u32) -> Option<Src> {
+    fn src(&self, per_node: usize, k: usize, slot: u32) -> Option<Src> {
         match slot {
             BOX_X_LO => Some(self.x[0].src),
             BOX_X_HI => Some(self.x[1].src),
             BOX_Y_LO => Some(self.y[0].src),
             BOX_Y_HI => Some(self.y[1].src),
             NONE => None,
-            s => Some(stage.slot_src(k, s)),
+            s => Some(slot_src(per_node, k, s)),
         }
     }
 }
@@ -64,7 +64,6 @@ impl StageBox {
 /// Runs the three passes and the check.
 pub fn run(rows: &GridRows, b0: f64, bn: f64) -> Result<ReachSolution, ReachError> {
     validate(rows, b0, bn)?;
-    let n = rows.intervals();
     let mut stage = Stage::new(rows.rows_per_node);
     let (controllable, partner, boxes) = backward(rows, bn, &mut stage)?;
     let [lo, hi] = controllable[0];
@@ -77,6 +76,19 @@ pub fn run(rows: &GridRows, b0: f64, bn: f64) -> Result<ReachSolution, ReachErro
         }));
     }
     let (b, envelope, (max_violation, worst)) = forward(rows, &boxes, (&controllable, &partner), b0, bn, &mut stage);
+    finish(rows, b, envelope, controllable, (max_violation, worst))
+}
+
+/// The checks and figures of an answer: unbounded or violated rows are errors, else the
+/// traversal times of profile and envelope and the certificate.
+pub(super) fn finish(
+    rows: &GridRows,
+    b: Vec<f64>,
+    envelope: Vec<f64>,
+    controllable: Vec<[f64; 2]>,
+    (max_violation, worst): (f64, usize),
+) -> Result<ReachSolution, ReachError> {
+    let n = rows.intervals();
     if let Some(k) = b.iter().position(|&v| v >= 0.5 * BIG) {
         return Err(ReachError::Unbounded { index: k, s: rows.s[k] });
     }
@@ -104,7 +116,7 @@ pub fn run(rows: &GridRows, b0: f64, bn: f64) -> Result<ReachSolution, ReachErro
     })
 }
 
-fn validate(rows: &GridRows, b0: f64, bn: f64) -> Result<(), ReachError> {
+pub(super) fn validate(rows: &GridRows, b0: f64, bn: f64) -> Result<(), ReachError> {
     let np = rows.s.len();
     if np < 2 {
         return Err(ReachError::GridTooShort(np));
@@ -139,7 +151,7 @@ fn validate(rows: &GridRows, b0: f64, bn: f64) -> Result<(), ReachError> {
     Ok(())
 }
 
-fn infeasible(rows: &GridRows, index: usize, srcs: impl IntoIterator<Item = Src>) -> ReachError {
+pub(super) fn infeasible(rows: &GridRows, index: usize, srcs: impl IntoIterator<Item = Src>) -> ReachError {
     let mut causes: Vec<Binding> = Vec::new();
     for b in srcs.into_iter().map(|s| s.binding(rows)) {
         if !causes.contains(&b) {
@@ -152,8 +164,8 @@ fn infeasible(rows: &GridRows, index: usize, srcs: impl IntoIterator<Item = Src>
 /// The controllable set of node `k` is empty: located at the first node the conflicting
 /// constraints involve (node `k`, or `k+1` when node `k+1`'s own rows conflict with what the
 /// rest of the path admits).
-fn lp_error(rows: &GridRows, k: usize, sb: &StageBox, stage: &Stage, slots: [u32; 3]) -> ReachError {
-    let srcs: Vec<Src> = slots.iter().filter_map(|&s| sb.src(stage, k, s)).collect();
+pub(super) fn lp_error(rows: &GridRows, k: usize, sb: &StageBox, slots: [u32; 3]) -> ReachError {
+    let srcs: Vec<Src> = slots.iter().filter_map(|&s| sb.src(rows.rows_per_node, k, s)).collect();
     let at = srcs.iter().filter_map(|s| s.node()).min().unwrap_or(k);
     infeasible(rows, at, srcs)
 }
@@ -184,7 +196,7 @@ fn backward(rows: &GridRows, bn: f64, stage: &mut Stage) -> Result<Sets, ReachEr
                 *hint = active;
                 Ok(p)
             }
-            Lp::Infeasible { slots } => Err(lp_error(rows, k, &sb, stage, slots)),
+            Lp::Infeasible { slots } => Err(lp_error(rows, k, &sb, slots)),
         };
         let top = extreme([1.0, 0.0], &mut hint_max, stage)?;
         let hi = top[0].min(bx.hi[0]);
@@ -296,7 +308,7 @@ fn locate_start(rows: &GridRows, boxes: &[NodeBox], b0: f64, stage: &mut Stage) 
                 Lp::Infeasible { slots } => {
                     // located at the last node the conflicting constraints involve (often
                     // node k itself: rows that no acceleration satisfies at the reached speed)
-                    let srcs: Vec<Src> = slots.iter().filter_map(|&s| sb.src(stage, k, s)).collect();
+                    let srcs: Vec<Src> = slots.iter().filter_map(|&s| sb.src(rows.rows_per_node, k, s)).collect();
                     let at = srcs.iter().filter_map(|s| s.node()).max().unwrap_or(k + 1);
                     return Some(infeasible(rows, at, srcs));
                 }
@@ -307,15 +319,15 @@ fn locate_start(rows: &GridRows, boxes: &[NodeBox], b0: f64, stage: &mut Stage) 
 }
 
 /// `T = Σ 2Δs_k/(√b_k + √b_{k+1})`.
-fn traversal_time(s: &[f64], b: &[f64]) -> f64 {
+pub(super) fn traversal_time(s: &[f64], b: &[f64]) -> f64 {
     (0..s.len() - 1).map(|k| 2.0 * (s[k + 1] - s[k]) / (b[k].max(0.0).sqrt() + b[k + 1].max(0.0).sqrt())).sum()
 }
 
 /// Raises `worst` (value, node) to the largest relative violation of interval `k` with
 /// `b_k = x`, `b_{k+1} = y`: every row at both ends, the cap, `b ≥ 0` (NaN counts as ∞).
-fn stage_violation(rows: &GridRows, k: usize, x: f64, y: f64, worst: &mut (f64, usize)) {
+pub(super) fn stage_violation(rows: &GridRows, k: usize, x: f64, y: f64, worst: &mut (f64, usize)) {
     let a = (y - x) * 0.5 / (rows.s[k + 1] - rows.s[k]);
-    let cap = rows.b_cap[k];
+    let cap = super::speed_cap(rows, k);
     for (node, bk) in [(k, x), (k + 1, y)] {
         let mut v = rows.node(node).iter().fold(0.0f64, |v, r| v.max(r.relative_violation(a, bk)));
         if bk > cap {

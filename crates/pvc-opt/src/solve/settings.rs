@@ -6,9 +6,10 @@ use crate::grid::RefinementSettings;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Backend {
-    /// The reachability sweep when no row has a `d` term, smoothing is off and the sweep
-    /// succeeds with a proven gap of at most [`AUTO_GAP`]·T; the SOCP otherwise (the
-    /// discrete optimum either way). An infeasibility the sweep locates is returned as
+    /// The reachability sweep when smoothing is off and the sweep succeeds with a proven gap
+    /// of at most [`AUTO_GAP`]·T; the SOCP (SCP where a row has a `d` term) otherwise, with
+    /// `iterations.reach_fallback` set where the sweep was tried on `d` terms. An
+    /// infeasibility the sweep locates without `d` terms is returned as
     /// [`SolveError::Infeasible`](crate::SolveError::Infeasible) with its node, `s` and row.
     #[default]
     Auto,

@@ -94,14 +94,16 @@ pub(super) fn time_optimal(
     let has_d = rows.has_sqrt_terms();
     let try_reach = match st.backend {
         Backend::Reachability => true,
-        Backend::Auto => !has_d && st.smoothing.is_none(),
+        Backend::Auto => st.smoothing.is_none(),
         Backend::Socp => false,
     };
     if try_reach {
         match reach::solve(rows, b0, bn) {
             // Auto returns the discrete optimum: a sweep that may lie above it (non-monotone
             // stages, issue 6) by more than AUTO_GAP·T is finished by the SOCP
-            Ok(r) if st.backend == Backend::Auto && r.optimality_gap_bound.is_some_and(|g| g > AUTO_GAP * r.time) => {}
+            Ok(r) if st.backend == Backend::Auto && r.optimality_gap_bound.is_some_and(|g| g > AUTO_GAP * r.time) => {
+                it.reach_fallback = true;
+            }
             Ok(r) => {
                 let gap = r.optimality_gap_bound.unwrap_or(0.0);
                 let status =
@@ -113,9 +115,12 @@ pub(super) fn time_optimal(
                 };
                 return Ok((r.b, status, BackendUsed::Reachability, optimality));
             }
-            Err(e @ reach::ReachError::Infeasible { .. }) => return Err(reach_infeasible(e)),
+            // with velocity-linear rows Auto leaves every failure to SCP, as before the sweep took them
+            Err(e @ reach::ReachError::Infeasible { .. }) if !(has_d && st.backend == Backend::Auto) => {
+                return Err(reach_infeasible(e))
+            }
             Err(e) if st.backend == Backend::Reachability => return Err(SolveError::Reach(e)),
-            Err(_) => {}
+            Err(_) => it.reach_fallback = has_d,
         }
     }
     let run = Run { rows, b0, bn, st };
