@@ -31,7 +31,8 @@ def result(problem):
 def test_traversal_time_matches_the_phase_plane_reference(result, reference):
     t_ref, _ = reference
     assert result.status in ("solved", "almost_solved")
-    assert result.backend == "scp"  # viscous friction: d != 0
+    # viscous friction (d != 0): the reachability sweep proves its answer optimal (issue 10)
+    assert result.backend == "reachability"
     assert result.scp_converged
     # the discrete profile is a real motion within the limits (dense check), so it can't
     # beat the continuous optimum; its discretisation error is O(1/N)

@@ -1,7 +1,8 @@
 //! The thesis's 2-axis example (eq. 2.8–2.11): `M = diag(1, 1.5)`, `D = diag(0.5, 0.3)`,
 //! `|τ_i| ≤ 1`, straight line `f(s) = [4, 1]·s`, rest to rest.
 //!
-//! Solves it with the Clarabel SOCP (SCP for the damping terms) at a few grid sizes, then
+//! Solves it with the default backend (the reachability sweep) and with the Clarabel SOCP
+//! (SCP for the damping terms) at a few grid sizes, then
 //! once more with the smoothing stage, and prints the traversal time, status, iterations,
 //! solve time and the largest violations of the exact constraints.
 //!
@@ -36,9 +37,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let problem = Problem::new(Arc::new(line)).with(model);
     println!("thesis 2-axis example: M = diag(1, 1.5), D = diag(0.5, 0.3), |tau| <= 1, f(s) = [4, 1] s, rest to rest");
     for n in [100, 1000, 10000] {
+        // the default backend: the reachability sweep, which proves its answer optimal here
+        let auto = solve(&problem, &SolveSettings { intervals: n, ..Default::default() })?;
+        report(&format!("N = {n}, Auto"), &auto);
         let settings = SolveSettings { intervals: n, backend: Backend::Socp, ..Default::default() };
         let sol = solve(&problem, &settings)?;
-        report(&format!("N = {n}"), &sol);
+        report(&format!("N = {n}, SCP"), &sol);
     }
     let smoothing = SmoothingSettings { epsilon: 0.02, ..Default::default() };
     let settings = SolveSettings { intervals: 1000, smoothing: Some(smoothing), ..Default::default() };

@@ -143,3 +143,13 @@ fn a_velocity_linear_term_without_an_acceleration_term_is_refused() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn the_solvers_defaults_take_the_sweep_on_the_thesis_example() {
+    // what `pvc.solve` and the CLI call: the path-driven grid of 1000 intervals, refinement on
+    let sol = pvc_opt::solve(&thesis_2axis(), &SolveSettings { intervals: 1000, ..SolveSettings::default() }).unwrap();
+    assert_eq!(sol.backend, BackendUsed::Reachability);
+    assert!(sol.optimality.certified && sol.iterations.scp_converged && !sol.iterations.reach_fallback);
+    assert!(sol.check.dense_max <= 1e-3, "{:?}", sol.check);
+    assert!(sol.traversal_time >= THESIS_T * (1.0 - 1e-9) && sol.traversal_time <= THESIS_T * (1.0 + 3e-3));
+}
