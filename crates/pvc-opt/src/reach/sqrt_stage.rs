@@ -88,7 +88,7 @@ impl Curve {
 
 /// Rounds of [`SqrtStage::maximize_x`] that may shrink the chords (each shrink gains a
 /// constant factor; the bound is valid after any number of them).
-const CHORD_ROUNDS: usize = 8;
+const CHORD_ROUNDS: usize = 3;
 
 /// Relative excess of a tangent at rest (see [`Curve::tangent`]).
 const REST_SLACK: f64 = 1e-9;
