@@ -8,11 +8,11 @@
 //! question the sweep asks is answered either exactly in one dimension or by a relaxation
 //! that contains the stage set — never by a local method that could overshoot:
 //!
-//! - [`SqrtStage::maximize_x`]: the largest `c·(x, y)` over a linear relaxation (the 2-D LPs
-//!   of [`lp2`]): each convex side (`e < 0`) by tangents of `√z` (upper bounds of `√z`,
-//!   added at the LP's optimum until it satisfies the curve: Kelley's cutting planes, which
-//!   converge like Newton's method here), each non-convex side (`e > 0`) by the chord of
-//!   `√z` over the box (a lower bound of `√z`). Its value bounds the stage's true maximum
+//! - [`SqrtStage::maximize_x`]: the largest or smallest `x` over a linear relaxation (the
+//!   2-D LPs of [`lp2`]): each convex side (`e < 0`) by tangents of `√z` (upper bounds of
+//!   `√z`, added at the LP's optimum until it satisfies the curve: Kelley's cutting planes,
+//!   which converge like Newton's method here), each non-convex side (`e > 0`) by the chord
+//!   of `√z` over the box (a lower bound of `√z`; the box shrinks to each round's optimum). Its value bounds the stage's true maximum
 //!   from above; infeasible means the stage is empty. The controllable sets are therefore
 //!   hulls that contain the exact ones.
 //! - [`SqrtStage::greedy`]: the exact largest `y` for a fixed `x` (node `k`'s curves are then
