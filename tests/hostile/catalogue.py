@@ -959,7 +959,8 @@ cli_case(SIG, "sigterm_during_simulate_leaves_a_valid_mcap",
 
 @case(SIG, "SIGINT during a long solve with -o/--csv: exit 130 within 2 s, no output and no temporary file")
 def sigint_during_solve(ctx):
-    p = ctx.problem({"grid.intervals": min(5000, LIMITS["MAX_INTERVALS"])})
+    # SCP on the SOCP: the reachability sweep answers the base problem in milliseconds
+    p = ctx.problem({"grid.intervals": min(5000, LIMITS["MAX_INTERVALS"]), "grid.backend": "socp"})
     proc = subprocess.Popen([str(ctx.cli), "-q", "solve", str(p), "-o", "r.json", "--csv", "r.csv"], cwd=ctx.dir,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, preexec_fn=capped)
     time.sleep(1.0)
@@ -1443,7 +1444,8 @@ py_case("solve_interrupted_by_sigint",
         time.sleep(0.5); sent['t'] = time.monotonic(); os.kill(os.getpid(), signal.SIGINT)
     threading.Thread(target=fire, daemon=True).start()
     try:
-        pvc.solve(line, model, intervals=n, refinement=False)
+        # SCP on the SOCP: the reachability sweep answers this in milliseconds
+        pvc.solve(line, model, intervals=n, refinement=False, backend="socp")
     except KeyboardInterrupt:
         waited = time.monotonic() - sent['t']
         if waited > 1.0:
