@@ -164,13 +164,14 @@ fn random_problems_agree_or_are_both_infeasible() {
 #[test]
 fn thesis_joint_models_on_a_coarse_grid_are_left_to_scp() {
     // the identified models have d ≠ 0 (the q̇ term): the sweep takes them, but at N = 10 it
-    // cannot prove its profile within AUTO_GAP of the optimum (or cannot continue), and Auto
+    // cannot prove its profile within the accepted gap (scp_tolerance) of the optimum (or cannot continue), and Auto
     // hands the problem to SCP and says so (tests/reach_sqrt.rs: where it can)
     let problem = fixtures::thesis_problem();
     let rows = problem.grid_rows(&grid(10));
     assert!(rows.has_sqrt_terms());
+    let accepted = settings(10, Backend::Auto).accepted_gap(true);
     match reach::solve(&rows, 0.0, 0.0) {
-        Ok(r) => assert!(r.optimality_gap_bound.is_some_and(|g| g > pvc_opt::solve::AUTO_GAP * r.time), "{r:?}"),
+        Ok(r) => assert!(r.optimality_gap_bound.is_some_and(|g| g > accepted * r.time), "{r:?}"),
         Err(e) => assert!(
             matches!(e, reach::ReachError::NotControllable { .. } | reach::ReachError::Numerical { .. }),
             "{e:?}"

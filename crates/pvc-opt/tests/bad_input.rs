@@ -172,11 +172,12 @@ fn solver_stopped_on_iterations_returns_its_status_not_a_result() {
 #[test]
 fn reachability_backend_takes_velocity_linear_terms_and_auto_follows_its_certificate() {
     // the sweep solves rows with d·√b (tests/reach_sqrt.rs compares it with SCP); Auto
-    // returns its answer where the gap it proves is within AUTO_GAP, SCP's otherwise
+    // returns its answer where the gap it proves is within the accepted gap, SCP's otherwise
     let p = Problem::new(line(&[4.0, 1.0])).with(two_axis());
     let own = solve(&p, &SolveSettings { backend: Backend::Reachability, ..settings(20) }).unwrap();
     assert_eq!(own.backend, pvc_opt::BackendUsed::Reachability);
-    let proven = own.optimality.gap_bound.is_some_and(|g| g <= pvc_opt::solve::AUTO_GAP * own.traversal_time);
+    let accepted = settings(20).accepted_gap(true);
+    let proven = own.optimality.gap_bound.is_some_and(|g| g <= accepted * own.traversal_time);
     let auto = solve(&p, &SolveSettings { backend: Backend::Auto, ..settings(20) }).unwrap();
     let expected = if proven { pvc_opt::BackendUsed::Reachability } else { pvc_opt::BackendUsed::Scp };
     assert_eq!(auto.backend, expected);

@@ -7,7 +7,6 @@ use std::sync::Arc;
 
 use pvc_opt::models::{AccelerationLimits, VelocityLimits};
 use pvc_opt::path::{CubicSpline, PathEval, SplineOptions};
-use pvc_opt::solve::AUTO_GAP;
 use pvc_opt::{solve, solve_on_grid, Backend, BackendUsed, Problem, Solution, SolveSettings, SolveStatus};
 
 /// A random walk of `m` waypoints, `dof` joints, steps uniform in `[−step, step]` rad
@@ -108,7 +107,8 @@ fn backends_agree(problem: &Problem, sol: &Solution, label: &str) {
         assert_eq!(sweep.status, SolveStatus::Solved);
     } else {
         assert!(ts <= tr * (1.0 + 1e-9) && ts >= lower * (1.0 - 1e-9), "{label}: {ts} {opt:?}");
-        let expected = if gap > AUTO_GAP * tr { SolveStatus::OptimalityNotProven } else { SolveStatus::Solved };
+        let accepted = st(Backend::Reachability).accepted_gap(problem.grid_rows(&sol.s).has_sqrt_terms());
+        let expected = if gap > accepted * tr { SolveStatus::OptimalityNotProven } else { SolveStatus::Solved };
         assert_eq!(sweep.status, expected, "{label}: gap {gap} of T = {tr}");
     }
     println!("{label}: N = {}, sweep {tr} (certified {}, gap {gap:e}), SOCP {ts}", sol.intervals(), opt.certified);

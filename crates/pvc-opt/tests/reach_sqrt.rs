@@ -108,7 +108,19 @@ fn irb140_joint_models_sweep_agrees_with_scp_and_bounds_its_gap_honestly() {
     let (sweep, scp) = sweep_and_scp(&problem, 1000);
     let rel = (scp.traversal_time - sweep.time) / sweep.time;
     assert!(rel.abs() <= 1e-7, "SCP {} vs sweep {} ({rel:e})", scp.traversal_time, sweep.time);
-    assert!(sweep.optimality_gap_bound.is_some_and(|g| g <= 1e-5 * sweep.time), "{:?}", sweep.optimality_gap_bound);
+    let gap = sweep.optimality_gap_bound.expect("not certified at N = 1000");
+    assert!(gap <= 1e-5 * sweep.time, "{gap}");
+    // a gap proven within scp_tolerance (1e-5 by default) is accepted: SCP, the alternative,
+    // stops at that tolerance without any bound on its distance to the optimum
+    let st = SolveSettings { backend: Backend::Auto, refinement: None, error_estimate: false, ..Default::default() };
+    assert!(gap > st.accepted_gap(false) * sweep.time && gap <= st.accepted_gap(true) * sweep.time);
+    let auto = solve_on_grid(&problem, &grid(1000), &st).unwrap();
+    assert_eq!((auto.backend, auto.status), (BackendUsed::Reachability, pvc_opt::SolveStatus::Solved));
+    assert!(!auto.iterations.reach_fallback && !auto.optimality.certified);
+    assert_eq!((auto.traversal_time, auto.optimality.gap_bound), (sweep.time, Some(gap)));
+    // the accepted gap follows scp_tolerance: asked for 1e-7, Auto would hand this grid to SCP
+    let strict = SolveSettings { scp_tolerance: 1e-7, ..st };
+    assert!(gap > strict.accepted_gap(true) * sweep.time);
 }
 
 #[test]
@@ -120,7 +132,7 @@ fn auto_takes_the_sweep_where_it_certifies_and_scp_where_not_and_says_so() {
     assert_eq!(auto.iterations.clarabel_total, 0);
     let direct = reach::solve(&thesis_2axis().grid_rows(&grid(n)), 0.0, 0.0).unwrap();
     assert!((auto.traversal_time - direct.time).abs() <= 1e-12 * direct.time);
-    // the IRB140 models on a coarse grid: the sweep's gap is above AUTO_GAP, SCP answers
+    // the IRB140 models on a coarse grid: the sweep's gap is above the accepted one, SCP answers
     let problem = fixtures::thesis_problem();
     let auto = solve_on_grid(&problem, &grid(100), &settings(Backend::Auto)).unwrap();
     assert_eq!(auto.backend, BackendUsed::Scp);

@@ -7,7 +7,7 @@ use crate::grid::RefinementSettings;
 #[serde(rename_all = "snake_case")]
 pub enum Backend {
     /// The reachability sweep when smoothing is off and the sweep succeeds with a proven gap
-    /// of at most [`AUTO_GAP`]·T; the SOCP (SCP where a row has a `d` term) otherwise, with
+    /// of at most [`SolveSettings::accepted_gap`]·T; the SOCP (SCP where a row has a `d` term) otherwise, with
     /// `iterations.reach_fallback` set where the sweep was tried on `d` terms. An
     /// infeasibility the sweep locates without `d` terms is returned as
     /// [`SolveError::Infeasible`](crate::SolveError::Infeasible) with its node, `s` and row.
@@ -56,8 +56,10 @@ pub struct SolveSettings {
     pub intervals: usize,
     /// Backend of the time-optimal stage. Default [`Backend::Auto`].
     pub backend: Backend,
+    /// The relative accuracy in `T` asked of a solve with velocity-linear rows (dimensionless):
     /// SCP stops when the traversal time changes by at most this fraction between two
-    /// iterates (dimensionless). Default 1e-5. Every iterate is feasible and `T` decreases
+    /// iterates, and [`Backend::Auto`] keeps the sweep's answer where it proves it within
+    /// this fraction of the optimum ([`SolveSettings::accepted_gap`]). Default 1e-5. Every iterate is feasible and `T` decreases
     /// monotonically; convergence is fast near the optimum (on the IRB140 example the
     /// changes run 2e-4, 1.5e-6, 1e-10), so the remaining gap is far below the tolerance.
     pub scp_tolerance: f64,
@@ -114,5 +116,25 @@ impl Default for SolveSettings {
 }
 
 /// Relative optimality gap bound of the reachability sweep above which [`Backend::Auto`]
-/// solves the SOCP instead (dimensionless).
+/// solves the SOCP instead, for rows without velocity-linear terms (dimensionless): the SOCP
+/// then finds the exact optimum. With velocity-linear rows see [`SolveSettings::accepted_gap`].
 pub const AUTO_GAP: f64 = 1e-6;
+
+impl SolveSettings {
+    /// The largest proven optimality gap, relative to `T`, with which the reachability sweep's
+    /// answer is accepted as solved: by [`Backend::Auto`] (above it the SOCP or SCP solves the
+    /// problem) and as the status `Solved` of [`Backend::Reachability`] (above it
+    /// `OptimalityNotProven`). [`AUTO_GAP`] for rows without velocity-linear terms, where
+    /// the SOCP is exact; with them (`velocity_linear`) [`scp_tolerance`](Self::scp_tolerance),
+    /// at least [`AUTO_GAP`]: the alternative, SCP, ends at a stationary point of the
+    /// non-convex problem with no bound on its distance to the optimum, after `T` changed by
+    /// less than that fraction, so a sweep proven within it is the better-founded answer (and
+    /// on the IRB140 models at N = 1000 is 30× faster, benches/README.md).
+    pub fn accepted_gap(&self, velocity_linear: bool) -> f64 {
+        if velocity_linear {
+            self.scp_tolerance.max(AUTO_GAP)
+        } else {
+            AUTO_GAP
+        }
+    }
+}

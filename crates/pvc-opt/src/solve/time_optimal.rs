@@ -1,7 +1,7 @@
 //! The time-optimal stage: the backend choice (reachability sweep, one SOCP, or SCP), the
 //! SCP loop, and the convex solves shared with smoothing.
 
-use super::{traversal_time, Backend, SolveSettings, AUTO_GAP};
+use super::{traversal_time, Backend, SolveSettings};
 use crate::error::SolveError;
 use crate::reach;
 use crate::rows::GridRows;
@@ -85,6 +85,7 @@ pub(super) fn time_optimal(
     it: &mut SolverIterations,
 ) -> Result<(Vec<f64>, SolveStatus, BackendUsed, Optimality), SolveError> {
     let has_d = rows.has_sqrt_terms();
+    let accepted = st.accepted_gap(has_d);
     let try_reach = match st.backend {
         Backend::Reachability => true,
         Backend::Auto => st.smoothing.is_none(),
@@ -93,14 +94,14 @@ pub(super) fn time_optimal(
     if try_reach {
         match reach::solve(rows, b0, bn) {
             // Auto returns the discrete optimum: a sweep that may lie above it (non-monotone
-            // stages, issue 6) by more than AUTO_GAP·T is finished by the SOCP
-            Ok(r) if st.backend == Backend::Auto && r.optimality_gap_bound.is_some_and(|g| g > AUTO_GAP * r.time) => {
+            // stages, issue 6) by more than the accepted gap is finished by the SOCP (SCP)
+            Ok(r) if st.backend == Backend::Auto && r.optimality_gap_bound.is_some_and(|g| g > accepted * r.time) => {
                 it.reach_fallback = true;
             }
             Ok(r) => {
                 let gap = r.optimality_gap_bound.unwrap_or(0.0);
                 let status =
-                    if gap > AUTO_GAP * r.time { SolveStatus::OptimalityNotProven } else { SolveStatus::Solved };
+                    if gap > accepted * r.time { SolveStatus::OptimalityNotProven } else { SolveStatus::Solved };
                 let optimality = Optimality {
                     certified: r.optimality_gap_bound.is_none(),
                     time_lower_bound: Some(r.time_lower_bound),

@@ -392,11 +392,13 @@ def solve(
     ``max_rounds``, ``max_intervals``; so ``Result.s`` may be non-uniform and longer than
     ``intervals + 1``. s_dot_start / s_dot_end: boundary path speeds in 1/s (rest to rest by
     default). smoothing: False (off, the default), True (Smoothing()), a float (its
-    epsilon) or a Smoothing. backend: "auto" (the exact reachability sweep where no
-    velocity-linear term and no smoothing, else Clarabel), "socp" or "reachability".
+    epsilon) or a Smoothing. backend: "auto" (without smoothing the reachability sweep
+    where it proves its answer optimal, within scp_tolerance of T for velocity-linear rows;
+    else Clarabel, with SCP for velocity-linear rows), "socp" or "reachability".
     dense_factor: sub-intervals per interval of the check between grid points.
-    scp_tolerance: SCP stops when T changes by at most this fraction; scp_max_iterations
-    caps it. max_clarabel_iterations, solver_tolerance: Clarabel's limits.
+    scp_tolerance: the relative accuracy in T asked of velocity-linear rows: SCP stops when
+    T changes by at most this fraction, and "auto" keeps a sweep proven within it;
+    scp_max_iterations caps SCP. max_clarabel_iterations, solver_tolerance: Clarabel's limits.
     accept_almost_solved: accept Clarabel's AlmostSolved when the check proves the
     constraints hold. feasibility_tolerance: largest relative violation at a collocation
     point for a result to be returned. error_estimate: estimate T's discretisation error
