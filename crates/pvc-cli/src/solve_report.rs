@@ -112,6 +112,7 @@ pub fn summary_text(spec: &Spec, r: &ResultFile) -> String {
     if let Some(e) = r.t_error_estimate {
         out += &format!("discretisation error of T* ≈ {e:+.2e} s (nested grid with every other node removed)\n");
     }
+    out += &optimality_text(r);
     out += &format!(
         "iterations: {} convex solves ({} smoothing), {} interior-point   solve time {:.3} s\n",
         r.scp_iterations, r.smoothing_iterations, r.interior_point_iterations, r.solve_time
@@ -136,6 +137,20 @@ pub fn summary_text(spec: &Spec, r: &ResultFile) -> String {
     out
 }
 
+/// What is proven about `T*` in the discrete problem, where it is not the exact optimum: the
+/// sweep's gap bound, or that SCP ends at a stationary point. Empty when certified.
+fn optimality_text(r: &ResultFile) -> String {
+    match &r.optimality {
+        Some(o) if !o.certified => match (o.gap_bound, o.time_lower_bound) {
+            (Some(gap), Some(lower)) => format!(
+                "optimality: T* within {gap:.2e} s of the discrete optimum (the sweep's lower bound {lower:.4} s)\n"
+            ),
+            _ => "optimality: a stationary point of SCP (velocity-linear rows), no bound on the distance to the discrete optimum\n".into(),
+        },
+        _ => String::new(),
+    }
+}
+
 /// The `constraint[i]` keys of the user rows: the dense check evaluates them by linear
 /// interpolation of their table, not the user's model.
 fn interpolated_rows(spec: &Spec) -> Vec<String> {
@@ -156,6 +171,7 @@ pub fn summary_json(spec: &Spec, r: &ResultFile) -> serde_json::Value {
         "traversal_time": r.traversal_time,
         "time_optimal": r.time_optimal,
         "t_error_estimate": r.t_error_estimate,
+        "optimality": r.optimality,
         "intervals": r.intervals,
         "status": r.status,
         "backend": r.backend,

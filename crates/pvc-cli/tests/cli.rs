@@ -124,6 +124,49 @@ fn the_solve_mcap_summary_carries_the_error_estimate_and_the_certificate() {
     assert_eq!(summary["optimality_certified"], r["optimality"]["certified"].to_string());
 }
 
+/// The fixture's 8 waypoints (benches/lib.rs) with the thesis's IRB140 joint models: at
+/// N = 1000 the sweep proves its answer within 4.8e-6·T, and Auto keeps it (`scp_tolerance`).
+const WAYPOINTS_JOINT_MODELS: &str = r#"
+[path]
+kind = "waypoints"
+points = [
+    [0.00, -0.30, 0.20, 0.00, 0.50, 0.00],
+    [0.45, -0.05, 0.05, 0.60, 0.80, 0.90],
+    [0.90, 0.25, -0.35, 1.10, 0.35, 1.70],
+    [1.20, 0.40, -0.70, 0.60, -0.30, 2.30],
+    [0.70, 0.10, -0.40, -0.20, -0.70, 1.60],
+    [0.10, -0.20, 0.10, -0.80, -0.20, 0.60],
+    [-0.50, -0.40, 0.40, -0.30, 0.40, -0.40],
+    [-0.90, -0.15, 0.10, 0.40, 0.90, -1.20],
+]
+
+[[constraint]]
+kind = "joint_models"
+preset = "irb140"
+"#;
+
+#[test]
+fn a_sweep_answer_with_a_proven_gap_says_so_in_the_summary_and_the_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = write(dir.path(), "p.toml", WAYPOINTS_JOINT_MODELS);
+    let out = cli().arg("solve").arg(&problem).arg("--json").assert().success();
+    let j: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    assert_eq!((j["backend"].as_str(), j["status"].as_str()), (Some("reachability"), Some("solved")));
+    let o = &j["optimality"];
+    let (gap, lower, t) = (
+        o["gap_bound"].as_f64().unwrap(),
+        o["time_lower_bound"].as_f64().unwrap(),
+        j["time_optimal"].as_f64().unwrap(),
+    );
+    assert_eq!(o["certified"], false);
+    assert!(gap > 0.0 && gap <= 1e-5 * t && (lower + gap - t).abs() <= 1e-9 * t, "{o}");
+    let text = cli().arg("solve").arg(&problem).assert().success();
+    let text = String::from_utf8_lossy(&text.get_output().stdout).into_owned();
+    let line =
+        format!("optimality: T* within {gap:.2e} s of the discrete optimum (the sweep's lower bound {lower:.4} s)");
+    assert!(text.contains(&line), "{text}");
+}
+
 #[test]
 fn thesis_2axis_simulation_follows_the_profile_and_writes_every_output() {
     let dir = tempfile::tempdir().unwrap();

@@ -16,6 +16,7 @@ names!(RowKind, "row kind",
     Input => "input",
     Velocity => "velocity",
     Acceleration => "acceleration",
+    Position => "position",
     Other => "other",
     ToolSpeed => "tool_speed",
     ToolAcceleration => "tool_acceleration",
@@ -119,7 +120,7 @@ mod tests {
         assert_eq!(name(RowKind::ToolAcceleration, 1), "tool acceleration 2");
         assert_eq!(name(RowKind::User, 0), "user row 1");
         let joints: Vec<bool> = RowKind::NAMES.iter().map(|n| n.parse::<RowKind>().unwrap().has_joint()).collect();
-        assert_eq!(joints, [true, true, true, true, false, false, false]);
+        assert_eq!(joints, [true, true, true, true, true, false, false, false]);
         assert_eq!(RowLabel { kind: RowKind::ToolSpeed, joint: 0 }.joint(), None);
     }
 }

@@ -36,7 +36,9 @@ pub enum RowKind {
     Velocity,
     /// Joint acceleration `q̈`.
     Acceleration,
-    /// Anything a user adds for a joint (and the URDF's joint ranges).
+    /// Joint position `q` (the URDF's joint ranges, `<limit lower upper>`).
+    Position,
+    /// Anything a user adds for a joint.
     Other,
     /// The tool point's linear speed (one row, no joint).
     ToolSpeed,

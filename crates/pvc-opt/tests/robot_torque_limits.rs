@@ -149,7 +149,8 @@ fn a_path_leaving_the_urdf_joint_range_is_located() {
         .with(JointRanges::from_urdf(model).unwrap());
     match solve(&problem, &fixed_grid(100, Backend::Auto)) {
         Err(SolveError::Infeasible { s, label: Some(label), .. }) => {
-            assert_eq!((label.kind, label.joint), (RowKind::Other, 1));
+            assert_eq!((label.kind, label.joint), (RowKind::Position, 1));
+            assert_eq!(label.to_string(), "q2 position");
             assert!(3.5 * s > upper && 3.5 * (s - 0.01) <= upper, "first grid point past the limit, s = {s}");
         }
         other => panic!("expected a located infeasibility, got {other:?}"),

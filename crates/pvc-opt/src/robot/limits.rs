@@ -79,7 +79,7 @@ impl Constraint for JointRanges {
                 g: p.q.get(i).copied().unwrap_or(f64::NAN),
                 lo: j.limits.lower,
                 hi: j.limits.upper,
-                label: RowLabel { kind: RowKind::Other, joint: i },
+                label: RowLabel { kind: RowKind::Position, joint: i },
             });
         }
     }

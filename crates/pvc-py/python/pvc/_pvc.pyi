@@ -321,7 +321,7 @@ class GridConstraint(Constraint):
         ``(N+1,)``, which is on no joint. Rows on no joint are labelled ``("user", k)``
         (``user row k+1`` in messages) whatever ``kind``. ``kind`` of the rows on a joint:
         ``"input"`` (default: reported in ``Result.tau``), ``"velocity"``,
-        ``"acceleration"`` or ``"other"``."""
+        ``"acceleration"``, ``"position"`` or ``"other"``."""
     @property
     def s(self) -> FloatArray:
         """The grid the coefficients are given on."""
