@@ -119,12 +119,68 @@ def judge_linear_accel(prob: Problem, b, a_left, dl):
     return t_total, worst
 
 
+def stage_polytope(prob: Problem, k: int):
+    """Interval `k` of the scheme as `A z ≤ h` in `z = (b_k, b_{k+1}, δ_k, w_k)`, `w_k ≥ |δ_k|`:
+    the same rows, samples and margin as `solve_linear_accel`."""
+    s = prob.grid
+    ds = s[k + 1] - s[k]
+    # aL = (y − x)/(2Δs) − δ/2, a(t) = aL + δ t, b(t) = (1 − t) x + t y + Δs (t² − t) δ
+    a_coef = lambda t: np.array([-0.5 / ds, 0.5 / ds, t - 0.5, 0.0])  # noqa: E731
+    b_coef = lambda t: np.array([1.0 - t, t, ds * (t * t - t), 0.0])  # noqa: E731
+    h2 = max(np.diff(MID_SAMPLES))
+    curv = np.max(np.abs(prob.eval(s[k] + np.linspace(0, 1, 11) * ds)[2]), axis=0)
+    rows, rhs = [], []
+    for t in MID_SAMPLES:
+        _, dq, ddq = (v[0] for v in prob.eval(np.array([s[k] + t * ds])))
+        for j in range(prob.dof):
+            row, margin = dq[j] * a_coef(t) + ddq[j] * b_coef(t), np.array([0, 0, 0, h2 * h2 / 2.0 * ds * curv[j]])
+            rows += [row + margin, -row + margin]
+            rhs += [prob.qdd_max[j], -prob.qdd_min[j]]
+    for t in np.linspace(0.0, 1.0, VELOCITY_SAMPLES):
+        dq = prob.eval(np.array([s[k] + t * ds]))[1][0]
+        rows.append(b_coef(t))
+        rhs.append(np.min(prob.qd_max**2 / np.maximum(dq**2, 1e-300)))
+    rows += [np.array([0.0, 0.0, 1.0, -1.0]), np.array([0.0, 0.0, -1.0, -1.0])]
+    rhs += [0.0, 0.0]
+    return np.array(rows), np.array(rhs)
+
+
+def reachability_sweep(prob: Problem):
+    """The reachability sweep of `crates/pvc-opt/src/reach` on the scheme's 4-variable stages
+    (HiGHS LPs): controllable sets backwards, the greedy largest `b_{k+1}` forwards, and the
+    envelope `u` that bounds every feasible profile. Returns `(b, δ, u, nodes below u)`."""
+    from scipy.optimize import linprog
+
+    n = len(prob.grid) - 1
+    stages = [stage_polytope(prob, k) for k in range(n)]
+    free, nonneg = (None, None), (0.0, None)
+
+    def extreme(k, c, x_range, y_range):
+        r = linprog(c, A_ub=stages[k][0], b_ub=stages[k][1], bounds=[x_range, y_range, free, nonneg], method="highs")
+        if r.status != 0:
+            raise RuntimeError(f"stage {k}: {r.message}")
+        return r.x
+
+    ctrl = [(0.0, 0.0)] * (n + 1)
+    for k in range(n - 1, -1, -1):
+        x_range = (0.0, None) if k > 0 else (0.0, 0.0)
+        ctrl[k] = (extreme(k, [1, 0, 0, 0], x_range, ctrl[k + 1])[0], extreme(k, [-1, 0, 0, 0], x_range, ctrl[k + 1])[0])
+    b, u, dl = np.zeros(n + 1), np.zeros(n + 1), np.zeros(n)
+    for k in range(n):
+        z = extreme(k, [0, -1, 0, 0], (b[k], b[k]), ctrl[k + 1])
+        b[k + 1], dl[k] = z[1], z[2]
+        u[k + 1] = extreme(k, [0, -1, 0, 0], (ctrl[k][0], min(ctrl[k][1], u[k])), ctrl[k + 1])[1]
+    below = int(np.sum(u > b * (1.0 + 1e-9) + 1e-12))
+    return b, dl, u, below
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--intervals", type=int, nargs="+", default=[100, 1000])
     ap.add_argument("--binary", default=default_binary())
     ap.add_argument("--variants", nargs="+", choices=sorted(VARIANTS), default=["margin"])
     ap.add_argument("--uniform", action="store_true", help="a uniform grid instead of pvc's (knots not nodes)")
+    ap.add_argument("--sweep", action="store_true", help="also solve the scheme by a reachability sweep")
     args = ap.parse_args()
     if not os.path.exists(args.binary):
         print(f"{args.binary} not found: cargo build --release -p pvc-benches --example solve_problem", file=sys.stderr)
@@ -153,7 +209,23 @@ def main() -> int:
             grid = "uniform" if args.uniform else "pvc's grid"
             print(f"| {n} | linear s̈, {name} ({grid}) | {t_lin:.7f} | {(t_lin - T_INF) / T_INF:+.2e} "
                   f"| {dense_lin:.1e} | {np.max(np.abs(dl)):.1f} | {as_linear:.1e} |", flush=True)
+        if args.sweep:
+            report_sweep(prob, n)
     return 0
+
+
+def report_sweep(prob: Problem, n: int):
+    """The sweep's answer against the convex model's (variant `margin`), and its gap bound."""
+    t_socp, _ = judge_linear_accel(prob, *solve_linear_accel(prob))
+    b, dl, u, below = reachability_sweep(prob)
+    ds = np.diff(prob.grid)
+    t_sweep, dense = judge_linear_accel(prob, b, (b[1:] - b[:-1]) / (2.0 * ds) - dl / 2.0, dl)
+    # T decreases in every b_k: T(u) ≤ T(b*) ≤ T(b), in the nodes' formula (the sweep's
+    # objective, a second-order approximation of the quadratic b's exact time)
+    t_of = lambda v: float(np.sum(2.0 * ds / (np.sqrt(v[:-1]) + np.sqrt(v[1:]))))  # noqa: E731
+    gap = (t_of(b) - t_of(u)) / t_of(b)
+    print(f"  sweep, N = {n}: T = {t_sweep:.9f} s ({(t_sweep - t_socp) / t_socp:+.1e} against the convex model), "
+          f"dense {dense:.1e}, {below} nodes below the envelope, proven gap {gap:.1e} of T", flush=True)
 
 
 if __name__ == "__main__":
