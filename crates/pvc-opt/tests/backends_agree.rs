@@ -65,7 +65,9 @@ fn thesis_two_axis_example_without_damping_agrees() {
     let model = LinearDynamics::diagonal(&[1.0, 1.5], &[0.0, 0.0], vec![-1.0; 2], vec![1.0; 2]).unwrap();
     let path = Line::new(&[0.0, 0.0], &[4.0, 1.0]).unwrap();
     let problem = Problem::new(Arc::new(path)).with(model).boundary_speeds(0.0, 0.0);
-    for n in [100, 1000] {
+    // and at N = 10 000 (the 6-axis limits fixture is compared there in release only,
+    // benches/README.md: its SOCP takes seconds even then)
+    for n in [100, 1000, 10_000] {
         agree(&problem, n, 1e-6);
     }
 }
@@ -97,7 +99,8 @@ fn torque_limited_arm_agrees() {
         .with(model)
         .with(fixtures::velocity_limits())
         .boundary_speeds(0.0, 0.0);
-    for n in [100, 1000] {
+    // N = 10 000: a Clarabel solve of ~30 s in a debug build, the one such case in the tests
+    for n in [100, 1000, 10_000] {
         agree(&problem, n, 1e-6);
     }
 }
