@@ -145,7 +145,9 @@ fn optimality_text(r: &ResultFile) -> String {
             (Some(gap), Some(lower)) => format!(
                 "optimality: T* within {gap:.2e} s of the discrete optimum (the sweep's lower bound {lower:.4} s)\n"
             ),
-            _ => "optimality: a stationary point of SCP (velocity-linear rows), no bound on the distance to the discrete optimum\n".into(),
+            _ => "optimality: a stationary point of SCP (velocity-linear rows), its distance to the discrete \
+                  optimum not bounded\n"
+                .into(),
         },
         _ => String::new(),
     }

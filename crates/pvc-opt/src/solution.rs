@@ -47,7 +47,8 @@ pub enum SolveStatus {
     /// nodes by up to `check.dense_max` of the bound. The profile holds at the nodes only.
     RefinementTargetMissed,
     /// Error level: the reachability backend, chosen explicitly, returned a feasible profile
-    /// whose proven optimality gap exceeds [`SolveSettings::accepted_gap`](crate::SolveSettings::accepted_gap)·T (see
+    /// whose proven optimality gap exceeds
+    /// [`SolveSettings::accepted_gap`](crate::SolveSettings::accepted_gap)·T (see
     /// [`Solution::optimality`]); the SOCP backend finds the optimum.
     OptimalityNotProven,
 }
@@ -120,8 +121,9 @@ pub struct SolverIterations {
     pub clarabel_total: u32,
     /// True when [`Backend::Auto`](crate::Backend::Auto) tried the reachability sweep on
     /// velocity-linear rows and handed the problem to SCP: the sweep could not prove its
-    /// profile within [`SolveSettings::accepted_gap`](crate::SolveSettings::accepted_gap) of the optimum (non-monotone stages: a damped joint near
-    /// its cruise speed, coarse grids) or could not continue. Serialised only when true.
+    /// profile within [`SolveSettings::accepted_gap`](crate::SolveSettings::accepted_gap) of
+    /// the optimum (non-monotone stages: a damped joint near its cruise speed, coarse grids)
+    /// or could not continue. Serialised only when true.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub reach_fallback: bool,
 }

@@ -7,9 +7,9 @@ use crate::grid::RefinementSettings;
 #[serde(rename_all = "snake_case")]
 pub enum Backend {
     /// The reachability sweep when smoothing is off and the sweep succeeds with a proven gap
-    /// of at most [`SolveSettings::accepted_gap`]·T; the SOCP (SCP where a row has a `d` term) otherwise, with
-    /// `iterations.reach_fallback` set where the sweep was tried on `d` terms. An
-    /// infeasibility the sweep locates without `d` terms is returned as
+    /// of at most [`SolveSettings::accepted_gap`]·T; the SOCP (SCP where a row has a `d`
+    /// term) otherwise, with `iterations.reach_fallback` set where the sweep was tried on `d`
+    /// terms. An infeasibility the sweep locates without `d` terms is returned as
     /// [`SolveError::Infeasible`](crate::SolveError::Infeasible) with its node, `s` and row.
     #[default]
     Auto,
@@ -59,9 +59,10 @@ pub struct SolveSettings {
     /// The relative accuracy in `T` asked of a solve with velocity-linear rows (dimensionless):
     /// SCP stops when the traversal time changes by at most this fraction between two
     /// iterates, and [`Backend::Auto`] keeps the sweep's answer where it proves it within
-    /// this fraction of the optimum ([`SolveSettings::accepted_gap`]). Default 1e-5. Every iterate is feasible and `T` decreases
-    /// monotonically; convergence is fast near the optimum (on the IRB140 example the
-    /// changes run 2e-4, 1.5e-6, 1e-10), so the remaining gap is far below the tolerance.
+    /// this fraction of the optimum ([`SolveSettings::accepted_gap`]). Default 1e-5. Every
+    /// iterate is feasible and `T` decreases monotonically; convergence is fast near the
+    /// optimum (on the IRB140 example the changes run 2e-4, 1.5e-6, 1e-10), so the remaining
+    /// change is far below the tolerance (its distance to the optimum is not bounded).
     pub scp_tolerance: f64,
     /// SCP iterations at most; if reached, the (feasible) last iterate is returned with
     /// `iterations.scp_converged = false`. Default 30.
