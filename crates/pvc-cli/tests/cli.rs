@@ -290,6 +290,13 @@ fn a_kinematic_only_problem_solves_from_the_command_line() {
 }
 
 #[test]
+fn a_tolerance_of_one_or_more_is_refused_where_it_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "p.toml", &format!("{TWO_AXIS}\n[solver]\nscp_tolerance = 1.0\n"));
+    solve_fails(dir.path(), &p, 2, &["p.toml:", "solver.scp_tolerance", "(0, 1)"]);
+}
+
+#[test]
 fn a_second_dynamics_model_is_refused_naming_both() {
     let dir = tempfile::tempdir().unwrap();
     let second = "\n[[constraint]]\nkind = \"joint_models\"\ngain = [1.0, 1.0]\ntime_constant = [0.1, 0.1]\ninput_max = [1.0, 1.0]\n";

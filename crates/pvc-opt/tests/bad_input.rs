@@ -77,6 +77,13 @@ fn non_finite_inputs_are_rejected() {
         solve(&Problem::new(line(&[1.0, 1.0])).with(two_axis()), &st).unwrap_err(),
         SolveError::InvalidSettings { name: "solver_tolerance", .. }
     ));
+    // a relative accuracy of 100 % or more would accept any sweep answer as solved
+    for tol in [1.0, 0.0, f64::INFINITY] {
+        let st = SolveSettings { scp_tolerance: tol, ..settings(10) };
+        let e = solve(&Problem::new(line(&[1.0, 1.0])).with(two_axis()), &st).unwrap_err();
+        assert!(matches!(e, SolveError::InvalidSettings { name: "scp_tolerance", .. }), "{tol}: {e:?}");
+        assert!(e.to_string().contains("(0, 1)"), "{e}");
+    }
 }
 
 #[test]

@@ -66,7 +66,7 @@ pub fn solve_settings(
 
 fn solver_keys(solver: &SolverSpec, s: &mut SolveSettings, ck: &Checker<'_>) -> Result<(), SpecError> {
     if let Some(x) = solver.scp_tolerance {
-        ck.scalar("solver.scp_tolerance", x, |x| x > 0.0, "> 0")?;
+        ck.scalar("solver.scp_tolerance", x, |x| x > 0.0 && x < 1.0, "in (0, 1)")?;
         s.scp_tolerance = x;
     }
     if let Some(x) = solver.scp_max_iterations {

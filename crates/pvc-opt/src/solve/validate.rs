@@ -17,8 +17,11 @@ pub(super) fn validate_settings(st: &SolveSettings) -> Result<(), SolveError> {
     if st.dense_factor < 1 {
         return bad("dense_factor", "must be ≥ 1");
     }
+    // a relative accuracy in T: 1 or more would accept any profile (SolveSettings::accepted_gap)
+    if !(st.scp_tolerance > 0.0 && st.scp_tolerance < 1.0) {
+        return bad("scp_tolerance", "must be in (0, 1)");
+    }
     for (name, v) in [
-        ("scp_tolerance", st.scp_tolerance),
         ("solver_tolerance", st.solver_tolerance),
         ("feasibility_tolerance", st.feasibility_tolerance),
     ] {

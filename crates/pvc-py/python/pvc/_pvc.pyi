@@ -396,8 +396,8 @@ def solve(
     where it proves its answer optimal, within scp_tolerance of T for velocity-linear rows;
     else Clarabel, with SCP for velocity-linear rows), "socp" or "reachability".
     dense_factor: sub-intervals per interval of the check between grid points.
-    scp_tolerance: the relative accuracy in T asked of velocity-linear rows: SCP stops when
-    T changes by at most this fraction, and "auto" keeps a sweep proven within it;
+    scp_tolerance: the relative accuracy in T asked of velocity-linear rows, in (0, 1): SCP
+    stops when T changes by at most this fraction, and "auto" keeps a sweep proven within it;
     scp_max_iterations caps SCP. max_clarabel_iterations, solver_tolerance: Clarabel's limits.
     accept_almost_solved: accept Clarabel's AlmostSolved when the check proves the
     constraints hold. feasibility_tolerance: largest relative violation at a collocation
