@@ -21,10 +21,7 @@ pub(super) fn validate_settings(st: &SolveSettings) -> Result<(), SolveError> {
     if !(st.scp_tolerance > 0.0 && st.scp_tolerance < 1.0) {
         return bad("scp_tolerance", "must be in (0, 1)");
     }
-    for (name, v) in [
-        ("solver_tolerance", st.solver_tolerance),
-        ("feasibility_tolerance", st.feasibility_tolerance),
-    ] {
+    for (name, v) in [("solver_tolerance", st.solver_tolerance), ("feasibility_tolerance", st.feasibility_tolerance)] {
         if !(v.is_finite() && v > 0.0) {
             return bad(name, "must be finite and > 0");
         }
