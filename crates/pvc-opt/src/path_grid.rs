@@ -37,8 +37,13 @@ use crate::rows::{b_upper, Row, RowSampler};
 /// left to refinement ([`crate::grid`]), which splits only those.
 pub const ESTIMATE_RATIO: f64 = 16.0;
 
-/// Bisection steps for the largest admissible `b` of a node (relative precision 2⁻³⁰).
+/// Bisection steps for the largest admissible `b` of a node (relative precision 2⁻³⁰), where a
+/// row has a `√b` term (without, [`max_speed`] is in closed form).
 const SPEED_BISECTIONS: usize = 30;
+
+/// Relative width by which the range of `a` may be empty and still count as the one point
+/// it is on the maximum-velocity curve ([`max_accel`] at the closed-form [`max_speed`]).
+const DEGENERATE: f64 = 1e-9;
 
 /// The initial grid of a solve on `problem` (module docs): every knot, at least
 /// `min_intervals` intervals by length, then split where the estimated violation between the
@@ -98,51 +103,147 @@ fn by_length(knots: &[f64], min_intervals: usize) -> Vec<f64> {
 pub fn estimated_violations(problem: &Problem, s: &[f64]) -> Vec<f64> {
     let constraints = problem.constraint_refs();
     let mut sampler = RowSampler::new(problem.path(), &constraints);
-    let mut at = |x: f64| {
-        let mut rows = Vec::new();
-        sampler.rows_at(x, &mut rows);
-        rows
-    };
-    let mut left = at(s[0]);
-    let mut left_speed = max_speed(&left);
+    let (mut left, mut mid, mut right) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut lines, mut devs) = (Vec::new(), Vec::new());
+    sampler.rows_at(s[0], &mut left);
+    let mut left_speed = max_speed(&left, &mut lines);
     let mut out = Vec::with_capacity(s.len() - 1);
     for w in s.windows(2) {
-        let (mid, right) = (at(0.5 * (w[0] + w[1])), at(w[1]));
-        let right_speed = max_speed(&right);
+        (mid.clear(), right.clear());
+        sampler.rows_at(0.5 * (w[0] + w[1]), &mut mid);
+        sampler.rows_at(w[1], &mut right);
+        let right_speed = max_speed(&right, &mut lines);
         let b_top = left_speed.max(right_speed);
-        let h = w[1] - w[0];
+        devs.clear();
+        devs.extend(left.iter().zip(&mid).zip(&right).map(|((l, m), r)| Deviation::new(l, m, r, w[1] - w[0])));
         // a is large at low speed and small near the maximum-velocity curve: the estimate
         // takes the worst of three speeds, each with the |a| admissible there
         let worst = [0.0, 0.5 * b_top, b_top]
             .into_iter()
             .map(|b| {
                 let a = max_accel(&left, b).max(max_accel(&right, b));
-                left.iter().zip(&mid).zip(&right).map(|((l, m), r)| deviation(l, m, r, a, b, h)).fold(0.0, f64::max)
+                let sqrt_b = b.sqrt();
+                devs.iter().map(|d| d.at(a, b, sqrt_b)).fold(0.0, f64::max)
             })
             .fold(0.0, f64::max);
         out.push(if worst.is_nan() { f64::INFINITY } else { worst });
-        (left, left_speed) = (right, right_speed);
+        std::mem::swap(&mut left, &mut right);
+        left_speed = right_speed;
     }
     out
 }
 
-/// Estimated relative violation of one row between its two ends `l`, `r` given its
-/// midpoint `m`, with `|a| ≤ a_max`, `b ≤ b_max`, interval length `h`.
-fn deviation(l: &Row, m: &Row, r: &Row, a_max: f64, b_max: f64, h: f64) -> f64 {
-    let dev = |f: fn(&Row) -> f64| (f(m) - 0.5 * (f(l) + f(r))).abs();
-    let v = dev(|x| x.m) * a_max
-        + dev(|x| x.c) * b_max
-        + (r.c - l.c).abs() * a_max * h * 0.5
-        + dev(|x| x.d) * b_max.sqrt()
-        + dev(|x| x.g);
-    let bound =
-        [m.lo, m.hi].into_iter().filter(|x| x.is_finite() && *x != 0.0).map(f64::abs).fold(f64::INFINITY, f64::min);
-    v / if bound.is_finite() { bound } else { 1.0 }
+/// The estimated relative violation of one row between the two ends `l`, `r` of an interval
+/// of length `h` given its midpoint `m` (module docs, step 3): the parts that do not depend
+/// on the speed, computed once per interval for the three speeds.
+struct Deviation {
+    /// The midpoint's deviations from the mean of the ends of `m`, `c`, `d`, `g`.
+    m: f64,
+    c: f64,
+    d: f64,
+    g: f64,
+    /// `|Δc|` over the interval.
+    slope: f64,
+    h: f64,
+    /// The smallest nonzero finite bound at the midpoint (1 if none).
+    bound: f64,
+}
+
+impl Deviation {
+    fn new(l: &Row, m: &Row, r: &Row, h: f64) -> Self {
+        let dev = |f: fn(&Row) -> f64| (f(m) - 0.5 * (f(l) + f(r))).abs();
+        let bound =
+            [m.lo, m.hi].into_iter().filter(|x| x.is_finite() && *x != 0.0).map(f64::abs).fold(f64::INFINITY, f64::min);
+        Self {
+            m: dev(|x| x.m),
+            c: dev(|x| x.c),
+            d: dev(|x| x.d),
+            g: dev(|x| x.g),
+            slope: (r.c - l.c).abs(),
+            h,
+            bound: if bound.is_finite() { bound } else { 1.0 },
+        }
+    }
+
+    /// With `|a| ≤ a_max`, `b ≤ b_max` (`sqrt_b = √b_max`).
+    fn at(&self, a_max: f64, b_max: f64, sqrt_b: f64) -> f64 {
+        let v = self.m * a_max + self.c * b_max + self.slope * a_max * self.h * 0.5 + self.d * sqrt_b + self.g;
+        v / self.bound
+    }
 }
 
 /// The largest admissible `b` of a node: the maximum-velocity curve, the largest `b` for
-/// which some `a` satisfies every row.
-fn max_speed(rows: &[Row]) -> f64 {
+/// which some `a` satisfies every row. In closed form where no row has a `√b` term
+/// ([`max_speed_linear`]), else by bisection.
+/// `lines` is scratch.
+fn max_speed(rows: &[Row], lines: &mut Vec<ALines>) -> f64 {
+    max_speed_linear(rows, lines).unwrap_or_else(|| max_speed_bisection(rows))
+}
+
+/// [`max_speed`] where every row is linear in `(a, b)` (`d = 0`): each row bounds `a` by lines
+/// `α + β·b`, so some `a` exists iff every lower line lies below every upper line, a set of
+/// half-lines in `b`; with the rows that bound `b` alone they cut out an interval of `b ≥ 0`,
+/// whose upper end is the answer (0 where it is empty). `None` where a row has a `√b` term or a
+/// non-finite coefficient, or nothing bounds `b` from above: the bisection handles those.
+fn max_speed_linear(rows: &[Row], lines: &mut Vec<ALines>) -> Option<f64> {
+    if rows.iter().any(|r| r.d != 0.0 || !(r.m.is_finite() && r.c.is_finite() && r.g.is_finite())) {
+        return None;
+    }
+    let (mut b_lo, mut b_hi) = (0.0_f64, f64::INFINITY);
+    let mut empty = false;
+    // p + q·b ≤ 0
+    let mut half_line = |p: f64, q: f64| {
+        if q > 0.0 {
+            b_hi = b_hi.min(-p / q);
+        } else if q < 0.0 {
+            b_lo = b_lo.max(-p / q);
+        } else if p > 0.0 || p.is_nan() {
+            empty = true;
+        }
+    };
+    lines.clear();
+    for r in rows {
+        if r.m != 0.0 {
+            lines.push(ALines::new(r));
+            continue;
+        }
+        if r.hi.is_finite() {
+            half_line(r.g - r.hi, r.c);
+        }
+        if r.lo.is_finite() {
+            half_line(r.lo - r.g, -r.c);
+        }
+    }
+    for lower in lines.iter().filter(|l| l.lower.is_finite()) {
+        for upper in lines.iter().filter(|l| l.upper.is_finite()) {
+            half_line(lower.lower - upper.upper, lower.slope - upper.slope);
+        }
+    }
+    if empty || b_lo > b_hi {
+        return Some(0.0);
+    }
+    b_hi.is_finite().then_some(b_hi)
+}
+
+/// The bounds a row with `m ≠ 0` and no `√b` term puts on `a`: `lower + slope·b ≤ a ≤ upper +
+/// slope·b` (`∓∞` where the row is one-sided).
+struct ALines {
+    lower: f64,
+    upper: f64,
+    slope: f64,
+}
+
+impl ALines {
+    fn new(r: &Row) -> Self {
+        // m·a + c·b + g ∈ [lo, hi]: a ∈ [(lo − g), (hi − g)]/m − (c/m)·b, the ends swapped for m < 0
+        let (x, y) = ((r.lo - r.g) / r.m, (r.hi - r.g) / r.m);
+        let (lower, upper) = if r.m > 0.0 { (x, y) } else { (y, x) };
+        Self { lower, upper, slope: -r.c / r.m }
+    }
+}
+
+/// [`max_speed`] by bisection on the feasibility of `a` (rows with `√b` terms).
+fn max_speed_bisection(rows: &[Row]) -> f64 {
     let cap = rows.iter().filter(|r| r.is_b_only()).fold(f64::INFINITY, |c, r| c.min(b_upper(r)));
     let feasible = |b: f64| {
         let (lo, hi) = a_range(rows, b);
@@ -173,7 +274,8 @@ fn max_speed(rows: &[Row]) -> f64 {
 /// nothing bounds it).
 fn max_accel(rows: &[Row], b: f64) -> f64 {
     let (lo, hi) = a_range(rows, b);
-    if lo > hi {
+    // on the maximum-velocity curve the range is one point, which rounding may turn empty
+    if lo > hi && !(lo - hi <= DEGENERATE * lo.abs().max(hi.abs())) {
         return 0.0;
     }
     [lo, hi].into_iter().filter(|x| x.is_finite()).map(f64::abs).fold(0.0, f64::max)
@@ -223,8 +325,54 @@ mod tests {
         let label = crate::rows::RowLabel { kind: crate::rows::RowKind::Acceleration, joint: 0 };
         let row = |c: f64| Row { m: 1.0, c, d: 0.0, g: 0.0, lo: -5.0, hi: 5.0, label };
         let rows = [row(10.0), row(-10.0)];
-        let b = max_speed(&rows);
+        let b = max_speed(&rows, &mut Vec::new());
         assert!((b - 0.5).abs() < 1e-8, "{b}");
         assert_eq!((max_accel(&rows, 0.0), max_accel(&rows, 0.5)), (5.0, 0.0));
+    }
+
+    #[test]
+    fn the_closed_form_speed_is_the_bisection_limit() {
+        // random nodes of velocity and acceleration rows (some one-sided, some with an offset
+        // g, some forbidding every b): the closed form is the bisection's limit, to its 2⁻³⁰
+        let label = crate::rows::RowLabel { kind: crate::rows::RowKind::Other, joint: 0 };
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut checked = 0;
+        let mut uniform = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..2000 {
+            let rows: Vec<Row> = (0..1 + case % 7)
+                .map(|j| {
+                    let (m, c, g) = (2.0 * uniform() - 1.0, 20.0 * uniform() - 10.0, 0.2 * uniform() - 0.1);
+                    let lim = 1.0 + 9.0 * uniform();
+                    let lo = if j % 3 == 2 { f64::NEG_INFINITY } else { -lim };
+                    match j % 4 {
+                        0 => Row { m: 0.0, c: c.abs(), d: 0.0, g: 0.0, lo: f64::NEG_INFINITY, hi: lim, label },
+                        _ => Row { m, c, d: 0.0, g, lo, hi: lim, label },
+                    }
+                })
+                .collect();
+            let (exact, bisected) = (max_speed_linear(&rows, &mut Vec::new()), max_speed_bisection(&rows));
+            let Some(exact) = exact else { continue };
+            let feasible = |b: f64| a_range(&rows, b).0 <= a_range(&rows, b).1;
+            if feasible(0.0) {
+                // the feasible b form one interval from 0: the bisection ends at most 2⁻²⁹ of
+                // its start (the b-only cap, or up to 4× the answer) below its upper end (the cap
+                // itself may fail by rounding: the bisection then ends 2⁻³⁰ below it)
+                let cap = rows.iter().filter(|r| r.is_b_only()).fold(f64::INFINITY, |c, r| c.min(b_upper(r)));
+                let start = if cap.is_finite() { cap } else { (4.0 * exact).max(1.0) };
+                let gap = exact - bisected;
+                assert!(
+                    (-1e-12 * exact..=start / (1u64 << 29) as f64).contains(&gap),
+                    "case {case}: {exact} {bisected}"
+                );
+                assert!(feasible(exact * (1.0 - 1e-12)) && !feasible(exact * (1.0 + 1e-6) + 1e-300), "case {case}");
+                checked += 1;
+            }
+        }
+        assert!(checked > 1000, "{checked}");
     }
 }
