@@ -63,6 +63,16 @@ impl<'a> CubicSplineRef<'a> {
         Ok(Self { breaks, coeffs, dof })
     }
 
+    /// Borrows a layout that its owner checked with [`new`](Self::new) when it took the slices
+    /// (e.g. on its own construction) and has not changed since: O(1), where `new` checks every
+    /// breakpoint, which per evaluation costs as much as the evaluation on a path of a few
+    /// hundred knots. A layout that does not hold gives wrong values or a panic when
+    /// evaluated, never undefined behaviour (checked in debug builds).
+    pub fn new_prechecked(breaks: &'a [f64], coeffs: &'a [f64], dof: usize) -> Self {
+        debug_assert!(Self::new(breaks, coeffs, dof).is_ok(), "CubicSplineRef::new_prechecked: invalid layout");
+        Self { breaks, coeffs, dof }
+    }
+
     /// The breakpoints.
     pub fn breaks(&self) -> &'a [f64] {
         self.breaks
@@ -101,13 +111,13 @@ impl<'a> CubicSplineRef<'a> {
 
     fn eval_segment(&self, i: usize, s: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]) {
         let t = s - self.breaks[i];
-        let n = self.dof.min(q.len()).min(dq.len()).min(ddq.len());
-        for j in 0..n {
-            let k = (i * self.dof + j) * 4;
-            let [c0, c1, c2, c3] = [self.coeffs[k], self.coeffs[k + 1], self.coeffs[k + 2], self.coeffs[k + 3]];
-            q[j] = c0 + t * (c1 + t * (c2 + t * c3));
-            dq[j] = c1 + t * (2.0 * c2 + t * 3.0 * c3);
-            ddq[j] = 2.0 * c2 + 6.0 * c3 * t;
+        // the segment's coefficients, 4 per joint; zip stops at the shortest output
+        let segment = &self.coeffs[i * self.dof * 4..(i + 1) * self.dof * 4];
+        for (((c, q), dq), ddq) in segment.chunks_exact(4).zip(q).zip(dq).zip(ddq) {
+            let [c0, c1, c2, c3] = [c[0], c[1], c[2], c[3]];
+            *q = c0 + t * (c1 + t * (c2 + t * c3));
+            *dq = c1 + t * (2.0 * c2 + t * 3.0 * c3);
+            *ddq = 2.0 * c2 + 6.0 * c3 * t;
         }
     }
 }

@@ -22,20 +22,15 @@ pub(crate) fn collocation(rows: &GridRows, b: &[f64], a: &[f64]) -> (f64, usize,
     worst
 }
 
-/// Largest violation on `factor` sub-intervals per interval (the interior points; the nodes
-/// are the collocation check's): `b` linear in `s`, `a = a_k`, rows from the path at each `s`.
-pub(crate) fn dense(
-    problem: &Problem,
-    s: &[f64],
-    b: &[f64],
-    a: &[f64],
-    factor: usize,
-) -> (f64, Option<(f64, RowLabel)>) {
-    dense_by_interval(problem, s, b, a, factor).into_iter().fold((0.0, None), |w, v| if v.0 > w.0 { v } else { w })
+/// The largest of [`dense_by_interval`]'s violations, with where and which row.
+fn worst_of(per_interval: &[(f64, Option<(f64, RowLabel)>)]) -> (f64, Option<(f64, RowLabel)>) {
+    per_interval.iter().fold((0.0, None), |w, &v| if v.0 > w.0 { v } else { w })
 }
 
-/// [`dense`] per interval: the worst relative violation inside interval `k`, with where and
-/// which row (`None` when nothing is violated). Grid refinement splits on these.
+/// The dense check per interval: on `factor` sub-intervals (the interior points; the nodes
+/// are the collocation check's), `b` linear in `s`, `a = a_k`, rows from the path at each `s`,
+/// the worst relative violation inside interval `k`, with where and which row (`None` when
+/// nothing is violated). Grid refinement splits on these.
 pub(crate) fn dense_by_interval(
     problem: &Problem,
     s: &[f64],
@@ -69,22 +64,26 @@ pub(crate) fn dense_by_interval(
     per_interval
 }
 
-/// Both checks as reported in a solution.
+/// Both checks as reported in a solution, the collocation check's worst point, and the dense
+/// check's violation per interval (empty for `factor < 2`; what grid refinement splits on,
+/// [`crate::grid::interval_violations`]).
 pub(crate) fn check(
     problem: &Problem,
     rows: &GridRows,
     b: &[f64],
     a: &[f64],
     factor: usize,
-) -> (ConstraintCheck, (f64, usize, Option<RowLabel>)) {
+) -> (ConstraintCheck, (f64, usize, Option<RowLabel>), Vec<f64>) {
     let col = collocation(rows, b, a);
-    let (dense_max, worst) = if factor >= 2 { dense(problem, &rows.s, b, a, factor) } else { (0.0, None) };
+    let per_interval = if factor >= 2 { dense_by_interval(problem, &rows.s, b, a, factor) } else { Vec::new() };
+    let (dense_max, worst) = worst_of(&per_interval);
     let worst = match (worst, col.2) {
         (Some(w), _) if dense_max >= col.0 => Some(w),
         (_, Some(l)) if col.0 > 0.0 => Some((rows.s[col.1], l)),
         (w, _) => w,
     };
-    (ConstraintCheck { collocation_max: col.0, dense_max: dense_max.max(col.0), worst, dense_factor: factor }, col)
+    let chk = ConstraintCheck { collocation_max: col.0, dense_max: dense_max.max(col.0), worst, dense_factor: factor };
+    (chk, col, per_interval.into_iter().map(|(v, _)| v).collect())
 }
 
 /// Per node, the row nearest its bound within `tol` relative, over the collocation points of

@@ -108,11 +108,9 @@ impl CubicSpline {
 
     /// Borrowed view for evaluation without copying (e.g. by the PVC).
     pub fn as_ref(&self) -> CubicSplineRef<'_> {
-        // the layout was checked on construction, so this cannot fail
-        match CubicSplineRef::new(&self.breaks, &self.coeffs, self.dof) {
-            Ok(r) => r,
-            Err(e) => unreachable!("CubicSpline holds a checked layout: {e:?}"),
-        }
+        // every constructor makes or checks a valid layout and the fields are private: not
+        // checked again on every evaluation (debug builds still do)
+        CubicSplineRef::new_prechecked(&self.breaks, &self.coeffs, self.dof)
     }
 
     /// Breakpoints `s_0 < … < s_m` (for the constructors here `s_0 = 0`, `s_m = 1`).

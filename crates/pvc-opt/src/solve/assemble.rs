@@ -1,4 +1,5 @@
-//! The checked [`Solution`]: `a`, `v2`, the inputs, the collocation and dense checks.
+//! The checked [`Solution`]: `a`, `v2`, the inputs, the collocation and dense checks (and
+//! the dense check per interval, for the refinement).
 
 use std::time::Instant;
 
@@ -21,7 +22,7 @@ pub(super) fn finish(
     time_optimal: f64,
     st: &SolveSettings,
     start: Instant,
-) -> Result<Solution, SolveError> {
+) -> Result<(Solution, Vec<f64>), SolveError> {
     let s = rows.s.clone();
     let n = s.len() - 1;
     let a: Vec<f64> = (0..n).map(|k| (b[k + 1] - b[k]) / (2.0 * (s[k + 1] - s[k]))).collect();
@@ -32,7 +33,7 @@ pub(super) fn finish(
             _ => 0.5 * (a[k - 1] + a[k]),
         })
         .collect();
-    let (chk, (col, node, label)) = check::check(problem, rows, &b, &a, st.dense_factor);
+    let (chk, (col, node, label), per_interval) = check::check(problem, rows, &b, &a, st.dense_factor);
     if col > st.feasibility_tolerance {
         let label = label.unwrap_or(RowLabel { kind: crate::rows::RowKind::Other, joint: 0 });
         return Err(SolveError::Violated { s: s[node], index: node, label, violation: col });
@@ -51,7 +52,7 @@ pub(super) fn finish(
     let tau_joints = inputs.iter().map(|&(ri, _, _)| rows.node(0)[ri].label.joint).collect();
     let binding = check::binding(rows, &b, &a, 1e-6);
     let v1 = b.iter().map(|x| x.max(0.0).sqrt()).collect();
-    Ok(Solution {
+    let sol = Solution {
         traversal_time: traversal_time(&s, &b),
         s,
         b,
@@ -72,5 +73,6 @@ pub(super) fn finish(
         time_optimal,
         refinement: None,
         t_error_estimate: None,
-    })
+    };
+    Ok((sol, per_interval))
 }

@@ -106,7 +106,7 @@ fn solve_refined(
 
 /// The solve on `s`, then the refinement loop of [`crate::grid`].
 fn refined(problem: &Problem, s: Vec<f64>, settings: &SolveSettings, start: Instant) -> Result<Solution, SolveError> {
-    let mut sol = solve_fixed(problem, &s, settings, start)?;
+    let (mut sol, mut violations) = solve_fixed(problem, &s, settings, start)?;
     let Some(rf) = settings.refinement else { return Ok(sol) };
     let round = |sol: &Solution| RefinementRound {
         intervals: sol.intervals(),
@@ -130,12 +130,12 @@ fn refined(problem: &Problem, s: Vec<f64>, settings: &SolveSettings, start: Inst
         if report.rounds >= rf.max_rounds {
             break RefinementOutcome::MaxRounds;
         }
-        let v = grid::interval_violations(problem, &sol.s, &sol.b, &sol.a, settings.dense_factor);
-        let Some(finer) = grid::refine(&sol.s, &v, rf.target, rf.max_intervals) else {
+        // the solve's dense check per interval: what grid::interval_violations would recompute
+        let Some(finer) = grid::refine(&sol.s, &violations, rf.target, rf.max_intervals) else {
             break RefinementOutcome::MaxIntervals;
         };
         match solve_fixed(problem, &finer, settings, start) {
-            Ok(next) => sol = next,
+            Ok(next) => (sol, violations) = next,
             Err(e) => break RefinementOutcome::SolveFailed { error: e.to_string() },
         }
         report.rounds += 1;
@@ -153,8 +153,14 @@ fn refined(problem: &Problem, s: Vec<f64>, settings: &SolveSettings, start: Inst
     Ok(sol)
 }
 
-/// One solve on the grid `s` (validated): rows, pre-checks, backend, smoothing, check.
-fn solve_fixed(problem: &Problem, s: &[f64], settings: &SolveSettings, start: Instant) -> Result<Solution, SolveError> {
+/// One solve on the grid `s` (validated): rows, pre-checks, backend, smoothing, check; with
+/// the dense check's violation per interval.
+fn solve_fixed(
+    problem: &Problem,
+    s: &[f64],
+    settings: &SolveSettings,
+    start: Instant,
+) -> Result<(Solution, Vec<f64>), SolveError> {
     let (b0, bn) = validate_problem(problem)?;
     let rows = problem.grid_rows(s);
     validate_rows(&rows, problem.path().dof())?;
@@ -177,9 +183,9 @@ fn solve_fixed(problem: &Problem, s: &[f64], settings: &SolveSettings, start: In
             status = st;
         }
     }
-    let mut sol = finish(problem, &rows, b, status, backend, it, time_optimal, settings, start)?;
+    let (mut sol, violations) = finish(problem, &rows, b, status, backend, it, time_optimal, settings, start)?;
     sol.optimality = optimality;
-    Ok(sol)
+    Ok((sol, violations))
 }
 
 /// The grid built from the path ([`crate::path_grid`]), the path finite at every node.
