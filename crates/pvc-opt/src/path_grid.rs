@@ -109,7 +109,8 @@ pub fn estimated_violations(problem: &Problem, s: &[f64]) -> Vec<f64> {
     let mut left_speed = max_speed(&left, &mut lines);
     let mut out = Vec::with_capacity(s.len() - 1);
     for w in s.windows(2) {
-        (mid.clear(), right.clear());
+        mid.clear();
+        right.clear();
         sampler.rows_at(0.5 * (w[0] + w[1]), &mut mid);
         sampler.rows_at(w[1], &mut right);
         let right_speed = max_speed(&right, &mut lines);
@@ -275,7 +276,7 @@ fn max_speed_bisection(rows: &[Row]) -> f64 {
 fn max_accel(rows: &[Row], b: f64) -> f64 {
     let (lo, hi) = a_range(rows, b);
     // on the maximum-velocity curve the range is one point, which rounding may turn empty
-    if lo > hi && !(lo - hi <= DEGENERATE * lo.abs().max(hi.abs())) {
+    if lo > hi && lo - hi > DEGENERATE * lo.abs().max(hi.abs()) {
         return 0.0;
     }
     [lo, hi].into_iter().filter(|x| x.is_finite()).map(f64::abs).fold(0.0, f64::max)
