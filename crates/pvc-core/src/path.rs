@@ -23,6 +23,9 @@ pub trait PathEval {
     }
 }
 
+/// Breakpoints up to which [`CubicSplineRef::segment`] counts instead of bisecting.
+const SMALL_SPLINE: usize = 32;
+
 /// A piecewise cubic over breakpoints `s_0 < … < s_m`, borrowed from the caller.
 ///
 /// `coeffs` holds, for segment `i` and joint `j`, the four coefficients `[c0, c1, c2, c3]` of
@@ -86,8 +89,13 @@ impl<'a> CubicSplineRef<'a> {
     /// Index of the segment containing `s` (clamped), by binary search: O(log m).
     pub fn segment(&self, s: f64) -> usize {
         let last = self.breaks.len() - 2;
-        // partition_point: number of breaks <= s; NaN compares false and lands in segment 0.
-        let above = self.breaks.partition_point(|&b| b <= s);
+        // the number of breaks <= s (they are sorted); NaN compares false and lands in segment
+        // 0. On a few breaks a branch-free count beats the binary search's mispredictions.
+        let above = if self.breaks.len() <= SMALL_SPLINE {
+            self.breaks.iter().map(|&b| usize::from(b <= s)).sum()
+        } else {
+            self.breaks.partition_point(|&b| b <= s)
+        };
         above.saturating_sub(1).min(last)
     }
 
@@ -140,6 +148,32 @@ impl PathEval for CubicSplineRef<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_segment_is_the_last_break_at_or_below_s_by_count_and_by_bisection() {
+        // small splines count the breaks, large ones bisect: both the segment with
+        // breaks[i] <= s < breaks[i + 1], clamped, NaN in segment 0
+        let mut all = [0.0; 100];
+        for (i, b) in all.iter_mut().enumerate() {
+            *b = (i * i + i) as f64 / 7.0;
+        }
+        let coeffs = [0.0; 99 * 4];
+        for m in [2usize, 9, SMALL_SPLINE, SMALL_SPLINE + 1, 100] {
+            let breaks = &all[..m];
+            let sp = CubicSplineRef::new(breaks, &coeffs[..(m - 1) * 4], 1).unwrap();
+            let expect = |s: f64| (0..=m - 2).rev().find(|&i| breaks[i] <= s).unwrap_or(0);
+            let sf = breaks[m - 1];
+            for s in [-1.0, sf, sf + 1.0, f64::INFINITY, f64::NEG_INFINITY] {
+                assert_eq!(sp.segment(s), expect(s), "m = {m}, s = {s}");
+            }
+            assert_eq!(sp.segment(f64::NAN), 0);
+            for &b in breaks {
+                for s in [b, b - 1e-9, b + 1e-9] {
+                    assert_eq!(sp.segment(s), expect(s), "m = {m}, s = {s}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn cubic_and_derivatives_match_the_polynomial() {
