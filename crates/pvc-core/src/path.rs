@@ -23,6 +23,9 @@ pub trait PathEval {
     }
 }
 
+/// Breakpoints up to which [`CubicSplineRef::segment`] counts instead of bisecting.
+const SMALL_SPLINE: usize = 32;
+
 /// A piecewise cubic over breakpoints `s_0 < … < s_m`, borrowed from the caller.
 ///
 /// `coeffs` holds, for segment `i` and joint `j`, the four coefficients `[c0, c1, c2, c3]` of
@@ -63,6 +66,16 @@ impl<'a> CubicSplineRef<'a> {
         Ok(Self { breaks, coeffs, dof })
     }
 
+    /// Borrows a layout that its owner checked with [`new`](Self::new) when it took the slices
+    /// (e.g. on its own construction) and has not changed since: O(1), where `new` checks every
+    /// breakpoint, which per evaluation costs as much as the evaluation on a path of a few
+    /// hundred knots. A layout that does not hold gives wrong values or a panic when
+    /// evaluated, never undefined behaviour (checked in debug builds).
+    pub fn new_prechecked(breaks: &'a [f64], coeffs: &'a [f64], dof: usize) -> Self {
+        debug_assert!(Self::new(breaks, coeffs, dof).is_ok(), "CubicSplineRef::new_prechecked: invalid layout");
+        Self { breaks, coeffs, dof }
+    }
+
     /// The breakpoints.
     pub fn breaks(&self) -> &'a [f64] {
         self.breaks
@@ -76,8 +89,13 @@ impl<'a> CubicSplineRef<'a> {
     /// Index of the segment containing `s` (clamped), by binary search: O(log m).
     pub fn segment(&self, s: f64) -> usize {
         let last = self.breaks.len() - 2;
-        // partition_point: number of breaks <= s; NaN compares false and lands in segment 0.
-        let above = self.breaks.partition_point(|&b| b <= s);
+        // the number of breaks <= s (they are sorted); NaN compares false and lands in segment
+        // 0. On a few breaks a branch-free count beats the binary search's mispredictions.
+        let above = if self.breaks.len() <= SMALL_SPLINE {
+            self.breaks.iter().map(|&b| usize::from(b <= s)).sum()
+        } else {
+            self.breaks.partition_point(|&b| b <= s)
+        };
         above.saturating_sub(1).min(last)
     }
 
@@ -101,13 +119,13 @@ impl<'a> CubicSplineRef<'a> {
 
     fn eval_segment(&self, i: usize, s: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]) {
         let t = s - self.breaks[i];
-        let n = self.dof.min(q.len()).min(dq.len()).min(ddq.len());
-        for j in 0..n {
-            let k = (i * self.dof + j) * 4;
-            let [c0, c1, c2, c3] = [self.coeffs[k], self.coeffs[k + 1], self.coeffs[k + 2], self.coeffs[k + 3]];
-            q[j] = c0 + t * (c1 + t * (c2 + t * c3));
-            dq[j] = c1 + t * (2.0 * c2 + t * 3.0 * c3);
-            ddq[j] = 2.0 * c2 + 6.0 * c3 * t;
+        // the segment's coefficients, 4 per joint; zip stops at the shortest output
+        let segment = &self.coeffs[i * self.dof * 4..(i + 1) * self.dof * 4];
+        for (((c, q), dq), ddq) in segment.chunks_exact(4).zip(q).zip(dq).zip(ddq) {
+            let [c0, c1, c2, c3] = [c[0], c[1], c[2], c[3]];
+            *q = c0 + t * (c1 + t * (c2 + t * c3));
+            *dq = c1 + t * (2.0 * c2 + t * 3.0 * c3);
+            *ddq = 2.0 * c2 + 6.0 * c3 * t;
         }
     }
 }
@@ -130,6 +148,32 @@ impl PathEval for CubicSplineRef<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_segment_is_the_last_break_at_or_below_s_by_count_and_by_bisection() {
+        // small splines count the breaks, large ones bisect: both the segment with
+        // breaks[i] <= s < breaks[i + 1], clamped, NaN in segment 0
+        let mut all = [0.0; 100];
+        for (i, b) in all.iter_mut().enumerate() {
+            *b = (i * i + i) as f64 / 7.0;
+        }
+        let coeffs = [0.0; 99 * 4];
+        for m in [2usize, 9, SMALL_SPLINE, SMALL_SPLINE + 1, 100] {
+            let breaks = &all[..m];
+            let sp = CubicSplineRef::new(breaks, &coeffs[..(m - 1) * 4], 1).unwrap();
+            let expect = |s: f64| (0..=m - 2).rev().find(|&i| breaks[i] <= s).unwrap_or(0);
+            let sf = breaks[m - 1];
+            for s in [-1.0, sf, sf + 1.0, f64::INFINITY, f64::NEG_INFINITY] {
+                assert_eq!(sp.segment(s), expect(s), "m = {m}, s = {s}");
+            }
+            assert_eq!(sp.segment(f64::NAN), 0);
+            for &b in breaks {
+                for s in [b, b - 1e-9, b + 1e-9] {
+                    assert_eq!(sp.segment(s), expect(s), "m = {m}, s = {s}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn cubic_and_derivatives_match_the_polynomial() {
