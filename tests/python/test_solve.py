@@ -1,5 +1,6 @@
 """solve() from Python: the generic coefficient form against the built-in models, smoothing,
 the IRB140 example, GIL release, and every bad input raising a PvcError with a message."""
+import re
 import threading
 
 import numpy as np
@@ -83,6 +84,8 @@ def test_every_result_estimates_its_discretisation_error(spline):
     coarse = pvc.solve(spline, *limits, intervals=100, refinement=False)
     fine = pvc.solve(spline, *limits, intervals=4000, refinement=False, error_estimate=False)
     assert fine.t_error_estimate is None
+    shown = re.search(r"t_error_estimate=([-+0-9.e]+) s", repr(coarse))
+    assert shown and float(shown.group(1)) == pytest.approx(coarse.t_error_estimate, rel=1e-2)
     # first order: the estimate of the N = 100 error is within a factor 2 of T_100 - T_4000
     error = coarse.time_optimal - fine.time_optimal
     assert 0.5 < coarse.t_error_estimate / error < 2.0
@@ -148,6 +151,9 @@ def test_a_sweep_proven_within_scp_tolerance_is_kept_and_its_gap_reported():
     o = r.optimality
     assert not o["certified"] and 0.0 < o["gap_bound"] <= 1e-5 * r.T
     assert abs(o["time_lower_bound"] + o["gap_bound"] - r.T) <= 1e-9 * r.T
+    shown = re.search(r"gap_bound=([-+0-9.e]+) s", repr(r))
+    assert shown and float(shown.group(1)) == pytest.approx(o["gap_bound"], rel=1e-2)
+    assert "t_error_estimate" not in repr(r)
     # asked for more than the sweep proves, SCP answers; its T lies within the proven gap
     strict = pvc.solve(path, models, intervals=1000, refinement=False, error_estimate=False, scp_tolerance=1e-7)
     assert strict.backend == "scp" and strict.optimality["gap_bound"] is None

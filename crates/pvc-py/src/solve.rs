@@ -626,10 +626,16 @@ impl SolveResult {
         })?;
         Trajectory::new(py, traj)
     }
+    /// The figures a user judges a solve by (docs/accuracy.md): `T`, status, backend, grid,
+    /// the dense check, the discretisation error estimate and, where the sweep's answer is
+    /// kept with a proven gap, that gap.
     fn __repr__(&self) -> String {
         let s = &self.solution;
+        let estimate = s.t_error_estimate.map_or(String::new(), |e| format!(", t_error_estimate={e:+.2e} s"));
+        let gap = s.optimality.gap_bound.filter(|_| !s.optimality.certified);
+        let gap = gap.map_or(String::new(), |g| format!(", gap_bound={g:.2e} s"));
         format!(
-            "Result(T={:.6} s, status={:?}, backend={:?}, intervals={}, iterations={}, dense_violation={:.2e}, solve_time={:.4} s)",
+            "Result(T={:.6} s, status={:?}, backend={:?}, intervals={}, iterations={}, dense_violation={:.2e}{estimate}{gap}, solve_time={:.4} s)",
             s.traversal_time,
             self.status(),
             self.backend(),
