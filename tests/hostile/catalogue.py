@@ -1086,6 +1086,9 @@ for key, value, words, codes in [
     ("constraint[1].input_min", [-1.0, 2.0], ("constraint[1].input", "q2"), (2,)),
     ("constraint[1].mass", [[1.0, 0.0], [0.0, -1.5]], ("constraint[1].mass",), (2,)),
     ("grid.intervals", 1, ("grid.intervals",), (2,)),
+    ("solver.scp_tolerance", 1.0, ("solver.scp_tolerance", "(0, 1)"), (2,)),
+    ("solver.scp_tolerance", float("nan"), ("solver.scp_tolerance",), (2,)),
+    ("solver.scp_tolerance", 1e308, ("solver.scp_tolerance", "(0, 1)"), (2,)),
 ]:
     cli_case(SEM, f"{key}={value}", f"`{key} = {value}`: exit {' or '.join(map(str, codes))} naming the key",
              bad_problem({key: value}, "solve", *words, codes=codes))
@@ -1329,6 +1332,12 @@ for name, expect, body in [
      "refused(lambda: pvc.solve(line, model, intervals=2**70), 'intervals')"),
     ("solve_s_dot_start_nan", "`solve(..., s_dot_start=nan)`: PvcError naming s_dot_start",
      "refused(lambda: pvc.solve(line, model, intervals=20, s_dot_start=math.nan), 's_dot_start')"),
+    ("solve_scp_tolerance_one", "`solve(..., scp_tolerance=1.0)`: PvcError naming scp_tolerance and (0, 1)",
+     "refused(lambda: pvc.solve(line, model, intervals=20, scp_tolerance=1.0), 'scp_tolerance', '(0, 1)')"),
+    ("solve_scp_tolerance_nan", "`solve(..., scp_tolerance=nan)`: PvcError naming scp_tolerance",
+     "refused(lambda: pvc.solve(line, model, intervals=20, scp_tolerance=math.nan), 'scp_tolerance')"),
+    ("solve_scp_tolerance_string", "`solve(..., scp_tolerance='1e-5')`: PvcError (a TypeError too is fine) naming scp_tolerance",
+     "refused(lambda: pvc.solve(line, model, intervals=20, scp_tolerance='1e-5'), 'scp_tolerance')"),
     ("solve_smoothing_nan", "`solve(..., smoothing=nan)`: PvcError naming smoothing",
      "refused(lambda: pvc.solve(line, model, intervals=20, smoothing=math.nan), 'smoothing')"),
     ("solve_grid_with_nan", "`solve(..., grid=[0, nan, 1])`: PvcError naming grid",

@@ -224,7 +224,7 @@ pub struct SettingArgs<'a, 'py> {
     pub intervals: Option<i64>,
     pub smoothing: Option<&'a Bound<'py, PyAny>>,
     pub refinement: Option<&'a Bound<'py, PyAny>>,
-    pub backend: Option<&'a str>,
+    pub backend: Option<String>,
     pub dense_factor: Option<i64>,
     pub scp_tolerance: Option<f64>,
     pub scp_max_iterations: Option<i64>,
@@ -247,7 +247,7 @@ impl SettingArgs<'_, '_> {
         if let Some(o) = self.refinement.filter(|o| !o.is_none()) {
             st.refinement = refinement_arg(o)?;
         }
-        if let Some(b) = self.backend {
+        if let Some(b) = &self.backend {
             st.backend = backend_arg(b)?;
         }
         if let Some(f) = self.dense_factor {
@@ -295,34 +295,39 @@ pub fn solve(
     constraints: &Bound<'_, PyTuple>,
     intervals: Option<&Bound<'_, PyAny>>,
     grid: Option<&Bound<'_, PyAny>>,
-    s_dot_start: Option<f64>,
-    s_dot_end: Option<f64>,
+    s_dot_start: Option<&Bound<'_, PyAny>>,
+    s_dot_end: Option<&Bound<'_, PyAny>>,
     smoothing: Option<&Bound<'_, PyAny>>,
     refinement: Option<&Bound<'_, PyAny>>,
-    backend: Option<&str>,
-    dense_factor: Option<i64>,
-    scp_tolerance: Option<f64>,
-    scp_max_iterations: Option<i64>,
-    max_clarabel_iterations: Option<i64>,
-    solver_tolerance: Option<f64>,
-    accept_almost_solved: Option<bool>,
-    feasibility_tolerance: Option<f64>,
-    error_estimate: Option<bool>,
+    backend: Option<&Bound<'_, PyAny>>,
+    dense_factor: Option<&Bound<'_, PyAny>>,
+    scp_tolerance: Option<&Bound<'_, PyAny>>,
+    scp_max_iterations: Option<&Bound<'_, PyAny>>,
+    max_clarabel_iterations: Option<&Bound<'_, PyAny>>,
+    solver_tolerance: Option<&Bound<'_, PyAny>>,
+    accept_almost_solved: Option<&Bound<'_, PyAny>>,
+    feasibility_tolerance: Option<&Bound<'_, PyAny>>,
+    error_estimate: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<SolveResult> {
+    // every keyword converted here, so that a wrong type is an InputError naming it
+    use crate::arrays::arg;
+    let (number, integer, flag) = ("a number", "an integer", "True or False");
     let args = SettingArgs {
-        intervals: crate::arrays::arg(intervals, "intervals", "an integer ≥ 2")?,
+        intervals: arg(intervals, "intervals", "an integer ≥ 2")?,
         smoothing,
         refinement,
-        backend,
-        dense_factor,
-        scp_tolerance,
-        scp_max_iterations,
-        max_clarabel_iterations,
-        solver_tolerance,
-        accept_almost_solved,
-        feasibility_tolerance,
-        error_estimate,
+        backend: arg(backend, "backend", "a string (\"auto\", \"socp\", \"reachability\")")?,
+        dense_factor: arg(dense_factor, "dense_factor", integer)?,
+        scp_tolerance: arg(scp_tolerance, "scp_tolerance", number)?,
+        scp_max_iterations: arg(scp_max_iterations, "scp_max_iterations", integer)?,
+        max_clarabel_iterations: arg(max_clarabel_iterations, "max_clarabel_iterations", integer)?,
+        solver_tolerance: arg(solver_tolerance, "solver_tolerance", number)?,
+        accept_almost_solved: arg(accept_almost_solved, "accept_almost_solved", flag)?,
+        feasibility_tolerance: arg(feasibility_tolerance, "feasibility_tolerance", number)?,
+        error_estimate: arg(error_estimate, "error_estimate", flag)?,
     };
+    let s_dot_start: Option<f64> = arg(s_dot_start, "s_dot_start", number)?;
+    let s_dot_end: Option<f64> = arg(s_dot_end, "s_dot_end", number)?;
     if let Ok(p) = path.cast::<Problem>() {
         if !constraints.is_empty() || grid.is_some() || s_dot_start.is_some() || s_dot_end.is_some() {
             return Err(input_err(
