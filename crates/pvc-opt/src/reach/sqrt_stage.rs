@@ -119,25 +119,9 @@ impl SqrtStage {
     /// in the node's box); slots as in [`super::stage::Stage::build`].
     pub fn build(&mut self, rows: &crate::rows::GridRows, k: usize) {
         self.curves.clear();
-        let h = 0.5 / (rows.s[k + 1] - rows.s[k]);
-        let r2 = 2 * rows.rows_per_node;
-        for (role, node) in [(0usize, k), (1, k + 1)] {
-            for (j, r) in rows.node(node).iter().enumerate() {
-                if r.m == 0.0 {
-                    continue;
-                }
-                let mh = r.m * h;
-                let (ax, ay) = if role == 0 { (r.c - mh, mh) } else { (-mh, mh + r.c) };
-                let slot = (role * r2 + 2 * j) as u32;
-                let on_y = role == 1;
-                if r.hi.is_finite() {
-                    self.curves.push(Curve { ax, ay, e: r.d, r: r.hi - r.g, on_y, slot });
-                }
-                if r.lo.is_finite() {
-                    self.curves.push(Curve { ax: -ax, ay: -ay, e: -r.d, r: r.g - r.lo, on_y, slot: slot + 1 });
-                }
-            }
-        }
+        super::stage::for_each_side(rows, k, |sd| {
+            self.curves.push(Curve { ax: sd.ax, ay: sd.ay, e: sd.e, r: sd.r, on_y: sd.on_y, slot: sd.slot })
+        });
     }
 
     /// Maximises `x` (`up_x`) or `−x` over `bx` and the linear relaxation of the curves,

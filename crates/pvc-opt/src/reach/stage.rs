@@ -179,40 +179,60 @@ pub struct Stage {
     pos_of_slot: Vec<u32>,
     /// Visiting order for the LP: the identity, but for the hint while an LP runs.
     order: Vec<u16>,
-    /// Rows per node `R`; slots are `role·2R + 2j + side`.
-    per_node: usize,
+}
+
+/// One finite side of a row with an `a` term at a node of interval `k`, in the stage's
+/// `(x, y) = (b_k, b_{k+1})` with `a_k = (y − x)/(2Δs_k)`: `ax·x + ay·y + e·√z ≤ r`, `z = y`
+/// for node `k+1`'s rows (`on_y`), `z = x` for node `k`'s. `slot` numbers it:
+/// `2·(role·per_node + j)` for row `j`'s upper side (role 0 for node `k`, 1 for `k+1`), `+1`
+/// for its lower side.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RowSide {
+    pub ax: f64,
+    pub ay: f64,
+    pub e: f64,
+    pub r: f64,
+    pub on_y: bool,
+    pub slot: u32,
+}
+
+/// Calls `f` with every finite side of the rows with an `a` term at both nodes of interval
+/// `k`: the one place the stage's coefficients are derived, for both sweeps.
+pub fn for_each_side(rows: &GridRows, k: usize, mut f: impl FnMut(RowSide)) {
+    let h = 0.5 / (rows.s[k + 1] - rows.s[k]);
+    let r2 = 2 * rows.rows_per_node;
+    for (role, node) in [(0usize, k), (1, k + 1)] {
+        for (j, r) in rows.node(node).iter().enumerate() {
+            if r.m == 0.0 {
+                continue;
+            }
+            let mh = r.m * h;
+            let (ax, ay) = if role == 0 { (r.c - mh, mh) } else { (-mh, mh + r.c) };
+            let (slot, on_y) = ((role * r2 + 2 * j) as u32, role == 1);
+            if r.hi.is_finite() {
+                f(RowSide { ax, ay, e: r.d, r: r.hi - r.g, on_y, slot });
+            }
+            if r.lo.is_finite() {
+                f(RowSide { ax: -ax, ay: -ay, e: -r.d, r: r.g - r.lo, on_y, slot: slot + 1 });
+            }
+        }
+    }
 }
 
 impl Stage {
     /// Scratch for grids with `per_node` rows per node.
     pub fn new(per_node: usize) -> Self {
         let n = 4 * per_node;
-        Self { hps: Vec::with_capacity(n), pos_of_slot: vec![NONE; n], order: Vec::with_capacity(n), per_node }
+        Self { hps: Vec::with_capacity(n), pos_of_slot: vec![NONE; n], order: Vec::with_capacity(n) }
     }
 
-    /// Builds the half-planes of interval `k` (rows with an `a` term at both end nodes).
+    /// Builds the half-planes of interval `k` (rows with an `a` term at both end nodes; the
+    /// linear sweep's rows have no `√b` term, so `e = 0`).
     pub fn build(&mut self, rows: &GridRows, k: usize) {
         self.hps.clear();
         self.order.clear();
         self.pos_of_slot.fill(NONE);
-        let h = 0.5 / (rows.s[k + 1] - rows.s[k]);
-        let r2 = 2 * self.per_node;
-        for (role, node) in [(0usize, k), (1, k + 1)] {
-            for (j, r) in rows.node(node).iter().enumerate() {
-                if r.m == 0.0 {
-                    continue;
-                }
-                let mh = r.m * h;
-                let (ax, ay) = if role == 0 { (r.c - mh, mh) } else { (-mh, mh + r.c) };
-                let slot = role * r2 + 2 * j;
-                if r.hi.is_finite() {
-                    self.push(HalfPlane { ax, ay, r: r.hi - r.g, slot: slot as u32 });
-                }
-                if r.lo.is_finite() {
-                    self.push(HalfPlane { ax: -ax, ay: -ay, r: r.g - r.lo, slot: slot as u32 + 1 });
-                }
-            }
-        }
+        for_each_side(rows, k, |sd| self.push(HalfPlane { ax: sd.ax, ay: sd.ay, r: sd.r, slot: sd.slot }));
     }
 
     #[inline]
