@@ -1,5 +1,6 @@
 """solve() from Python: the generic coefficient form against the built-in models, smoothing,
 the IRB140 example, GIL release, and every bad input raising a PvcError with a message."""
+import pathlib
 import re
 import threading
 
@@ -129,24 +130,11 @@ def test_irb140_example_solves_with_the_thesis_models():
     assert r.T > 0 and r.solve_time > 0 and r.iterations > 0
 
 
-# The 8 waypoints of the Rust benchmark fixture (benches/lib.rs, WAYPOINTS), rad.
-FIXTURE_WAYPOINTS = np.array([
-    [0.00, -0.30, 0.20, 0.00, 0.50, 0.00],
-    [0.45, -0.05, 0.05, 0.60, 0.80, 0.90],
-    [0.90, 0.25, -0.35, 1.10, 0.35, 1.70],
-    [1.20, 0.40, -0.70, 0.60, -0.30, 2.30],
-    [0.70, 0.10, -0.40, -0.20, -0.70, 1.60],
-    [0.10, -0.20, 0.10, -0.80, -0.20, 0.60],
-    [-0.50, -0.40, 0.40, -0.30, 0.40, -0.40],
-    [-0.90, -0.15, 0.10, 0.40, 0.90, -1.20],
-])
-
-
 def test_a_sweep_proven_within_scp_tolerance_is_kept_and_its_gap_reported():
     # the thesis's IRB140 joint models (velocity-linear rows) at N = 1000: the sweep proves
     # its answer within 4.8e-6 of T, under the default scp_tolerance of 1e-5
-    path, models = pvc.Spline.through_waypoints(FIXTURE_WAYPOINTS), pvc.JointModels.irb140()
-    r = pvc.solve(path, models, intervals=1000, refinement=False, error_estimate=False)
+    problem = pvc.load_problem(str(pathlib.Path(__file__).parents[1] / "data" / "waypoints_joint_models.toml"))
+    r = pvc.solve(problem, intervals=1000, refinement=False, error_estimate=False)
     assert (r.backend, r.status) == ("reachability", "solved")
     o = r.optimality
     assert not o["certified"] and 0.0 < o["gap_bound"] <= 1e-5 * r.T
@@ -155,7 +143,7 @@ def test_a_sweep_proven_within_scp_tolerance_is_kept_and_its_gap_reported():
     assert shown and float(shown.group(1)) == pytest.approx(o["gap_bound"], rel=1e-2)
     assert "t_error_estimate" not in repr(r)
     # asked for more than the sweep proves, SCP answers; its T lies within the proven gap
-    strict = pvc.solve(path, models, intervals=1000, refinement=False, error_estimate=False, scp_tolerance=1e-7)
+    strict = pvc.solve(problem, intervals=1000, refinement=False, error_estimate=False, scp_tolerance=1e-7)
     assert strict.backend == "scp" and strict.optimality["gap_bound"] is None
     assert o["time_lower_bound"] * (1 - 1e-12) <= strict.T <= r.T * (1 + 1e-7)
 

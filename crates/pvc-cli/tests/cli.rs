@@ -124,32 +124,13 @@ fn the_solve_mcap_summary_carries_the_error_estimate_and_the_certificate() {
     assert_eq!(summary["optimality_certified"], r["optimality"]["certified"].to_string());
 }
 
-/// The fixture's 8 waypoints (benches/lib.rs) with the thesis's IRB140 joint models: at
-/// N = 1000 the sweep proves its answer within 4.8e-6·T, and Auto keeps it (`scp_tolerance`).
-const WAYPOINTS_JOINT_MODELS: &str = r#"
-[path]
-kind = "waypoints"
-points = [
-    [0.00, -0.30, 0.20, 0.00, 0.50, 0.00],
-    [0.45, -0.05, 0.05, 0.60, 0.80, 0.90],
-    [0.90, 0.25, -0.35, 1.10, 0.35, 1.70],
-    [1.20, 0.40, -0.70, 0.60, -0.30, 2.30],
-    [0.70, 0.10, -0.40, -0.20, -0.70, 1.60],
-    [0.10, -0.20, 0.10, -0.80, -0.20, 0.60],
-    [-0.50, -0.40, 0.40, -0.30, 0.40, -0.40],
-    [-0.90, -0.15, 0.10, 0.40, 0.90, -1.20],
-]
-
-[[constraint]]
-kind = "joint_models"
-preset = "irb140"
-"#;
-
 #[test]
 fn a_sweep_answer_with_a_proven_gap_says_so_in_the_summary_and_the_json() {
     let dir = tempfile::tempdir().unwrap();
-    let problem = write(dir.path(), "p.toml", WAYPOINTS_JOINT_MODELS);
-    let out = cli().arg("solve").arg(&problem).arg("--json").assert().success();
+    // the fixture's path with the IRB140 joint models: at N = 1000 the sweep proves its
+    // answer within 4.8e-6·T, and Auto keeps it (scp_tolerance)
+    let problem = repo().join("tests/data/waypoints_joint_models.toml");
+    let out = cli().arg("solve").arg(&problem).arg("--json").current_dir(dir.path()).assert().success();
     let j: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
     assert_eq!((j["backend"].as_str(), j["status"].as_str()), (Some("reachability"), Some("solved")));
     let o = &j["optimality"];
@@ -160,7 +141,7 @@ fn a_sweep_answer_with_a_proven_gap_says_so_in_the_summary_and_the_json() {
     );
     assert_eq!(o["certified"], false);
     assert!(gap > 0.0 && gap <= 1e-5 * t && (lower + gap - t).abs() <= 1e-9 * t, "{o}");
-    let text = cli().arg("solve").arg(&problem).assert().success();
+    let text = cli().arg("solve").arg(&problem).current_dir(dir.path()).assert().success();
     let text = String::from_utf8_lossy(&text.get_output().stdout).into_owned();
     let line =
         format!("optimality: T* within {gap:.2e} s of the discrete optimum (the sweep's lower bound {lower:.4} s)");
