@@ -26,18 +26,11 @@
 //!   from a slightly lower `x`, and the bound says how much.
 
 use super::lp2::{self, Box2, HalfPlane, Lp, REL_TOL};
+use super::stage::RowSide;
 
-/// One side of a row: `ax·x + ay·y + e·√z ≤ r`, `z = y` when `on_y`, else `x`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Curve {
-    pub ax: f64,
-    pub ay: f64,
-    pub e: f64,
-    pub r: f64,
-    pub on_y: bool,
-    /// Slot of the row side, numbered as in [`super::stage`].
-    pub slot: u32,
-}
+/// One side of a row, `ax·x + ay·y + e·√z ≤ r` (`z = y` when `on_y`, else `x`): the stage's
+/// [`RowSide`], with the questions this sweep asks of it.
+pub type Curve = RowSide;
 
 impl Curve {
     /// How far `(x, y)` lies outside, beyond a rounding slack of [`REL_TOL`] times the
@@ -119,9 +112,7 @@ impl SqrtStage {
     /// in the node's box); slots as in [`super::stage::Stage::build`].
     pub fn build(&mut self, rows: &crate::rows::GridRows, k: usize) {
         self.curves.clear();
-        super::stage::for_each_side(rows, k, |sd| {
-            self.curves.push(Curve { ax: sd.ax, ay: sd.ay, e: sd.e, r: sd.r, on_y: sd.on_y, slot: sd.slot })
-        });
+        super::stage::for_each_side(rows, k, |side| self.curves.push(side));
     }
 
     /// Maximises `x` (`up_x`) or `−x` over `bx` and the linear relaxation of the curves,
