@@ -5,12 +5,26 @@ use crate::problem::Problem;
 use crate::rows::{GridRows, Row, RowLabel, RowSampler};
 use crate::solution::ConstraintCheck;
 
+/// `s̈` at the two ends of interval `k`: `a_k ∓ δ_k/2` (`delta` empty: `a_k` at both).
+fn end_accels(a: &[f64], delta: &[f64], k: usize) -> [f64; 2] {
+    let half = delta.get(k).map_or(0.0, |d| 0.5 * d);
+    [a[k] - half, a[k] + half]
+}
+
+/// `(a, b)` at the fraction `t` of interval `k` of length `ds` (module docs of
+/// [`crate::second_order`]; `delta` empty: constant `a`, linear `b`).
+pub(crate) fn state_at(b: &[f64], a: &[f64], delta: &[f64], k: usize, ds: f64, t: f64) -> (f64, f64) {
+    let d = delta.get(k).copied().unwrap_or(0.0);
+    (a[k] + (t - 0.5) * d, b[k] + t * (b[k + 1] - b[k]) + ds * (t * t - t) * d)
+}
+
 /// Largest violation at the collocation points: node `k` with `(a_k, b_k)` and node `k+1`
-/// with `(a_k, b_{k+1})` for every interval `k`. Returns `(violation, node, row label)`.
-pub(crate) fn collocation(rows: &GridRows, b: &[f64], a: &[f64]) -> (f64, usize, Option<RowLabel>) {
+/// with `(a_k, b_{k+1})` for every interval `k` (with the second-order discretisation the
+/// ends' own `a_k ∓ δ_k/2`). Returns `(violation, node, row label)`.
+pub(crate) fn collocation(rows: &GridRows, b: &[f64], a: &[f64], delta: &[f64]) -> (f64, usize, Option<RowLabel>) {
     let mut worst = (0.0, 0, None);
-    for (k, &ak) in a.iter().enumerate() {
-        for node in [k, k + 1] {
+    for k in 0..a.len() {
+        for (node, ak) in [k, k + 1].into_iter().zip(end_accels(a, delta, k)) {
             for r in rows.node(node) {
                 let v = r.relative_violation(ak, b[node]);
                 if v > worst.0 {
@@ -28,7 +42,8 @@ fn worst_of(per_interval: &[(f64, Option<(f64, RowLabel)>)]) -> (f64, Option<(f6
 }
 
 /// The dense check per interval: on `factor` sub-intervals (the interior points; the nodes
-/// are the collocation check's), `b` linear in `s`, `a = a_k`, rows from the path at each `s`,
+/// are the collocation check's), `b` linear in `s`, `a = a_k` (with the second-order
+/// discretisation `a` linear, `b` quadratic: [`state_at`]), rows from the path at each `s`,
 /// the worst relative violation inside interval `k`, with where and which row (`None` when
 /// nothing is violated). Grid refinement splits on these.
 pub(crate) fn dense_by_interval(
@@ -36,6 +51,7 @@ pub(crate) fn dense_by_interval(
     s: &[f64],
     b: &[f64],
     a: &[f64],
+    delta: &[f64],
     factor: usize,
 ) -> Vec<(f64, Option<(f64, RowLabel)>)> {
     let constraints = problem.constraint_refs();
@@ -46,13 +62,14 @@ pub(crate) fn dense_by_interval(
         let mut worst = (0.0, None);
         for i in 1..factor {
             let t = i as f64 / factor as f64;
-            let sk = s[k] + t * (s[k + 1] - s[k]);
-            let bk = b[k] + t * (b[k + 1] - b[k]);
+            let ds = s[k + 1] - s[k];
+            let sk = s[k] + t * ds;
+            let (ak, bk) = state_at(b, a, delta, k, ds, t);
             out.clear();
             sampler.rows_at(sk, &mut out);
             for r in &out {
                 // a path or model turning non-finite between nodes counts as violated
-                let v = r.relative_violation(a[k], bk);
+                let v = r.relative_violation(ak, bk);
                 let v = if v.is_nan() { f64::INFINITY } else { v };
                 if v > worst.0 {
                     worst = (v, Some((sk, r.label)));
@@ -72,10 +89,11 @@ pub(crate) fn check(
     rows: &GridRows,
     b: &[f64],
     a: &[f64],
+    delta: &[f64],
     factor: usize,
 ) -> (ConstraintCheck, (f64, usize, Option<RowLabel>), Vec<f64>) {
-    let col = collocation(rows, b, a);
-    let per_interval = if factor >= 2 { dense_by_interval(problem, &rows.s, b, a, factor) } else { Vec::new() };
+    let col = collocation(rows, b, a, delta);
+    let per_interval = if factor >= 2 { dense_by_interval(problem, &rows.s, b, a, delta, factor) } else { Vec::new() };
     let (dense_max, worst) = worst_of(&per_interval);
     let worst = match (worst, col.2) {
         (Some(w), _) if dense_max >= col.0 => Some(w),
@@ -87,14 +105,15 @@ pub(crate) fn check(
 }
 
 /// Per node, the row nearest its bound within `tol` relative, over the collocation points of
-/// the node (with the `a` of each adjacent interval).
-pub(crate) fn binding(rows: &GridRows, b: &[f64], a: &[f64], tol: f64) -> Vec<Option<RowLabel>> {
+/// the node (with the `s̈` of each adjacent interval at the node).
+pub(crate) fn binding(rows: &GridRows, b: &[f64], a: &[f64], delta: &[f64], tol: f64) -> Vec<Option<RowLabel>> {
     let n = a.len();
     (0..b.len())
         .map(|k| {
             let mut best: Option<(f64, RowLabel)> = None;
-            let adjacent = [k.checked_sub(1), (k < n).then_some(k)];
-            for ak in adjacent.into_iter().flatten().map(|i| a[i]) {
+            let before = k.checked_sub(1).map(|i| end_accels(a, delta, i)[1]);
+            let after = (k < n).then(|| end_accels(a, delta, k)[0]);
+            for ak in [before, after].into_iter().flatten() {
                 for r in rows.node(k) {
                     let v = r.value(ak, b[k]);
                     for bound in [r.lo, r.hi] {

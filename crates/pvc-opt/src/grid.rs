@@ -109,7 +109,7 @@ pub fn uniform(s0: f64, sf: f64, n: usize) -> Vec<f64> {
 /// interior points of the dense check (`b` linear in `s`, `a = a_k`), NaN counted as `+∞`:
 /// the per-interval form of the solution's `check.dense_max`.
 pub fn interval_violations(problem: &Problem, s: &[f64], b: &[f64], a: &[f64], factor: usize) -> Vec<f64> {
-    crate::check::dense_by_interval(problem, s, b, a, factor).into_iter().map(|(v, _)| v).collect()
+    crate::check::dense_by_interval(problem, s, b, a, &[], factor).into_iter().map(|(v, _)| v).collect()
 }
 
 /// Pieces for an interval violated by `v` (relative) against `target`: `⌈√(v/(MARK·target))⌉`

@@ -41,6 +41,7 @@ pub mod reach;
 pub mod robot;
 pub mod rows;
 mod scp;
+pub mod second_order;
 pub mod sim_models;
 mod smooth;
 mod socp;

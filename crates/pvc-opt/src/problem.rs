@@ -9,6 +9,7 @@ use pvc_core::path::PathEval;
 
 use crate::model_error::ModelError;
 use crate::rows::{Constraint, GridRows};
+use crate::solve::Discretisation;
 
 /// A path, its constraints and boundary speeds `ṡ(s0)`, `ṡ(sf)` (1/s, rest by default).
 #[derive(Clone)]
@@ -93,6 +94,15 @@ impl Problem {
     /// path has sees NaN derivatives.
     pub fn grid_rows(&self, s: &[f64]) -> GridRows {
         GridRows::build(&*self.path, &self.constraint_refs(), s)
+    }
+
+    /// [`grid_rows`](Self::grid_rows) for the discretisation `d` (the second order's
+    /// polytopes: [`crate::second_order`]).
+    pub fn grid_rows_for(&self, s: &[f64], d: Discretisation) -> GridRows {
+        match d {
+            Discretisation::FirstOrder => self.grid_rows(s),
+            Discretisation::SecondOrder => crate::second_order::grid_rows(&*self.path, &self.constraint_refs(), s),
+        }
     }
 
     /// The constraints, borrowed.

@@ -25,6 +25,7 @@ use pvc_core::path::PathEval;
 
 use crate::chord::{self, ChordCap, ChordCut, Sample};
 use crate::model_error::ModelError;
+use crate::second_order::Polytopes;
 
 /// What a row limits, for error messages and reports.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
@@ -215,6 +216,11 @@ pub struct GridRows {
     /// Per node (length N + 1): the tightest cap the chord cuts of its two intervals put on
     /// it ([`chord::interval_caps`]), `None` where the node's own rows already hold them.
     pub chord_caps: Vec<Option<ChordCap>>,
+    /// The second-order discretisation's polytopes and polygons per interval
+    /// ([`crate::second_order`]); `None` for the first-order scheme above. Where present, the
+    /// backends take an interval's polygon in place of its node rows with an `a` term, and
+    /// there are no chord cuts.
+    pub second_order: Option<Polytopes>,
 }
 
 /// Points per interval (both ends included) at which `b`-only rows are sampled for the chord
@@ -258,12 +264,8 @@ impl GridRows {
     /// Evaluates every constraint on the grid `s` of `path`, and the `b`-only rows at the
     /// interior samples of every interval for its chord cuts.
     pub fn build(path: &dyn PathEval, constraints: &[&dyn Constraint], s: &[f64]) -> Self {
-        let rows_per_node: usize = constraints.iter().map(|c| c.num_rows()).sum();
-        let mut rows = Vec::with_capacity(rows_per_node * s.len());
+        let Self { rows_per_node, rows, .. } = Self::at_nodes(path, constraints, s);
         let mut sampler = RowSampler::new(path, constraints);
-        for &sk in s {
-            sampler.rows_at(sk, &mut rows);
-        }
         // the interval's end samples are its nodes: take them from the rows just built
         let node = |k: usize| bmax_of(&rows[k * rows_per_node..(k + 1) * rows_per_node]);
         let (mut scratch, mut hull) = (Vec::new(), Vec::new());
@@ -293,13 +295,33 @@ impl GridRows {
             chord_caps[k + 1] = chord::tighter(chord_caps[k + 1], y, k, cut);
             left = right;
         }
-        Self { s: s.to_vec(), rows_per_node, rows, chord_cuts, chord_offsets, chord_caps }
+        Self { s: s.to_vec(), rows_per_node, rows, chord_cuts, chord_offsets, chord_caps, second_order: None }
+    }
+
+    /// The rows at the nodes of `s` alone: no chord cuts, no caps, no polytopes.
+    pub(crate) fn at_nodes(path: &dyn PathEval, constraints: &[&dyn Constraint], s: &[f64]) -> Self {
+        let rows_per_node: usize = constraints.iter().map(|c| c.num_rows()).sum();
+        let mut rows = Vec::with_capacity(rows_per_node * s.len());
+        let mut sampler = RowSampler::new(path, constraints);
+        for &sk in s {
+            sampler.rows_at(sk, &mut rows);
+        }
+        let n = s.len();
+        Self {
+            s: s.to_vec(),
+            rows_per_node,
+            rows,
+            chord_cuts: Vec::new(),
+            chord_offsets: vec![0; n],
+            chord_caps: vec![None; n],
+            second_order: None,
+        }
     }
 }
 
 /// The smallest [`b_upper`] of the `b`-only rows and its row (`+∞`, `None` if none bounds
 /// `b`; NaN if one is NaN).
-fn bmax_of(rows: &[Row]) -> (f64, Option<RowLabel>) {
+pub(crate) fn bmax_of(rows: &[Row]) -> (f64, Option<RowLabel>) {
     let mut best = (f64::INFINITY, None);
     for r in rows.iter().filter(|r| r.is_b_only()) {
         let u = b_upper(r);

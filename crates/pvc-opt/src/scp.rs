@@ -15,6 +15,7 @@
 //! valid restriction; a floored one is only more conservative there).
 
 use crate::rows::GridRows;
+use crate::second_order::Polytopes;
 use crate::socp::{Ineq, Intervals};
 
 /// Writes the inequalities of every interval. `lin[k]` is the linearisation point `b̄_k`
@@ -24,6 +25,9 @@ pub(crate) fn lower(rows: &GridRows, lin: &[f64], b0: f64, bn: f64, out: &mut In
     out.ineqs.clear();
     out.offsets.clear();
     out.offsets.push(0);
+    if let Some(p) = &rows.second_order {
+        return lower_planes(p, n, b0, bn, out);
+    }
     for k in 0..n {
         let ds = rows.s[k + 1] - rows.s[k];
         for side_node in 0..2usize {
@@ -67,6 +71,26 @@ pub(crate) fn lower(rows: &GridRows, lin: &[f64], b0: f64, bn: f64, out: &mut In
                     out.ineqs.push(Ineq { cx: cb[0], cy: cb[1], gx: cg[0], gy: cg[1], h, src });
                 }
             }
+        }
+        out.offsets.push(out.ineqs.len());
+    }
+}
+
+/// The second-order polygons' half-planes as inequalities (`src` = the plane's index in its
+/// interval), `b_0`, `b_N` moved to the right-hand side.
+fn lower_planes(p: &Polytopes, n: usize, b0: f64, bn: f64, out: &mut Intervals) {
+    for k in 0..n {
+        for (i, q) in p.planes(k).iter().enumerate() {
+            let (mut cx, mut cy, mut h) = (q.ax, q.ay, q.r);
+            if k == 0 {
+                h -= cx * b0;
+                cx = 0.0;
+            }
+            if k + 1 == n {
+                h -= cy * bn;
+                cy = 0.0;
+            }
+            out.ineqs.push(Ineq { cx, cy, gx: 0.0, gy: 0.0, h, src: i as u32 });
         }
         out.offsets.push(out.ineqs.len());
     }

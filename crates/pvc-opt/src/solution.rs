@@ -154,8 +154,13 @@ pub struct Solution {
     pub v1: Vec<f64>,
     /// `a = s̈` per interval (1/s²), N values: `a_k = (b_{k+1} − b_k) / (2 Δs_k)`.
     pub a: Vec<f64>,
+    /// With [`Discretisation::SecondOrder`](crate::solve::Discretisation): the change of `s̈`
+    /// across each interval (1/s², N values), `s̈ = a_k + (t − ½)·δ_k` at the fraction `t` of
+    /// interval `k` and `b` quadratic (crate::second_order). Empty: `s̈ = a_k` constant.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub delta: Vec<f64>,
     /// `v2 = s̈` as a node table for the PVC (1/s², N+1 values): the mean of the two adjacent
-    /// intervals' `a` at interior nodes, the end interval's `a` at `s_0` and `s_N`.
+    /// intervals' `s̈` at interior nodes, the end interval's at `s_0` and `s_N`.
     pub v2: Vec<f64>,
     /// Names of the `Input` rows' columns (their joints), in column order of `tau`.
     pub tau_joints: Vec<usize>,

@@ -39,6 +39,12 @@ pub enum Src {
     Upstream {
         node: usize,
     },
+    /// Plane `plane` of interval `interval`'s second-order polygon
+    /// ([`crate::second_order::Polytopes::planes`]).
+    Plane {
+        interval: usize,
+        plane: usize,
+    },
     /// The working bound [`BIG`] (nothing limits `b`).
     Big,
 }
@@ -51,6 +57,7 @@ impl Src {
                 Some(node)
             }
             Src::Chord { interval, .. } => Some(interval),
+            Src::Plane { .. } => None,
             Src::Big => None,
         }
     }
@@ -71,6 +78,14 @@ impl Src {
             }
             Src::Downstream { node } => Binding::Downstream { node },
             Src::Upstream { node } => Binding::Upstream { node },
+            Src::Plane { interval, plane } => match &rows.second_order {
+                Some(p) => {
+                    let src = p.planes(interval)[plane].src;
+                    let bound = if src.upper { Bound::Upper } else { Bound::Lower };
+                    Binding::Row { node: src.node, s: src.s, label: src.label, bound }
+                }
+                None => Binding::Unbounded,
+            },
             Src::Big => Binding::Unbounded,
         }
     }
@@ -164,9 +179,12 @@ fn check_row(rows: &GridRows, k: usize, r: &Row) -> Result<(), ReachError> {
     Ok(())
 }
 
-/// Where slot `slot` of interval `k` came from, with `per_node` rows per node.
-pub fn slot_src(per_node: usize, k: usize, slot: u32) -> Src {
-    let r2 = 2 * per_node;
+/// Where slot `slot` of interval `k` came from.
+pub fn slot_src(rows: &GridRows, k: usize, slot: u32) -> Src {
+    if rows.second_order.is_some() {
+        return Src::Plane { interval: k, plane: slot as usize };
+    }
+    let r2 = 2 * rows.rows_per_node;
     let (role, rest) = (slot as usize / r2, slot as usize % r2);
     Src::Row { node: k + role, row: rest / 2, upper: rest % 2 == 0 }
 }
@@ -197,8 +215,15 @@ pub struct RowSide {
 }
 
 /// Calls `f` with every finite side of the rows with an `a` term at both nodes of interval
-/// `k`: the one place the stage's coefficients are derived, for both sweeps.
+/// `k` (with the second-order discretisation: every half-plane of the interval's polygon,
+/// slot = its index): the one place the stage's coefficients are derived, for both sweeps.
 pub fn for_each_side(rows: &GridRows, k: usize, mut f: impl FnMut(RowSide)) {
+    if let Some(p) = &rows.second_order {
+        for (i, q) in p.planes(k).iter().enumerate() {
+            f(RowSide { ax: q.ax, ay: q.ay, e: 0.0, r: q.r, on_y: false, slot: i as u32 });
+        }
+        return;
+    }
     let h = 0.5 / (rows.s[k + 1] - rows.s[k]);
     let r2 = 2 * rows.rows_per_node;
     for (role, node) in [(0usize, k), (1, k + 1)] {
@@ -220,10 +245,16 @@ pub fn for_each_side(rows: &GridRows, k: usize, mut f: impl FnMut(RowSide)) {
 }
 
 impl Stage {
-    /// Scratch for grids with `per_node` rows per node.
-    pub fn new(per_node: usize) -> Self {
-        let n = 4 * per_node;
+    /// Scratch for the stages of `rows`: `4·rows_per_node` slots, or the most half-planes of a
+    /// second-order polygon.
+    pub fn new(rows: &GridRows) -> Self {
+        let n = Self::slots(rows);
         Self { hps: Vec::with_capacity(n), pos_of_slot: vec![NONE; n], order: Vec::with_capacity(n) }
+    }
+
+    /// Slots a stage of `rows` may use.
+    pub fn slots(rows: &GridRows) -> usize {
+        (4 * rows.rows_per_node).max(rows.second_order.as_ref().map_or(0, |p| p.max_planes()))
     }
 
     /// Builds the half-planes of interval `k` (rows with an `a` term at both end nodes; the

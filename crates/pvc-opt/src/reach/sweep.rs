@@ -45,14 +45,14 @@ impl StageBox {
     }
 
     /// The source of a slot id of [`lp2`] (box side or half-plane).
-    fn src(&self, per_node: usize, k: usize, slot: u32) -> Option<Src> {
+    fn src(&self, rows: &GridRows, k: usize, slot: u32) -> Option<Src> {
         match slot {
             BOX_X_LO => Some(self.x[0].src),
             BOX_X_HI => Some(self.x[1].src),
             BOX_Y_LO => Some(self.y[0].src),
             BOX_Y_HI => Some(self.y[1].src),
             NONE => None,
-            s => Some(slot_src(per_node, k, s)),
+            s => Some(slot_src(rows, k, s)),
         }
     }
 }
@@ -60,7 +60,7 @@ impl StageBox {
 /// Runs the three passes and the check.
 pub fn run(rows: &GridRows, b0: f64, bn: f64) -> Result<ReachSolution, ReachError> {
     validate(rows, b0, bn)?;
-    let mut stage = Stage::new(rows.rows_per_node);
+    let mut stage = Stage::new(rows);
     let (controllable, partner, boxes) = backward(rows, bn, &mut stage)?;
     let [lo, hi] = controllable[0];
     let slack = 4.0 * REL_TOL * hi.abs().max(lo.abs());
@@ -129,11 +129,11 @@ pub(super) fn validate(rows: &GridRows, b0: f64, bn: f64) -> Result<(), ReachErr
     if rows.chord_caps.len() != np {
         return Err(ReachError::Shape { what: "chord_caps", got: rows.chord_caps.len(), expected: np });
     }
-    if rows.rows_per_node * 4 > u16::MAX as usize {
+    if Stage::slots(rows) > u16::MAX as usize {
         return Err(ReachError::Shape {
-            what: "rows per node",
-            got: rows.rows_per_node,
-            expected: u16::MAX as usize / 4,
+            what: "half-planes per stage",
+            got: Stage::slots(rows),
+            expected: u16::MAX as usize,
         });
     }
     if let Some(k) = rows.chord_caps.iter().position(|c| c.is_some_and(|c| c.b.is_nan())) {
@@ -161,7 +161,7 @@ pub(super) fn infeasible(rows: &GridRows, index: usize, srcs: impl IntoIterator<
 /// constraints involve (node `k`, or `k+1` when node `k+1`'s own rows conflict with what the
 /// rest of the path admits).
 pub(super) fn lp_error(rows: &GridRows, k: usize, sb: &StageBox, slots: [u32; 3]) -> ReachError {
-    let srcs: Vec<Src> = slots.iter().filter_map(|&s| sb.src(rows.rows_per_node, k, s)).collect();
+    let srcs: Vec<Src> = slots.iter().filter_map(|&s| sb.src(rows, k, s)).collect();
     let at = srcs.iter().filter_map(|s| s.node()).min().unwrap_or(k);
     infeasible(rows, at, srcs)
 }
@@ -304,7 +304,7 @@ fn locate_start(rows: &GridRows, boxes: &[NodeBox], b0: f64, stage: &mut Stage) 
                 Lp::Infeasible { slots } => {
                     // located at the last node the conflicting constraints involve (often
                     // node k itself: rows that no acceleration satisfies at the reached speed)
-                    let srcs: Vec<Src> = slots.iter().filter_map(|&s| sb.src(rows.rows_per_node, k, s)).collect();
+                    let srcs: Vec<Src> = slots.iter().filter_map(|&s| sb.src(rows, k, s)).collect();
                     let at = srcs.iter().filter_map(|s| s.node()).max().unwrap_or(k + 1);
                     return Some(infeasible(rows, at, srcs));
                 }
@@ -321,9 +321,12 @@ pub(super) fn traversal_time(s: &[f64], b: &[f64]) -> f64 {
 
 /// Raises `worst` (value, node) to the largest relative violation of interval `k` with
 /// `b_k = x`, `b_{k+1} = y`: every row at both ends, the chord caps, `b ≥ 0` (NaN counts as ∞).
+/// With the second-order discretisation the rows at the ends hold with the ends' own `s̈`,
+/// `a ∓ δ_k/2` ([`crate::second_order::Polytopes::delta`]).
 pub(super) fn stage_violation(rows: &GridRows, k: usize, x: f64, y: f64, worst: &mut (f64, usize)) {
     let a = (y - x) * 0.5 / (rows.s[k + 1] - rows.s[k]);
-    for (node, bk) in [(k, x), (k + 1, y)] {
+    let half_delta = rows.second_order.as_ref().map_or(0.0, |p| 0.5 * p.delta(k, x, y));
+    for (node, bk, a) in [(k, x, a - half_delta), (k + 1, y, a + half_delta)] {
         let mut v = rows.node(node).iter().fold(0.0f64, |v, r| v.max(r.relative_violation(a, bk)));
         if let Some(cap) = rows.chord_caps[node].map(|c| c.b).filter(|&c| bk > c) {
             v = v.max((bk - cap) / if cap == 0.0 { 1.0 } else { cap.abs() });

@@ -42,7 +42,7 @@ mod prune;
 use crate::solution::SolveStatus;
 
 pub(crate) use drive::solve;
-pub(crate) use prune::prepare;
+pub(crate) use prune::{prepare, Clipper};
 
 /// `cx·b_k + cy·b_{k+1} + gx·c_k + gy·c_{k+1} ≤ h` on interval `k` (unscaled `b`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -147,7 +147,7 @@ mod tests {
     fn redundant_half_planes_are_dropped_and_supporting_ones_kept() {
         // box [0,1]², x + y ≤ 1 (supports an edge), x + y ≤ 3 (redundant), y ≤ 2 (outside box)
         let ineqs = [lin(1.0, 1.0, 1.0, 0), lin(1.0, 1.0, 3.0, 2), lin(0.0, 1.0, 2.0, 4)];
-        let mut cl = Clipper { poly: vec![], tmp: vec![] };
+        let mut cl = Clipper::default();
         cl.run(&ineqs, [0.0, 1.0], [0.0, 1.0]).unwrap();
         let mut out = vec![];
         cl.keep(&ineqs, &mut out, false);
@@ -158,7 +158,7 @@ mod tests {
     #[test]
     fn empty_polygon_names_the_emptying_inequality() {
         let ineqs = [lin(1.0, 0.0, 0.5, 0), lin(-1.0, 0.0, -0.7, 6)];
-        let mut cl = Clipper { poly: vec![], tmp: vec![] };
+        let mut cl = Clipper::default();
         assert_eq!(cl.run(&ineqs, [0.0, 1.0], [0.0, 1.0]), Err(Some(6)));
     }
 
@@ -208,7 +208,7 @@ mod tests {
         // b_0 = 0 fixed: the polygon is the segment x = 0, y ∈ [0, 1]; y ≤ 0.5 cuts it, the
         // others hold with margin on all of it (a velocity row far from its limit, as at rest)
         let ineqs = [lin(0.0, 1.0, 0.5, 0), lin(0.0, 1.0, 10.0, 2), lin(0.0, 3.9e-5, 20.5, 4), lin(0.0, -1.0, 0.0, 6)];
-        let mut cl = Clipper { poly: vec![], tmp: vec![] };
+        let mut cl = Clipper::default();
         cl.run(&ineqs, [0.0, 0.0], [0.0, 1.0]).unwrap();
         let mut out = vec![];
         assert_eq!(cl.keep(&ineqs, &mut out, true), (true, true));
@@ -278,7 +278,7 @@ mod tests {
         // x − √x ≤ h on box [0, 1]²: max of x − √x over the box is 0 (at x = 0 and x = 1)
         let tight = Ineq { cx: 1.0, cy: 0.0, gx: -1.0, gy: 0.0, h: 0.0, src: 0 };
         let loose = Ineq { h: 0.5, ..tight };
-        let mut cl = Clipper { poly: vec![], tmp: vec![] };
+        let mut cl = Clipper::default();
         cl.run(&[tight, loose], [0.0, 1.0], [0.0, 1.0]).unwrap();
         let mut out = vec![];
         cl.keep(&[tight, loose], &mut out, false);

@@ -42,18 +42,22 @@ pub(super) fn area(poly: &[Vertex]) -> f64 {
     0.5 * a.abs()
 }
 
-pub(super) struct Clipper {
+#[derive(Default)]
+pub(crate) struct Clipper {
     pub(super) poly: Vec<Vertex>,
     pub(super) tmp: Vec<Vertex>,
+    /// `max |x|`, `max |y|` of the box: the scale of the clipping tolerance.
+    scale: [f64; 2],
 }
 
 impl Clipper {
     /// Clips the box `[x0, x1] × [y0, y1]` by the linear inequalities of `ineqs`; `Err(src)`
     /// when the polygon becomes empty.
-    pub(super) fn run(&mut self, ineqs: &[Ineq], x: [f64; 2], y: [f64; 2]) -> Result<(), Option<u32>> {
+    pub(crate) fn run(&mut self, ineqs: &[Ineq], x: [f64; 2], y: [f64; 2]) -> Result<(), Option<u32>> {
         if x[0] > x[1] || y[0] > y[1] {
             return Err(None);
         }
+        self.scale = [x[1].abs().max(x[0].abs()), y[1].abs().max(y[0].abs())];
         self.poly.clear();
         self.poly.extend_from_slice(&[
             ([x[0], y[0]], BOX),
@@ -61,19 +65,30 @@ impl Clipper {
             ([x[1], y[1]], BOX + 2),
             ([x[0], y[1]], BOX + 3),
         ]);
-        let (sx, sy) = (x[1].abs().max(x[0].abs()), y[1].abs().max(y[0].abs()));
         for (i, q) in ineqs.iter().enumerate() {
-            if !q.is_linear() {
-                continue;
-            }
-            let tol = 1e-12 * (q.cx.abs() * sx + q.cy.abs() * sy + q.h.abs());
-            clip(&self.poly, &mut self.tmp, q.cx, q.cy, q.h, tol, i as u32);
-            std::mem::swap(&mut self.poly, &mut self.tmp);
-            if self.poly.is_empty() {
+            if !self.add(q, i) {
                 return Err(Some(q.src));
             }
         }
         Ok(())
+    }
+
+    /// Clips the polygon by the linear inequality `q` (edge label `i`); false when it becomes
+    /// empty. An inequality with `√b` terms is skipped.
+    pub(crate) fn add(&mut self, q: &Ineq, i: usize) -> bool {
+        if !q.is_linear() {
+            return true;
+        }
+        let [sx, sy] = self.scale;
+        let tol = 1e-12 * (q.cx.abs() * sx + q.cy.abs() * sy + q.h.abs());
+        clip(&self.poly, &mut self.tmp, q.cx, q.cy, q.h, tol, i as u32);
+        std::mem::swap(&mut self.poly, &mut self.tmp);
+        !self.poly.is_empty()
+    }
+
+    /// The polygon's vertices.
+    pub(crate) fn vertices(&self) -> impl Iterator<Item = [f64; 2]> + '_ {
+        self.poly.iter().map(|v| v.0)
     }
 
     pub(super) fn max(&self, axis: usize) -> f64 {
@@ -84,7 +99,7 @@ impl Clipper {
     /// box's upper edges `x ≤ x1`, `y ≤ y1` support the polygon (then they must be imposed).
     /// `segment`: one coordinate is fixed (an end interval, `b_0` or `b_N` given), so the
     /// polygon is a segment (or a point) and [`Self::keep_on_segment`] applies.
-    pub(super) fn keep(&self, ineqs: &[Ineq], out: &mut Vec<Ineq>, segment: bool) -> (bool, bool) {
+    pub(crate) fn keep(&self, ineqs: &[Ineq], out: &mut Vec<Ineq>, segment: bool) -> (bool, bool) {
         let (sx, sy) = (self.max(0).abs(), self.max(1).abs());
         let scale = (sx + sy).max(f64::MIN_POSITIVE);
         if segment {
@@ -161,7 +176,7 @@ pub(crate) fn prepare(iv: &Intervals, cap: &[f64], b0: f64, bn: f64) -> Result<P
     let n = cap.len() - 1;
     let finite_max = cap.iter().copied().filter(|c| c.is_finite()).fold(b0.max(bn).max(1.0), f64::max);
     let big = 1e9 * finite_max;
-    let mut cl = Clipper { poly: Vec::with_capacity(16), tmp: Vec::with_capacity(16) };
+    let mut cl = Clipper { poly: Vec::with_capacity(16), tmp: Vec::with_capacity(16), ..Default::default() };
     // forward: upper bound of the b reachable from b_0
     let mut fwd = vec![0.0; n + 1];
     fwd[0] = b0;

@@ -61,7 +61,7 @@ use smoothing::smoothing;
 use time_optimal::time_optimal;
 use validate::{path_finite_at, validate_grid, validate_problem, validate_rows, validate_settings};
 
-pub use settings::{Backend, SmoothingSettings, SolveSettings, AUTO_GAP};
+pub use settings::{Backend, Discretisation, SmoothingSettings, SolveSettings, AUTO_GAP};
 
 /// Solves the problem on the grid built from the path ([`crate::path_grid`]: every knot a
 /// node, at least `settings.intervals` intervals, more where the limits need them), refined
@@ -162,8 +162,20 @@ fn solve_fixed(
     start: Instant,
 ) -> Result<(Solution, Vec<f64>), SolveError> {
     let (b0, bn) = validate_problem(problem)?;
-    let rows = problem.grid_rows(s);
+    let rows = problem.grid_rows_for(s, settings.discretisation);
     validate_rows(&rows, problem.path().dof())?;
+    if rows.second_order.is_some() && rows.has_sqrt_terms() {
+        return Err(SolveError::InvalidSettings {
+            name: "discretisation",
+            reason: "second_order needs rows without velocity-linear terms (d·√b, e.g. the joint models)".into(),
+        });
+    }
+    if rows.second_order.is_some() && settings.smoothing.is_some() {
+        return Err(SolveError::InvalidSettings {
+            name: "discretisation",
+            reason: "second_order has no smoothing stage".into(),
+        });
+    }
     precheck(&rows, b0, bn)?;
     let n = rows.intervals();
     if n == 1 && b0 + bn == 0.0 {

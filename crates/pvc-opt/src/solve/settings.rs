@@ -21,6 +21,22 @@ pub enum Backend {
     Reachability,
 }
 
+/// How the path acceleration `s̈` is discretised on each grid interval.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Discretisation {
+    /// `s̈` constant on each interval, every row held at both of its ends ([`crate::rows`]):
+    /// `T` is first order in the grid size.
+    #[default]
+    FirstOrder,
+    /// `s̈` linear across each interval ([`crate::second_order`]): `T` is second order in the
+    /// grid size (on the 6-axis fixture at N = 1000, within 2e-5 of the continuous optimum
+    /// where the first-order scheme is 1e-3 above it; benches/README.md). Rows with a
+    /// velocity-linear term (`d·√b`: the thesis's joint models) and smoothing are not
+    /// supported with it.
+    SecondOrder,
+}
+
 /// Settings of the smoothing stage (thesis §4.3).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SmoothingSettings {
@@ -91,6 +107,9 @@ pub struct SolveSettings {
     /// a solve by the sweep and 40–60 % by the SOCP/SCP (benches/README.md). Default true.
     #[serde(default = "yes")]
     pub error_estimate: bool,
+    /// How `s̈` is discretised on an interval. Default [`Discretisation::FirstOrder`].
+    #[serde(default)]
+    pub discretisation: Discretisation,
 }
 
 fn yes() -> bool {
@@ -112,6 +131,7 @@ impl Default for SolveSettings {
             feasibility_tolerance: 1e-6,
             refinement: Some(RefinementSettings::default()),
             error_estimate: true,
+            discretisation: Discretisation::FirstOrder,
         }
     }
 }

@@ -18,10 +18,20 @@ pub(super) fn located(rows: &GridRows, e: PrepareError, iteration: usize, has_d:
     match e {
         PrepareError::Empty { interval, src } => {
             let (label, index, side) = match src {
-                Some(src) => {
-                    let (off, ri, upper) = socp::decode_src(src);
-                    (Some(rows.node(interval + off)[ri].label), interval + off, if upper { "upper" } else { "lower" })
-                }
+                Some(src) => match &rows.second_order {
+                    Some(p) => {
+                        let q = p.planes(interval)[src as usize].src;
+                        (Some(q.label), q.node, if q.upper { "upper" } else { "lower" })
+                    }
+                    None => {
+                        let (off, ri, upper) = socp::decode_src(src);
+                        (
+                            Some(rows.node(interval + off)[ri].label),
+                            interval + off,
+                            if upper { "upper" } else { "lower" },
+                        )
+                    }
+                },
                 // the box: the b-only limits, named by the chord cut that caps a node if one does
                 None => {
                     let cap = rows.chord_caps[interval].or(rows.chord_caps[interval + 1]);
