@@ -161,9 +161,10 @@ LAST_CPU = [math.nan]
 # ---------------------------------------------------------------------------------------
 
 
-def run_ours(binary: str, fixture: str, n: int, repeat: int, export: str, backend: str = "socp") -> dict:
+def run_ours(binary: str, fixture: str, n: int, repeat: int, export: str, backend: str = "socp",
+             discretisation: str = "first_order") -> dict:
     cmd = [binary, "--fixture", fixture, "--intervals", str(n), "--repeat", str(repeat), "--export", export,
-           "--backend", backend]
+           "--backend", backend, "--discretisation", discretisation]
     out = subprocess.run(cmd, capture_output=True, text=True)
     if not out.stdout.strip():
         raise RuntimeError(f"{' '.join(cmd)} failed: {out.stderr.strip()}")

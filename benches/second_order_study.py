@@ -61,12 +61,16 @@ VARIANTS = {
     "margin": (MID_SAMPLES, True),  # the scheme of the module docs
     "midpoint": (MID_SAMPLES, False),  # rows at 0, ½, 1 without the curvature margin
     "ends": ((0.0, 1.0), False),  # rows at the nodes only: nothing holds them in between
+    # the scheme with the nodes' time formula as objective: what pvc-opt's second order solves
+    "nodes": (MID_SAMPLES, True, "nodes"),
 }
 
 
-def solve_linear_accel(prob: Problem, samples=MID_SAMPLES, margin=True):
+def solve_linear_accel(prob: Problem, samples=MID_SAMPLES, margin=True, objective="half"):
     """The piecewise-linear-s̈ scheme on `prob.grid` with the rows at `samples` (fractions of
-    each interval), tightened by the curvature margin if `margin`: `(b, aL, δ)` or raises."""
+    each interval), tightened by the curvature margin if `margin`, minimising the time of the
+    quadratic `b` by half intervals (`objective="half"`) or the nodes' formula (`"nodes"`,
+    `Σ 2Δs/(√b_k + √b_{k+1})`): `(b, aL, δ)` or raises."""
     import cvxpy as cp
 
     s = prob.grid
@@ -90,7 +94,11 @@ def solve_linear_accel(prob: Problem, samples=MID_SAMPLES, margin=True):
         cons.append(b_at(t) <= bmax)
     b_mid = b_at(0.5)
     half = lambda x, y: cp.multiply(ds / 2.0, 2.0 * cp.inv_pos(cp.sqrt(x) + cp.sqrt(y)))  # noqa: E731
-    problem = cp.Problem(cp.Minimize(cp.sum(half(b[:-1], b_mid) + half(b_mid, b[1:]))), cons)
+    if objective == "nodes":
+        time = cp.sum(cp.multiply(2.0 * ds, cp.inv_pos(cp.sqrt(b[:-1]) + cp.sqrt(b[1:]))))
+    else:
+        time = cp.sum(half(b[:-1], b_mid) + half(b_mid, b[1:]))
+    problem = cp.Problem(cp.Minimize(time), cons)
     problem.solve(solver=cp.CLARABEL)
     if b.value is None:
         raise RuntimeError(f"cvxpy: {problem.status}")
@@ -181,6 +189,8 @@ def main() -> int:
     ap.add_argument("--variants", nargs="+", choices=sorted(VARIANTS), default=["margin"])
     ap.add_argument("--uniform", action="store_true", help="a uniform grid instead of pvc's (knots not nodes)")
     ap.add_argument("--sweep", action="store_true", help="also solve the scheme by a reachability sweep")
+    ap.add_argument("--ours", action="store_true",
+                    help="also pvc-opt's second order (solve_problem --discretisation second_order) against 'nodes'")
     args = ap.parse_args()
     if not os.path.exists(args.binary):
         print(f"{args.binary} not found: cargo build --release -p pvc-benches --example solve_problem", file=sys.stderr)
@@ -211,7 +221,30 @@ def main() -> int:
                   f"| {dense_lin:.1e} | {np.max(np.abs(dl)):.1f} | {as_linear:.1e} |", flush=True)
         if args.sweep:
             report_sweep(prob, n)
+        if args.ours and not args.uniform:
+            report_ours(prob, n, args.binary)
     return 0
+
+
+def report_ours(prob: Problem, n: int, binary: str):
+    """pvc-opt's second order on the same grid, judged as the study's profiles are, against
+    this script's convex model of the same scheme (variant `nodes`, cvxpy + Clarabel)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        export = os.path.join(tmp, "problem.json")
+        ours = run_ours(binary, "limits", n, 1, export, backend="auto", discretisation="second_order")
+        with open(export) as f:
+            doc = json.load(f)
+    if not np.array_equal(np.asarray(doc["grid"]), prob.grid):
+        raise RuntimeError("pvc's second order solved on another grid")
+    ds = np.diff(prob.grid)
+    b, dl = np.asarray(doc["result"]["b"]), np.asarray(doc["result"]["delta"])
+    t_ours, dense = judge_linear_accel(prob, b, (b[1:] - b[:-1]) / (2.0 * ds) - dl / 2.0, dl)
+    b_cvx, _, _ = solve_linear_accel(prob, *VARIANTS["nodes"])
+    t_of = lambda v: float(np.sum(2.0 * ds / (np.sqrt(v[:-1]) + np.sqrt(v[1:]))))  # noqa: E731
+    print(f"| {n} | pvc-opt second order ({ours['backend']}) | {t_ours:.7f} | {(t_ours - T_INF) / T_INF:+.2e} "
+          f"| {dense:.1e} | {np.max(np.abs(dl)):.1f} | — |")
+    print(f"  pvc-opt vs the convex model 'nodes': objective {(t_of(b) - t_of(b_cvx)) / t_of(b_cvx):+.1e}, "
+          f"max |Δb| {np.max(np.abs(b - b_cvx)) / np.max(b_cvx):.1e} of max b", flush=True)
 
 
 def report_sweep(prob: Problem, n: int):

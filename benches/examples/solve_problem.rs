@@ -6,7 +6,8 @@
 //! ```text
 //! cargo run --release -p pvc-benches --example solve_problem -- \
 //!     [--fixture limits|thesis-models] [--intervals N] [--backend socp|auto|reachability] \
-//!     [--repeat K] [--export problem.json] [--solver-tolerance TOL]
+//!     [--repeat K] [--export problem.json] [--solver-tolerance TOL] \
+//!     [--discretisation first_order|second_order]
 //! ```
 //!
 //! `--repeat K` solves K times and reports the shortest wall time (and all of them) and the
@@ -22,7 +23,7 @@ use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 use fixtures::Fixture;
-use pvc_opt::solve::{solve, Backend, SolveSettings};
+use pvc_opt::solve::{solve, Backend, Discretisation, SolveSettings};
 use pvc_opt::Solution;
 use serde_json::{json, Value};
 
@@ -35,10 +36,11 @@ struct Args {
     export: Option<String>,
     /// Clarabel's tolerance (`SolveSettings::solver_tolerance`), if given.
     solver_tolerance: Option<f64>,
+    discretisation: Discretisation,
 }
 
 fn usage() -> String {
-    "usage: solve_problem [--fixture limits|thesis-models] [--intervals N] [--backend socp|auto|reachability] [--repeat K] [--export FILE] [--solver-tolerance TOL]".into()
+    "usage: solve_problem [--fixture limits|thesis-models] [--intervals N] [--backend socp|auto|reachability] [--repeat K] [--export FILE] [--solver-tolerance TOL] [--discretisation first_order|second_order]".into()
 }
 
 fn parse_args() -> Result<Args, String> {
@@ -49,6 +51,7 @@ fn parse_args() -> Result<Args, String> {
         repeat: 1,
         export: None,
         solver_tolerance: None,
+        discretisation: Discretisation::FirstOrder,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -69,6 +72,13 @@ fn parse_args() -> Result<Args, String> {
                 }
             }
             "--export" => args.export = Some(value()?),
+            "--discretisation" => {
+                args.discretisation = match value()?.as_str() {
+                    "first_order" => Discretisation::FirstOrder,
+                    "second_order" => Discretisation::SecondOrder,
+                    other => return Err(format!("unknown discretisation {other:?}\n{}", usage())),
+                }
+            }
             "--solver-tolerance" => {
                 let v = value()?;
                 let tol = v.parse::<f64>().ok().filter(|t| t.is_finite() && *t > 0.0);
@@ -175,6 +185,7 @@ fn run(args: &Args) -> Result<(), String> {
         intervals: args.intervals,
         backend: args.backend,
         refinement: None,
+        discretisation: args.discretisation,
         ..SolveSettings::default()
     };
     if let Some(tol) = args.solver_tolerance {
@@ -208,6 +219,7 @@ fn run(args: &Args) -> Result<(), String> {
     if let Some(file) = &args.export {
         let mut with_profile = result.clone();
         with_profile["b"] = json!(sol.b);
+        with_profile["delta"] = json!(sol.delta);
         write_export(file, &export(args, &sol.s, &with_profile))?;
     }
     println!("{result}");
