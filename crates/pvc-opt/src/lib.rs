@@ -30,6 +30,7 @@ mod check;
 pub mod chord;
 pub mod error;
 pub mod grid;
+pub mod interval_time;
 mod model_error;
 pub mod models;
 pub mod names;

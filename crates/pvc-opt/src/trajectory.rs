@@ -11,7 +11,13 @@
 //!
 //! with `a_k = (b_{k+1} − b_k) / (2 Δs_k)`. Sampling forward in time needs no root of the
 //! quadratic, so `a_k ≈ 0` (constant speed) and `b = 0` at rest ends need no special case;
-//! only an interval with `b = 0` at both ends (never traversed) is an error. The joint-space
+//! only an interval with `b = 0` at both ends (never traversed) is an error.
+//!
+//! A second-order profile ([`TimeLaw::with_delta`]) lets `s̈` vary linearly across interval
+//! `k`, by `δ_k` (jumps allowed at the nodes): `s̈ = a_k + (σ − ½) δ_k` and
+//! `b = (1 − σ) b_k + σ b_{k+1} − Δs_k δ_k σ (1 − σ)` at `σ = (s − s_k)/Δs_k`. Its interval
+//! times are exact closed forms and `s(t)` their inverse ([`crate::interval_time`]);
+//! intervals with `δ_k = 0` keep the formulas above bit for bit. The joint-space
 //! values follow by the chain rule (thesis eq. 2.13): `q = f(s)`, `q̇ = f'(s) ṡ`,
 //! `q̈ = f'(s) s̈ + f''(s) ṡ²`; the inputs `τ` are the values of the constraints' rows of kind
 //! [`RowKind::Input`] at `(s, a = s̈, b = ṡ²)`.
@@ -39,6 +45,7 @@
 //! `q̈` in rad/s², `τ` in the units of the model's input (N·m, or the thesis's velocity
 //! reference in rad/s).
 
+use crate::interval_time::{IntervalError, QuadraticInterval};
 use crate::problem::Problem;
 use crate::rows::{Constraint, PathPoint, Row, RowKind};
 use crate::solution::Solution;
@@ -123,6 +130,61 @@ pub enum TrajectoryError {
         /// `s_{k+1}`.
         s1: f64,
     },
+    /// `δ` (the change of `s̈` across each interval) has neither one entry per interval nor none.
+    #[error("δ (the change of s̈ across each interval) has {delta} entries but the grid has {intervals} intervals")]
+    DeltaLength {
+        /// Intervals of the grid (`s.len() − 1`).
+        intervals: usize,
+        /// Entries of `δ`.
+        delta: usize,
+    },
+    /// `δ_k` is not finite, or so large that `Δs_k δ_k` overflows.
+    #[error("the change of s̈ across interval {interval} (s = {s0} … {s1}) is δ = {delta} 1/s², not a finite number")]
+    InvalidDelta {
+        /// Interval index `k`.
+        interval: usize,
+        /// `s_k`.
+        s0: f64,
+        /// `s_{k+1}`.
+        s1: f64,
+        /// The given `δ_k` in 1/s².
+        delta: f64,
+    },
+    /// `δ_k > 0` bends `b = ṡ²` below zero between the nodes (beyond round-off).
+    #[error(
+        "on interval {interval} (s = {s0} … {s1}) b = ṡ² falls to {b} at s = {s}, between the nodes: \
+         the change of s̈ across it, δ = {delta} 1/s², is too large"
+    )]
+    NegativeSpeedBetweenNodes {
+        /// Interval index `k`.
+        interval: usize,
+        /// `s_k`.
+        s0: f64,
+        /// `s_{k+1}`.
+        s1: f64,
+        /// `s` where `b` is smallest.
+        s: f64,
+        /// That `b` (< 0).
+        b: f64,
+        /// `δ_k` in 1/s².
+        delta: f64,
+    },
+    /// `δ_k > 0` brings the speed to zero at `s` with no acceleration to carry the path past
+    /// it (inside the interval, or at a rest end where `s̈` points back): infinite time.
+    #[error(
+        "on interval {interval} (s = {s0} … {s1}) the speed falls to zero at s = {s} and s̈ does not \
+         carry the path past it: the interval is never traversed"
+    )]
+    StallWithin {
+        /// Interval index `k`.
+        interval: usize,
+        /// `s_k`.
+        s0: f64,
+        /// `s_{k+1}`.
+        s1: f64,
+        /// `s` where the speed vanishes.
+        s: f64,
+    },
     /// The path's number of joints does not match what the trajectory was asked for.
     #[error("path has {path} joints but the profile was solved for {expected}")]
     DofMismatch {
@@ -133,17 +195,24 @@ pub enum TrajectoryError {
     },
 }
 
-/// The time law `s(t)` of a profile `(s_k, b_k)`: node times and per-interval acceleration.
+/// The time law `s(t)` of a profile `(s_k, b_k)`, and optionally `δ_k`: node times and
+/// per-interval acceleration.
 ///
-/// Built once by [`TimeLaw::new`]; [`TimeLaw::at`] evaluates `(s, ṡ, s̈)` at any time,
-/// amortised O(1) when times increase.
+/// Built once by [`TimeLaw::new`] (`s̈` constant on each interval) or
+/// [`TimeLaw::with_delta`] (`s̈` linear in `s` on each interval); [`TimeLaw::at`] evaluates
+/// `(s, ṡ, s̈)` at any time, amortised O(1) when times increase.
 #[derive(Clone, Debug)]
 pub struct TimeLaw {
     s: Vec<f64>,
     /// `√b_k` (1/s), with round-off negatives read as 0.
     sd: Vec<f64>,
-    /// `a_k = (b_{k+1} − b_k) / (2 Δs_k)` (1/s²), per interval.
+    /// `a_k = (b_{k+1} − b_k) / (2 Δs_k)` (1/s²), the mean `s̈` of each interval.
     a: Vec<f64>,
+    /// `δ_k` (1/s²), the change of `s̈` across each interval (zeros from [`TimeLaw::new`]).
+    delta: Vec<f64>,
+    /// The timed interval where `δ_k ≠ 0` (`None` where the constant-`s̈` formulas apply);
+    /// empty when every `δ_k = 0`.
+    curved: Vec<Option<QuadraticInterval>>,
     /// `t_k` (s), `t_0 = 0`.
     t: Vec<f64>,
 }
@@ -155,39 +224,63 @@ pub struct PathState {
     pub s: f64,
     /// Path speed `ṡ` in 1/s.
     pub sd: f64,
-    /// Path acceleration `s̈` in 1/s² (the interval's `a_k`).
+    /// Path acceleration `s̈` in 1/s²: the interval's `a_k`, plus `(σ − ½) δ_k` at
+    /// `σ = (s − s_k)/Δs_k` on a law with `δ`.
     pub sdd: f64,
     /// Interval `k` the instant lies in.
     pub interval: usize,
 }
 
 impl TimeLaw {
-    /// Builds the time law of grid `s` (strictly increasing) and `b_k = ṡ²` at its nodes.
+    /// Builds the time law of grid `s` (strictly increasing) and `b_k = ṡ²` at its nodes,
+    /// with `s̈ = a_k` constant on each interval.
     pub fn new(s: &[f64], b: &[f64]) -> Result<Self, TrajectoryError> {
+        Self::with_delta(s, b, &[])
+    }
+
+    /// Like [`TimeLaw::new`] with `s̈` changing linearly across interval `k` by `delta[k]`
+    /// (1/s², one per interval; empty means all 0): `s̈ = a_k + (σ − ½) δ_k` and
+    /// `b = (1 − σ) b_k + σ b_{k+1} − Δs_k δ_k σ (1 − σ)` at `σ = (s − s_k)/Δs_k`.
+    ///
+    /// Errors, besides those of [`TimeLaw::new`]: `delta` of another length, a non-finite
+    /// `δ_k`, and a `δ_k > 0` that bends `b` to zero or below between the nodes. With
+    /// `δ_k < 0` an interval at rest at both ends is traversed (in `π √(Δs_k / |δ_k|)`).
+    pub fn with_delta(s: &[f64], b: &[f64], delta: &[f64]) -> Result<Self, TrajectoryError> {
         validate_profile(s, b)?;
-        let b_max = b.iter().fold(1.0_f64, |m, &x| m.max(x));
-        let tol = NEGATIVE_B_TOLERANCE * b_max;
-        let mut b_clean = Vec::with_capacity(b.len());
-        for (index, &bk) in b.iter().enumerate() {
-            if bk < -tol {
-                return Err(TrajectoryError::NegativeSpeed { index, s: s[index], b: bk });
-            }
-            b_clean.push(bk.max(0.0));
-        }
-        let sd: Vec<f64> = b_clean.iter().map(|x| x.sqrt()).collect();
         let n = s.len() - 1;
+        if !delta.is_empty() && delta.len() != n {
+            return Err(TrajectoryError::DeltaLength { intervals: n, delta: delta.len() });
+        }
+        if let Some(k) = delta.iter().position(|d| !d.is_finite()) {
+            return Err(TrajectoryError::InvalidDelta { interval: k, s0: s[k], s1: s[k + 1], delta: delta[k] });
+        }
+        let (b, tol) = clean_speeds(s, b)?;
+        let sd: Vec<f64> = b.iter().map(|x| x.sqrt()).collect();
         let (mut a, mut t) = (Vec::with_capacity(n), Vec::with_capacity(n + 1));
+        let mut curved = Vec::with_capacity(if delta.is_empty() { 0 } else { n });
         t.push(0.0);
         for k in 0..n {
             let ds = s[k + 1] - s[k];
-            let speed_sum = sd[k] + sd[k + 1];
-            if speed_sum <= 0.0 {
-                return Err(TrajectoryError::Stall { interval: k, s0: s[k], s1: s[k + 1] });
-            }
-            a.push((b_clean[k + 1] - b_clean[k]) / (2.0 * ds));
-            t.push(t[k] + 2.0 * ds / speed_sum);
+            let dk = delta.get(k).copied().unwrap_or(0.0);
+            a.push((b[k + 1] - b[k]) / (2.0 * ds));
+            let dt = if dk == 0.0 {
+                let speed_sum = sd[k] + sd[k + 1];
+                if speed_sum <= 0.0 {
+                    return Err(TrajectoryError::Stall { interval: k, s0: s[k], s1: s[k + 1] });
+                }
+                if !delta.is_empty() {
+                    curved.push(None);
+                }
+                2.0 * ds / speed_sum
+            } else {
+                let q = QuadraticInterval::new(ds, b[k], b[k + 1], dk).map_err(|e| interval_error(e, s, k, dk, tol))?;
+                curved.push(Some(q));
+                q.duration()
+            };
+            t.push(t[k] + dt);
         }
-        Ok(Self { s: s.to_vec(), sd, a, t })
+        let delta = if delta.is_empty() { vec![0.0; n] } else { delta.to_vec() };
+        Ok(Self { s: s.to_vec(), sd, a, delta, curved, t })
     }
 
     /// Node times `t_k` in s (`t_0 = 0`, last = traversal time `T`).
@@ -195,14 +288,28 @@ impl TimeLaw {
         &self.t
     }
 
-    /// Traversal time `T = Σ 2Δs_k / (√b_k + √b_{k+1})` in s.
+    /// Traversal time `T = Σ Δt_k` in s, each interval's time exact for its profile
+    /// (`2Δs_k / (√b_k + √b_{k+1})` where `δ_k = 0`).
     pub fn traversal_time(&self) -> f64 {
         self.t[self.t.len() - 1]
     }
 
-    /// Path acceleration `a_k` (1/s²) on each interval, consistent with `b`.
+    /// Path acceleration `a_k` (1/s²) on each interval, consistent with `b`: the constant
+    /// `s̈`, or its mean on a law with `δ`.
     pub fn interval_accelerations(&self) -> &[f64] {
         &self.a
+    }
+
+    /// `δ_k` (1/s²), the change of `s̈` across each interval (all 0 for [`TimeLaw::new`]).
+    pub fn deltas(&self) -> &[f64] {
+        &self.delta
+    }
+
+    /// `s̈` at the start and at the end of interval `k`, `(a_k − δ_k/2, a_k + δ_k/2)` in
+    /// 1/s²; `None` past the last interval.
+    pub fn end_accelerations(&self, k: usize) -> Option<(f64, f64)> {
+        let (a, d) = (*self.a.get(k)?, self.delta[k]);
+        Some((a - 0.5 * d, a + 0.5 * d))
     }
 
     /// `(s, ṡ, s̈)` at time `t` (clamped to `[0, T]`), starting the interval search at
@@ -218,15 +325,55 @@ impl TimeLaw {
         while k > 0 && t < self.t[k] {
             k -= 1;
         }
+        let curved = self.curved.get(k).copied().flatten();
         let a = self.a[k];
         if t >= self.t[k + 1] {
             // only at t = T: the end node exactly, free of round-off in the quadratic
-            return PathState { s: self.s[k + 1], sd: self.sd[k + 1], sdd: a, interval: k };
+            let sdd = curved.map_or(a, |q| q.acceleration_at(1.0));
+            return PathState { s: self.s[k + 1], sd: self.sd[k + 1], sdd, interval: k };
         }
         let tau = (t - self.t[k]).max(0.0);
+        if let Some(q) = curved {
+            let sigma = q.fraction_at(tau);
+            let s = (self.s[k] + sigma * q.length()).clamp(self.s[k], self.s[k + 1]);
+            return PathState { s, sd: q.speed_at(sigma), sdd: q.acceleration_at(sigma), interval: k };
+        }
         let sd = (self.sd[k] + a * tau).max(0.0);
         let s = (self.s[k] + self.sd[k] * tau + 0.5 * a * tau * tau).clamp(self.s[k], self.s[k + 1]);
         PathState { s, sd, sdd: a, interval: k }
+    }
+}
+
+/// `b` with round-off negatives read as 0 (clearly negative ones are errors), and the
+/// tolerance used (also for `b` between the nodes).
+fn clean_speeds(s: &[f64], b: &[f64]) -> Result<(Vec<f64>, f64), TrajectoryError> {
+    let b_max = b.iter().fold(1.0_f64, |m, &x| m.max(x));
+    let tol = NEGATIVE_B_TOLERANCE * b_max;
+    let mut clean = Vec::with_capacity(b.len());
+    for (index, &bk) in b.iter().enumerate() {
+        if bk < -tol {
+            return Err(TrajectoryError::NegativeSpeed { index, s: s[index], b: bk });
+        }
+        clean.push(bk.max(0.0));
+    }
+    Ok((clean, tol))
+}
+
+/// The error of interval `k` (with `δ_k = delta`) in the profile's terms; a `b` below zero
+/// by no more than `tol` counts as touching zero.
+fn interval_error(e: IntervalError, s: &[f64], k: usize, delta: f64, tol: f64) -> TrajectoryError {
+    let (s0, s1) = (s[k], s[k + 1]);
+    match e {
+        IntervalError::Invalid => TrajectoryError::InvalidDelta { interval: k, s0, s1, delta },
+        IntervalError::Stall => TrajectoryError::Stall { interval: k, s0, s1 },
+        IntervalError::ZeroSpeed { sigma, b_min } => {
+            let at = s0 + sigma * (s1 - s0);
+            if b_min < -tol {
+                TrajectoryError::NegativeSpeedBetweenNodes { interval: k, s0, s1, s: at, b: b_min, delta }
+            } else {
+                TrajectoryError::StallWithin { interval: k, s0, s1, s: at }
+            }
+        }
     }
 }
 
