@@ -92,7 +92,7 @@ impl QuadraticInterval {
         if r0 + r1 == 0.0 && !(delta < 0.0 && w > 0.0) {
             return Err(IntervalError::Stall);
         }
-        if delta > 0.0 && !(w < r0 + r1) {
+        if delta > 0.0 && w >= r0 + r1 {
             // convex: the smallest b is at σ* = ½ − (b1 − b0) / (2 Δs δ)
             let sigma = (0.5 - (b1 - b0) / (2.0 * c2)).clamp(0.0, 1.0);
             return Err(IntervalError::ZeroSpeed { sigma, b_min: q.b_at(sigma) });
@@ -161,19 +161,20 @@ impl QuadraticInterval {
         let mut sigma = if guess > 0.0 && guess < 1.0 { guess } else { 0.5 };
         for _ in 0..MAX_ITERATIONS {
             let f = self.time_to(sigma) - tau;
-            if f == 0.0 {
-                return sigma;
+            let step = f * self.speed_at(sigma) / self.ds;
+            // converged when the next step would be quadratically smaller, below round-off
+            // (a zero step with f ≠ 0 is a rest end's zero slope: bisect instead)
+            if f == 0.0 || (step != 0.0 && step.abs() <= STEP_TOLERANCE * sigma) {
+                return (sigma - step).clamp(0.0, 1.0);
             }
             if f > 0.0 {
                 hi = sigma;
             } else {
                 lo = sigma;
             }
-            let newton = sigma - f * self.speed_at(sigma) / self.ds;
-            let next = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
-            let converged = (next - sigma).abs() <= STEP_TOLERANCE * next || hi - lo <= f64::EPSILON * hi;
-            sigma = next;
-            if converged {
+            let newton = sigma - step;
+            sigma = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+            if hi - lo <= f64::EPSILON * hi {
                 break;
             }
         }

@@ -1,9 +1,13 @@
 //! Time-domain trajectories (`pvc_opt::trajectory`): the time law against closed forms, the
-//! sampled joint values against finite differences and the chain rule, bad input as errors.
+//! sampled joint values against finite differences and the chain rule, bad input as errors;
+//! second-order laws (`s̈` linear in `s` on each interval) against quadrature, a closed form
+//! and an RK4 integration of `s̈ = a(s)`.
+
+mod quadrature;
 
 use pvc_core::path::PathEval;
 use pvc_opt::rows::{Constraint, PathPoint, Row, RowKind, RowLabel};
-use pvc_opt::trajectory::{sample_profile, sample_times, TimeLaw, TrajectoryError, MAX_SAMPLES};
+use pvc_opt::trajectory::{sample_law, sample_profile, sample_times, TimeLaw, TrajectoryError, MAX_SAMPLES};
 
 /// `f_j(s) = A_j sin(w_j s) + c_j s` on `[0, 1]`: smooth, with closed-form derivatives.
 struct SinePath {
@@ -275,6 +279,260 @@ fn bad_profiles_are_errors_naming_the_index() {
 fn round_off_negative_speeds_read_as_rest() {
     let law = TimeLaw::new(&[0.0, 1.0], &[-1e-15, 4.0]).unwrap();
     assert!((law.traversal_time() - 1.0).abs() < 1e-12);
+}
+
+// --- second-order laws: s̈ linear in s on each interval ----------------------------------
+
+/// `b` at fraction `sigma` of interval `k`, in the brief's form.
+fn b_quadratic(s: &[f64], b: &[f64], delta: &[f64], k: usize, sigma: f64) -> f64 {
+    let ds = s[k + 1] - s[k];
+    (1.0 - sigma) * b[k] + sigma * b[k + 1] + ds * (sigma * sigma - sigma) * delta[k]
+}
+
+/// `s̈ = a_k + (σ − ½) δ_k` at fraction `sigma` of interval `k`.
+fn a_quadratic(s: &[f64], b: &[f64], delta: &[f64], k: usize, sigma: f64) -> f64 {
+    (b[k + 1] - b[k]) / (2.0 * (s[k + 1] - s[k])) + (sigma - 0.5) * delta[k]
+}
+
+/// A Chebyshev-like grid on `[0, 1]` (finer at the ends), so intervals differ in length.
+fn cosine_grid(n: usize) -> Vec<f64> {
+    let mut s: Vec<f64> = (0..=n).map(|k| 0.5 * (1.0 - (std::f64::consts::PI * k as f64 / n as f64).cos())).collect();
+    (s[0], s[n]) = (0.0, 1.0);
+    s
+}
+
+/// A rest-to-rest profile with `s̈` jumping at every node: `b_k` in `[0.2, 2]`, `δ_k` of
+/// both signs, up to 0.8 of what keeps `b > 0` where `δ_k > 0` (seeded, reproducible).
+fn jumping_profile(n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let mut state = 0x2545_f491_4f6c_dd1d_u64;
+    let mut uniform = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let s = cosine_grid(n);
+    let mut b: Vec<f64> = (0..=n).map(|_| 0.2 + 1.8 * uniform()).collect();
+    (b[0], b[n]) = (0.0, 0.0);
+    let delta = (0..n)
+        .map(|k| {
+            let ds = s[k + 1] - s[k];
+            let r = 2.0 * uniform() - 1.0;
+            let room = (b[k].sqrt() + b[k + 1].sqrt()).powi(2) / ds;
+            if r > 0.0 {
+                0.8 * r * room
+            } else {
+                20.0 * r
+            }
+        })
+        .collect();
+    (s, b, delta)
+}
+
+/// A profile with `s̈` continuous and piecewise linear in `s`, node values
+/// `A(s) = 1.2 cos 5s + 0.2`, from `b_0 = 0.5`: `b_{k+1} = b_k + Δs (A_k + A_{k+1})`.
+fn continuous_profile(n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+    let s = cosine_grid(n);
+    let acc: Vec<f64> = s.iter().map(|&x| 1.2 * (5.0 * x).cos() + 0.2).collect();
+    let mut b = vec![0.5];
+    for k in 0..n {
+        b.push(b[k] + (s[k + 1] - s[k]) * (acc[k] + acc[k + 1]));
+    }
+    let delta = (0..n).map(|k| acc[k + 1] - acc[k]).collect();
+    (s, b, delta, acc)
+}
+
+#[test]
+fn zero_delta_law_is_the_constant_acceleration_law_bit_for_bit() {
+    let (s, b) = parabola_profile(50);
+    let old = TimeLaw::new(&s, &b).unwrap();
+    for law in [TimeLaw::with_delta(&s, &b, &[0.0; 50]).unwrap(), TimeLaw::with_delta(&s, &b, &[]).unwrap()] {
+        assert_eq!(law.node_times(), old.node_times());
+        assert_eq!(law.interval_accelerations(), old.interval_accelerations());
+        assert_eq!(law.deltas(), &[0.0; 50][..]);
+        for i in 0..=1000 {
+            let t = i as f64 * old.traversal_time() / 1000.0;
+            assert_eq!(law.at(t, 0), old.at(t, 0), "t = {t}");
+        }
+    }
+}
+
+#[test]
+fn harmonic_profile_is_timed_exactly_on_any_grid() {
+    // b = 4s(1 − s) is quadratic in s, so with δ_k = −4Δs_k the law holds it exactly:
+    // s̈ = 2 − 4s, s(t) = (1 − cos 2t)/2, ṡ = sin 2t, T = π/2 whatever the grid
+    for n in [1, 3, 20, 200] {
+        for s in [uniform_grid(n), cosine_grid(n)] {
+            let b: Vec<f64> = s.iter().map(|&x| 4.0 * x * (1.0 - x)).collect();
+            let delta: Vec<f64> = s.windows(2).map(|w| -4.0 * (w[1] - w[0])).collect();
+            let law = TimeLaw::with_delta(&s, &b, &delta).unwrap();
+            let half_pi = std::f64::consts::FRAC_PI_2;
+            assert!((law.traversal_time() - half_pi).abs() < 1e-13, "N = {n}: T = {}", law.traversal_time());
+            let mut hint = 0;
+            for i in 0..=500 {
+                let t = i as f64 * half_pi / 500.0;
+                let st = law.at(t, hint);
+                hint = st.interval;
+                assert!((st.s - 0.5 * (1.0 - (2.0 * t).cos())).abs() < 1e-13, "N = {n}, t = {t}: s = {}", st.s);
+                assert!((st.sd - (2.0 * t).sin()).abs() < 1e-12, "N = {n}, t = {t}: ṡ = {}", st.sd);
+                assert!((st.sdd - 2.0 * (2.0 * t).cos()).abs() < 1e-12, "N = {n}, t = {t}");
+            }
+        }
+    }
+}
+
+#[test]
+fn sampled_states_lie_on_a_quadratic_profile_with_jumps() {
+    let (s, b, delta) = jumping_profile(12);
+    let law = TimeLaw::with_delta(&s, &b, &delta).unwrap();
+    // node times: the sum of quadrature interval times
+    let mut t_node = 0.0;
+    for k in 0..12 {
+        assert!((law.node_times()[k] - t_node).abs() <= 1e-12 * t_node, "node {k}");
+        t_node += quadrature::duration(s[k + 1] - s[k], b[k], b[k + 1], delta[k]);
+    }
+    assert!((law.traversal_time() - t_node).abs() <= 1e-12 * t_node);
+    let traj = sample_law(&SinePath::two_axis(), &[], &law, 1e-3).unwrap();
+    let last = traj.len() - 1;
+    assert_eq!((traj.t[last], traj.s[last], traj.sd[last]), (law.traversal_time(), 1.0, 0.0));
+    let mut hint = 0;
+    for i in 0..traj.len() {
+        let st = law.at(traj.t[i], hint);
+        hint = st.interval;
+        assert_eq!((st.s, st.sd, st.sdd), (traj.s[i], traj.sd[i], traj.sdd[i]));
+        let k = st.interval;
+        let sigma = (st.s - s[k]) / (s[k + 1] - s[k]);
+        let bk = b_quadratic(&s, &b, &delta, k, sigma);
+        assert!((st.sd * st.sd - bk).abs() <= 1e-10 * bk.max(1.0), "sample {i}: ṡ² = {} vs b(s) = {bk}", st.sd * st.sd);
+        assert!((st.sdd - a_quadratic(&s, &b, &delta, k, sigma)).abs() <= 1e-10, "sample {i}");
+        // the sample's time is the node time plus the quadrature time to its s
+        let t_ref = law.node_times()[k] + quadrature::time_to(s[k + 1] - s[k], b[k], b[k + 1], delta[k], sigma);
+        assert!((traj.t[i] - t_ref).abs() <= 1e-11, "sample {i}: t = {} but s is reached at {t_ref}", traj.t[i]);
+        if i > 0 {
+            assert!(traj.s[i] >= traj.s[i - 1], "s not monotone at sample {i}");
+        }
+    }
+}
+
+#[test]
+fn motion_agrees_with_an_rk4_integration_of_s_ddot_of_s() {
+    // s̈ = A(s) (continuous, piecewise linear) integrated in time by RK4 with h = 5e-5 s,
+    // compared every 10 ms until shortly before the end of the path
+    let (s, b, delta, acc) = continuous_profile(16);
+    let law = TimeLaw::with_delta(&s, &b, &delta).unwrap();
+    let a_of = |x: f64| {
+        let k = s.partition_point(|&node| node <= x).clamp(1, s.len() - 1) - 1;
+        let sigma = (x - s[k]) / (s[k + 1] - s[k]);
+        acc[k] + sigma * (acc[k + 1] - acc[k])
+    };
+    let (h, per_sample) = (5e-5, 200);
+    let (mut x, mut v, mut t) = (0.0, b[0].sqrt(), 0.0);
+    let mut worst = 0.0_f64;
+    let mut hint = 0;
+    while t + per_sample as f64 * h < law.traversal_time() - 0.05 {
+        for _ in 0..per_sample {
+            let (k1x, k1v) = (v, a_of(x));
+            let (k2x, k2v) = (v + 0.5 * h * k1v, a_of(x + 0.5 * h * k1x));
+            let (k3x, k3v) = (v + 0.5 * h * k2v, a_of(x + 0.5 * h * k2x));
+            let (k4x, k4v) = (v + h * k3v, a_of(x + h * k3x));
+            x += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+            v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        }
+        t += per_sample as f64 * h;
+        let st = law.at(t, hint);
+        hint = st.interval;
+        worst = worst.max((st.s - x).abs()).max((st.sd - v).abs());
+    }
+    assert!(t > 0.9 * law.traversal_time(), "compared up to {t} of {}", law.traversal_time());
+    assert!(worst < 1e-9, "largest difference to RK4 in s or ṡ: {worst:e}");
+}
+
+#[test]
+fn joint_values_follow_the_chain_rule_on_a_quadratic_profile() {
+    // q̇, q̈ against central differences of q, q̇ (s̈ continuous, so everywhere but near the
+    // kinks of s̈ at the nodes), and τ = M q̈ + D q̇ at every sample
+    let (s, b, delta, _) = continuous_profile(16);
+    let law = TimeLaw::with_delta(&s, &b, &delta).unwrap();
+    let model = DiagonalDynamics { mass: vec![1.0, 1.5], damping: vec![0.5, 0.3] };
+    let dt = 1e-4;
+    let traj = sample_law(&SinePath::two_axis(), &[&model], &law, dt).unwrap();
+    let near_node = |t: f64| law.node_times().iter().any(|&tk| (t - tk).abs() < 2.0 * dt);
+    let mut checked = 0;
+    for i in 1..traj.len() - 2 {
+        for j in 0..2 {
+            let tau = model.mass[j] * traj.qdd[i * 2 + j] + model.damping[j] * traj.qd[i * 2 + j];
+            assert!((traj.tau[i * 2 + j] - tau).abs() < 1e-12, "sample {i} joint {j}");
+            if near_node(traj.t[i]) {
+                continue;
+            }
+            let fd_q = (traj.q[(i + 1) * 2 + j] - traj.q[(i - 1) * 2 + j]) / (2.0 * dt);
+            let fd_qd = (traj.qd[(i + 1) * 2 + j] - traj.qd[(i - 1) * 2 + j]) / (2.0 * dt);
+            assert!((fd_q - traj.qd[i * 2 + j]).abs() < 1e-6, "sample {i} joint {j}: q̇");
+            assert!((fd_qd - traj.qdd[i * 2 + j]).abs() < 1e-5, "sample {i} joint {j}: q̈");
+            checked += 1;
+        }
+    }
+    assert!(checked > 10_000);
+}
+
+#[test]
+fn node_states_carry_the_acceleration_at_the_ends_of_their_intervals() {
+    let (s, b, delta) = jumping_profile(6);
+    let law = TimeLaw::with_delta(&s, &b, &delta).unwrap();
+    for k in 0..6 {
+        let (start, end) = law.end_accelerations(k).unwrap();
+        assert!((start - a_quadratic(&s, &b, &delta, k, 0.0)).abs() < 1e-12);
+        assert!((end - a_quadratic(&s, &b, &delta, k, 1.0)).abs() < 1e-12);
+        assert!((end - start - delta[k]).abs() < 1e-12);
+        // a node belongs to the interval starting there
+        let st = law.at(law.node_times()[k], 0);
+        assert_eq!((st.interval, st.s), (k, s[k]));
+        assert!((st.sdd - start).abs() < 1e-12);
+    }
+    let st = law.at(law.traversal_time(), 0);
+    assert_eq!((st.interval, st.s, st.sd), (5, 1.0, 0.0));
+    assert!((st.sdd - law.end_accelerations(5).unwrap().1).abs() < 1e-12);
+    assert_eq!(law.end_accelerations(6), None);
+}
+
+#[test]
+fn bad_deltas_are_errors_naming_the_interval() {
+    let s = [0.0, 0.5, 1.0, 1.5];
+    let b = [0.0, 1.0, 1.0, 0.0];
+    assert_eq!(
+        TimeLaw::with_delta(&s, &b, &[0.0; 2]).unwrap_err(),
+        TrajectoryError::DeltaLength { intervals: 3, delta: 2 }
+    );
+    let err = TimeLaw::with_delta(&s, &b, &[0.0, f64::NAN, 0.0]).unwrap_err();
+    assert!(matches!(err, TrajectoryError::InvalidDelta { interval: 1, s0: 0.5, s1: 1.0, .. }), "{err:?}");
+    let far = [0.0, 10.0];
+    let err = TimeLaw::with_delta(&far, &[1.0, 1.0], &[1e308]).unwrap_err();
+    assert!(matches!(err, TrajectoryError::InvalidDelta { interval: 0, .. }), "{err:?}");
+    // δ = 20 on interval 1: b = 1 − 10 σ (1 − σ) falls to −1.5 at its middle, s = 0.75
+    let err = TimeLaw::with_delta(&s, &b, &[0.0, 20.0, 0.0]).unwrap_err();
+    assert_eq!(
+        err,
+        TrajectoryError::NegativeSpeedBetweenNodes { interval: 1, s0: 0.5, s1: 1.0, s: 0.75, b: -1.5, delta: 20.0 }
+    );
+    let text = err.to_string();
+    assert!(text.contains("interval 1") && text.contains("s = 0.75") && text.contains("δ = 20"), "{text}");
+    // δ = 8: b = (1 − 2σ)² touches zero at s = 0.75, where the path would stop for ever
+    let err = TimeLaw::with_delta(&s, &b, &[0.0, 8.0, 0.0]).unwrap_err();
+    assert_eq!(err, TrajectoryError::StallWithin { interval: 1, s0: 0.5, s1: 1.0, s: 0.75 });
+    assert!(err.to_string().contains("interval 1 (s = 0.5 … 1)"), "{err}");
+    // from rest at s = 0 with s̈(0) = a_0 − δ/2 = 0: b = σ², never leaves
+    let err = TimeLaw::with_delta(&s, &b, &[2.0, 0.0, 0.0]).unwrap_err();
+    assert_eq!(err, TrajectoryError::StallWithin { interval: 0, s0: 0.0, s1: 0.5, s: 0.0 });
+    // rest at both ends stays a stall unless s̈ falls across the interval
+    let rest = [0.0, 1.0, 0.0, 0.0, 1.0];
+    let grid = [0.0, 0.5, 1.0, 1.5, 2.0];
+    for d in [0.0, 1.0] {
+        let err = TimeLaw::with_delta(&grid, &rest, &[0.0, 0.0, d, 0.0]).unwrap_err();
+        assert_eq!(err, TrajectoryError::Stall { interval: 2, s0: 1.0, s1: 1.5 });
+    }
+    let law = TimeLaw::with_delta(&grid, &rest, &[0.0, 0.0, -2.0, 0.0]).unwrap();
+    let stop = law.node_times()[3] - law.node_times()[2];
+    assert!((stop - std::f64::consts::PI * (0.5_f64 / 2.0).sqrt()).abs() < 1e-14, "{stop}");
 }
 
 // --- from a solved problem -------------------------------------------------------------

@@ -48,6 +48,9 @@ pub fn integrate(g: impl Fn(f64) -> f64, panels: usize) -> f64 {
 /// Reference time `Δs ∫₀^σ dσ' / √b(σ')` for `b(σ') = (1 − σ') b0 + σ' b1 + Δs δ (σ'² − σ')`
 /// (the brief's form, in its own coefficients `b0 + c1 σ' + c2 σ'²`).
 pub fn time_to(ds: f64, b0: f64, b1: f64, delta: f64, sigma: f64) -> f64 {
+    if sigma == 0.0 {
+        return 0.0;
+    }
     let c2 = ds * delta;
     let c1 = b1 - b0 - c2;
     let half = 0.5 * sigma;
