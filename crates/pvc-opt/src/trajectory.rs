@@ -247,36 +247,30 @@ impl TimeLaw {
     /// `δ_k < 0` an interval at rest at both ends is traversed (in `π √(Δs_k / |δ_k|)`).
     pub fn with_delta(s: &[f64], b: &[f64], delta: &[f64]) -> Result<Self, TrajectoryError> {
         validate_profile(s, b)?;
-        let n = s.len() - 1;
-        if !delta.is_empty() && delta.len() != n {
-            return Err(TrajectoryError::DeltaLength { intervals: n, delta: delta.len() });
-        }
-        if let Some(k) = delta.iter().position(|d| !d.is_finite()) {
-            return Err(TrajectoryError::InvalidDelta { interval: k, s0: s[k], s1: s[k + 1], delta: delta[k] });
-        }
+        validate_delta(s, delta)?;
         let (b, tol) = clean_speeds(s, b)?;
         let sd: Vec<f64> = b.iter().map(|x| x.sqrt()).collect();
+        let n = s.len() - 1;
         let (mut a, mut t) = (Vec::with_capacity(n), Vec::with_capacity(n + 1));
         let mut curved = Vec::with_capacity(if delta.is_empty() { 0 } else { n });
         t.push(0.0);
         for k in 0..n {
             let ds = s[k + 1] - s[k];
-            let dk = delta.get(k).copied().unwrap_or(0.0);
             a.push((b[k + 1] - b[k]) / (2.0 * ds));
-            let dt = if dk == 0.0 {
-                let speed_sum = sd[k] + sd[k + 1];
-                if speed_sum <= 0.0 {
-                    return Err(TrajectoryError::Stall { interval: k, s0: s[k], s1: s[k + 1] });
-                }
-                if !delta.is_empty() {
-                    curved.push(None);
-                }
-                2.0 * ds / speed_sum
+            let dk = delta.get(k).copied().unwrap_or(0.0);
+            let q = if dk == 0.0 {
+                None
             } else {
-                let q = QuadraticInterval::new(ds, b[k], b[k + 1], dk).map_err(|e| interval_error(e, s, k, dk, tol))?;
-                curved.push(Some(q));
-                q.duration()
+                Some(QuadraticInterval::new(ds, b[k], b[k + 1], dk).map_err(|e| interval_error(e, s, k, dk, tol))?)
             };
+            let dt = match q {
+                Some(q) => q.duration(),
+                None if sd[k] + sd[k + 1] > 0.0 => 2.0 * ds / (sd[k] + sd[k + 1]),
+                None => return Err(TrajectoryError::Stall { interval: k, s0: s[k], s1: s[k + 1] }),
+            };
+            if !delta.is_empty() {
+                curved.push(q);
+            }
             t.push(t[k] + dt);
         }
         let delta = if delta.is_empty() { vec![0.0; n] } else { delta.to_vec() };
@@ -341,6 +335,18 @@ impl TimeLaw {
         let sd = (self.sd[k] + a * tau).max(0.0);
         let s = (self.s[k] + self.sd[k] * tau + 0.5 * a * tau * tau).clamp(self.s[k], self.s[k + 1]);
         PathState { s, sd, sdd: a, interval: k }
+    }
+}
+
+/// `δ` has one finite entry per interval of `s`, or none.
+fn validate_delta(s: &[f64], delta: &[f64]) -> Result<(), TrajectoryError> {
+    let n = s.len() - 1;
+    if !delta.is_empty() && delta.len() != n {
+        return Err(TrajectoryError::DeltaLength { intervals: n, delta: delta.len() });
+    }
+    match delta.iter().position(|d| !d.is_finite()) {
+        Some(k) => Err(TrajectoryError::InvalidDelta { interval: k, s0: s[k], s1: s[k + 1], delta: delta[k] }),
+        None => Ok(()),
     }
 }
 

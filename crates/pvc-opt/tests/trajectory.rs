@@ -346,6 +346,13 @@ fn continuous_profile(n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
 fn zero_delta_law_is_the_constant_acceleration_law_bit_for_bit() {
     let (s, b) = parabola_profile(50);
     let old = TimeLaw::new(&s, &b).unwrap();
+    // the constant-acceleration law itself is still the linear formula, bit for bit
+    let mut t = 0.0;
+    for k in 0..50 {
+        assert_eq!(old.node_times()[k], t, "node {k}");
+        t += 2.0 * (s[k + 1] - s[k]) / (b[k].sqrt() + b[k + 1].sqrt());
+    }
+    assert_eq!(old.traversal_time(), t);
     for law in [TimeLaw::with_delta(&s, &b, &[0.0; 50]).unwrap(), TimeLaw::with_delta(&s, &b, &[]).unwrap()] {
         assert_eq!(law.node_times(), old.node_times());
         assert_eq!(law.interval_accelerations(), old.interval_accelerations());
