@@ -19,6 +19,12 @@ fn main() {
         }
         println!("{d:?} rows {best:.2} ms (min of 20), planes {planes}");
     }
+    if std::env::args().any(|a| a == "--rows-only") {
+        for _ in 0..200 {
+            std::hint::black_box(problem.grid_rows_for(&s, Discretisation::SecondOrder));
+        }
+        return;
+    }
     for n in [100, 1000] {
         for d in [Discretisation::FirstOrder, Discretisation::SecondOrder] {
             for backend in [Backend::Auto, Backend::Socp] {

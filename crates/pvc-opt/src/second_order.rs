@@ -71,6 +71,8 @@ pub struct Plane {
 /// `cuts[cut_offsets[k]..cut_offsets[k + 1]]` and likewise for the planes.
 #[derive(Clone, Debug, Default)]
 pub struct Polytopes {
+    /// `Δs_k` of every interval.
+    pub ds: Vec<f64>,
     pub cuts: Vec<Cut>,
     pub cut_offsets: Vec<usize>,
     pub planes: Vec<Plane>,
@@ -101,9 +103,12 @@ impl Polytopes {
     }
 
     /// `δ_k` for `(b_k, b_{k+1}) = (x, y)`: the admissible value nearest 0 (the midpoint of
-    /// the bounds where rounding leaves them crossed).
+    /// the bounds where rounding leaves them crossed), below the largest with which `b` stays
+    /// positive between the nodes, `Δs δ < (√x + √y)²` ([`crate::interval_time`]).
     pub fn delta(&self, k: usize, x: f64, y: f64) -> f64 {
         let (lo, hi) = delta_range(self.cuts(k), x, y);
+        let ds = self.ds[k];
+        let hi = hi.min((1.0 - 1e-9) * (x.max(0.0).sqrt() + y.max(0.0).sqrt()).powi(2) / ds);
         if lo <= hi {
             0.0_f64.clamp(lo, hi)
         } else {
@@ -153,6 +158,7 @@ pub fn grid_rows(path: &dyn PathEval, constraints: &[&dyn Constraint], s: &[f64]
             &mut poly.planes,
         );
         poly.plane_offsets.push(poly.planes.len());
+        poly.ds.push(ds);
     }
     rows.second_order = Some(poly);
     rows

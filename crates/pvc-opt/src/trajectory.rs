@@ -568,15 +568,16 @@ fn push_inputs(out: &mut Trajectory, rows: &[Row], st: PathState, first: Option<
 
 /// Samples the trajectory of `solution` along the path of `problem` every `dt` seconds; the
 /// inputs `τ` come from the [`RowKind::Input`] rows of the problem's constraints (the same
-/// rows the solver bounded). Uses `solution.s` and `solution.b` only (its `a` is derived
-/// from `b` in the same way).
+/// rows the solver bounded). Uses `solution.s`, `solution.b` and `solution.delta` (its `a`
+/// is derived from `b` in the same way).
 pub fn sample(solution: &Solution, problem: &Problem, dt: f64) -> Result<Trajectory, TrajectoryError> {
     let path = problem.path();
     if path.dof() != solution.dof {
         return Err(TrajectoryError::DofMismatch { path: path.dof(), expected: solution.dof });
     }
     let constraints: Vec<&dyn Constraint> = problem.constraints().iter().map(|c| &**c).collect();
-    sample_profile(path, &constraints, &solution.s, &solution.b, dt)
+    let law = TimeLaw::with_delta(&solution.s, &solution.b, &solution.delta)?;
+    sample_law(path, &constraints, &law, dt)
 }
 
 impl Solution {

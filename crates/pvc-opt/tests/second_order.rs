@@ -57,34 +57,99 @@ fn settings(n: usize, d: Discretisation) -> SolveSettings {
     SolveSettings { intervals: n, discretisation: d, refinement: None, ..SolveSettings::default() }
 }
 
-#[test]
-fn on_a_line_the_error_falls_like_the_grid_size_squared() {
-    let (problem, t_exact) = (line(0.6), line_optimum());
-    let error = |n, d| {
-        let sol = solve(&problem, &settings(n, d)).unwrap();
-        println!(
-            "N = {n} {d:?}: T = {:.12}, error {:+.3e}, dense {:.1e}, estimate {:?}",
-            sol.traversal_time,
-            (sol.traversal_time - t_exact) / t_exact,
-            sol.check.dense_max,
-            sol.t_error_estimate
-        );
-        (sol.traversal_time - t_exact) / t_exact
-    };
-    let first = [error(100, Discretisation::FirstOrder), error(1000, Discretisation::FirstOrder)];
-    let second = [error(100, Discretisation::SecondOrder), error(1000, Discretisation::SecondOrder)];
-    println!("{first:?} {second:?}");
+/// `(T − T_exact)/T_exact`, the dense check and the error estimate relative to `T_exact`.
+fn errors(problem: &Problem, n: usize, d: Discretisation, t_exact: f64) -> (f64, f64, f64) {
+    let sol = solve(problem, &settings(n, d)).unwrap();
+    let rel = (sol.traversal_time - t_exact) / t_exact;
+    let estimate = sol.t_error_estimate.expect("an estimate") / t_exact;
+    println!(
+        "N = {n} {d:?}: T = {:.12}, error {rel:+.3e}, estimate {estimate:+.3e}, dense {:.1e}",
+        sol.traversal_time, sol.check.dense_max
+    );
+    (rel, sol.check.dense_max, estimate)
 }
+
+#[test]
+fn on_a_line_the_error_falls_like_the_grid_size_squared_and_the_estimate_tracks_it() {
+    let (problem, t_exact) = (line(0.6), line_optimum());
+    let first = [100, 1000].map(|n| errors(&problem, n, Discretisation::FirstOrder, t_exact).0);
+    let second = [100, 1000].map(|n| errors(&problem, n, Discretisation::SecondOrder, t_exact));
+    // first order: 10× per decade (5.6e-3, 5.5e-4); second: 77× (1.3e-4, 1.7e-6)
+    assert!((8.0..12.5).contains(&(first[0] / first[1])), "{first:?}");
+    assert!(second[0].0 / second[1].0 > 50.0, "{second:?}");
+    assert!(second[1].0 < 5e-6 && first[1] > 100.0 * second[1].0, "{first:?} {second:?}");
+    for (rel, dense, estimate) in second {
+        // T is the exact time of a profile that holds the limits up to the dense check's
+        // violation: never below the optimum by more than that allows
+        assert!(rel > -dense, "{rel:e} below the optimum, dense {dense:e}");
+        assert!((0.5..2.0).contains(&(estimate / rel)), "estimate {estimate:e} against the error {rel:e}");
+    }
+    assert!(second[1].1 < 1e-5, "dense {:e}", second[1].1);
+}
+
+/// The 6-axis fixture's continuous optimum (s): first-order extrapolation of pvc's T from
+/// N = 40 000 and 100 000 (benches/README.md, "Side by side with peers").
+const SIX_AXIS_T_INF: f64 = 1.325484;
 
 #[test]
 fn the_six_axis_fixture_at_n_1000_is_within_1e_4_of_its_continuous_optimum() {
     let problem = fixtures::limits_problem();
-    let sol =
+    let second =
         solve(&problem, &SolveSettings { discretisation: Discretisation::SecondOrder, ..SolveSettings::default() })
             .unwrap();
-    println!("{} {:?} {:?}", sol.traversal_time, sol.backend, sol.t_error_estimate);
+    let first = solve(&problem, &SolveSettings::default()).unwrap();
+    let rel = (second.traversal_time - SIX_AXIS_T_INF) / SIX_AXIS_T_INF;
+    println!(
+        "second order: T = {} ({rel:+.2e}), dense {:.1e}, {:?}, {} intervals; first order: T = {}",
+        second.traversal_time,
+        second.check.dense_max,
+        second.backend,
+        second.intervals(),
+        first.traversal_time
+    );
+    // 1.8e-5 above (the first order: 1.0e-3 above; copp and toppra at this grid: 1.0e-3)
+    assert!(rel.abs() < 1e-4, "{rel:e}");
+    assert!(second.check.dense_max < 1e-4 && second.status.is_success(), "{:?}", second.check);
+    assert_eq!((second.intervals(), first.intervals()), (1000, 1000));
+    assert!(second.traversal_time < first.traversal_time - 1e-3);
 }
 
+#[test]
+fn the_sweep_and_the_socp_agree_on_the_second_order_problem() {
+    let problem = fixtures::limits_problem();
+    for n in [100, 1000] {
+        let t = [Backend::Reachability, Backend::Socp].map(|backend| {
+            let st = SolveSettings { backend, error_estimate: false, ..settings(n, Discretisation::SecondOrder) };
+            solve(&problem, &st).unwrap().traversal_time
+        });
+        println!("N = {n}: sweep {} SOCP {}", t[0], t[1]);
+        // the sweep is proven within AUTO_GAP of its optimum where Auto takes it; at N = 100
+        // it is not (Auto solves the SOCP) and lies above by its gap
+        let tol = if n == 100 { 1e-3 } else { 1e-6 };
+        assert!((t[0] - t[1]).abs() < tol * t[1] && t[0] >= t[1] * (1.0 - 1e-7), "N = {n}: {t:?}");
+    }
+}
+
+#[test]
+fn the_trajectory_of_a_second_order_profile_ends_at_its_time_and_holds_the_limits() {
+    let problem = line(0.6);
+    // a dense check 100× finer than the grid, finer than the trajectory's samples (6 per interval)
+    let sol =
+        solve(&problem, &SolveSettings { dense_factor: 100, ..settings(200, Discretisation::SecondOrder) }).unwrap();
+    assert!(sol.delta.iter().any(|d| d.abs() > 1e-3), "s̈ varies within the intervals");
+    let traj = sol.trajectory(&problem, 1e-3).unwrap();
+    let last = traj.len() - 1;
+    assert!((traj.t[last] - sol.traversal_time).abs() < 1e-9 * sol.traversal_time);
+    let mut worst = 0.0_f64;
+    for i in 0..traj.len() {
+        for j in 0..2 {
+            worst = worst.max(traj.qd_at(i).unwrap()[j].abs() / V[j] - 1.0);
+            worst = worst.max(traj.qdd_at(i).unwrap()[j].abs() / A[j] - 1.0);
+        }
+    }
+    // the sampled motion breaks no limit by more than the dense check measured
+    assert!(worst <= sol.check.dense_max + 1e-9, "{worst:e} vs dense {:e}", sol.check.dense_max);
+}
 #[test]
 fn velocity_linear_rows_and_smoothing_are_refused_naming_the_setting() {
     let mut problem = line(0.3);
@@ -95,5 +160,4 @@ fn velocity_linear_rows_and_smoothing_are_refused_naming_the_setting() {
         SolveSettings { smoothing: Some(SmoothingSettings::default()), ..settings(50, Discretisation::SecondOrder) };
     let e = solve(&line(0.3), &smooth).unwrap_err();
     assert!(e.to_string().contains("smoothing"), "{e}");
-    let _ = Backend::Auto;
 }

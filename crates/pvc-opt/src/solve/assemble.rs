@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use super::{traversal_time, SolveSettings};
+use super::{profile_time, SolveSettings};
 use crate::check;
 use crate::error::SolveError;
 use crate::problem::Problem;
@@ -26,8 +26,7 @@ pub(super) fn finish(
     let s = rows.s.clone();
     let n = s.len() - 1;
     let a: Vec<f64> = (0..n).map(|k| (b[k + 1] - b[k]) / (2.0 * (s[k + 1] - s[k]))).collect();
-    let delta: Vec<f64> =
-        rows.second_order.as_ref().map_or(Vec::new(), |p| (0..n).map(|k| p.delta(k, b[k], b[k + 1])).collect());
+    let delta = super::second_order_delta(rows, &b);
     let v2 = node_accelerations(&a, &delta);
     let (chk, (col, node, label), per_interval) = check::check(problem, rows, &b, &a, &delta, st.dense_factor);
     if col > st.feasibility_tolerance {
@@ -49,7 +48,7 @@ pub(super) fn finish(
     let binding = check::binding(rows, &b, &a, &delta, 1e-6);
     let v1 = b.iter().map(|x| x.max(0.0).sqrt()).collect();
     let sol = Solution {
-        traversal_time: traversal_time(&s, &b),
+        traversal_time: profile_time(&s, &b, &delta),
         s,
         b,
         v1,

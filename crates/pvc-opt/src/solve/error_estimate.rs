@@ -20,7 +20,7 @@
 use super::precheck::precheck;
 use super::time_optimal::time_optimal;
 use super::validate::validate_rows;
-use super::{traversal_time, Backend, SolveSettings};
+use super::{profile_time, Backend, SolveSettings};
 use crate::problem::Problem;
 use crate::solution::{BackendUsed, Solution, SolverIterations};
 
@@ -33,7 +33,7 @@ pub(super) fn t_error_estimate(problem: &Problem, sol: &Solution, b0: f64, bn: f
     if nc == n || (nc < 2 && b0 + bn == 0.0) {
         return None;
     }
-    let rows = problem.grid_rows(&coarse);
+    let rows = problem.grid_rows_for(&coarse, st.discretisation);
     validate_rows(&rows, problem.path().dof()).ok()?;
     precheck(&rows, b0, bn).ok()?;
     // where the sweep solved the fine grid it solves the coarse one, its gap bound accepted
@@ -43,8 +43,13 @@ pub(super) fn t_error_estimate(problem: &Problem, sol: &Solution, b0: f64, bn: f
     let st = SolveSettings { smoothing: None, backend, ..*st };
     let mut it = SolverIterations::default();
     let (b, ..) = time_optimal(&rows, b0, bn, &st, &mut it).ok()?;
-    let t_coarse = traversal_time(&coarse, &b);
-    Some((t_coarse - sol.time_optimal) * nc as f64 / (n - nc) as f64)
+    let t_coarse = profile_time(&coarse, &b, &super::second_order_delta(&rows, &b));
+    let dt = t_coarse - sol.time_optimal;
+    // T_c − T_N ≈ C (h_c^p − h^p): the error C h^p is (T_c − T_N) / ((N/N_c)^p − 1)
+    Some(match rows.second_order {
+        None => dt * nc as f64 / (n - nc) as f64,
+        Some(_) => dt / ((n as f64 / nc as f64).powi(2) - 1.0),
+    })
 }
 
 /// Every other node of `s` (the even ones), plus every node that is a knot and the last.

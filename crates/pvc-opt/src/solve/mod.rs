@@ -52,7 +52,9 @@ use std::time::Instant;
 
 use crate::error::SolveError;
 use crate::grid::{self, RefinementOutcome, RefinementReport, RefinementRound};
+use crate::interval_time::QuadraticInterval;
 use crate::problem::Problem;
+use crate::rows::GridRows;
 use crate::solution::{Solution, SolveStatus, SolverIterations};
 
 use assemble::finish;
@@ -186,7 +188,7 @@ fn solve_fixed(
     }
     let mut it = SolverIterations { scp_converged: true, ..Default::default() };
     let (mut b, status, backend, optimality) = time_optimal(&rows, b0, bn, settings, &mut it)?;
-    let time_optimal = traversal_time(s, &b);
+    let time_optimal = profile_time(s, &b, &second_order_delta(&rows, &b));
     let mut status = status;
     if let Some(sm) = settings.smoothing {
         let (bs, st) = smoothing(&rows, &b, time_optimal, &sm, settings, &mut it)?;
@@ -198,6 +200,14 @@ fn solve_fixed(
     let (mut sol, violations) = finish(problem, &rows, b, status, backend, it, time_optimal, settings, start)?;
     sol.optimality = optimality;
     Ok((sol, violations))
+}
+
+/// `δ_k` of every interval of the second-order profile `b` on `rows`
+/// ([`crate::second_order::Polytopes::delta`]); empty for the first-order scheme.
+pub(crate) fn second_order_delta(rows: &GridRows, b: &[f64]) -> Vec<f64> {
+    rows.second_order
+        .as_ref()
+        .map_or(Vec::new(), |p| (0..rows.intervals()).map(|k| p.delta(k, b[k], b[k + 1])).collect())
 }
 
 /// The grid built from the path ([`crate::path_grid`]), the path finite at every node.
@@ -214,6 +224,21 @@ fn grid(p: &Problem, st: &SolveSettings) -> Result<Vec<f64>, SolveError> {
     );
     path_finite_at(p, &s)?;
     Ok(s)
+}
+
+/// The exact time of the profile `(s, b, delta)` (s): [`traversal_time`] where `delta` is
+/// empty (constant `s̈` per interval), else the sum of the intervals' exact times with `s̈`
+/// linear ([`QuadraticInterval`]; `∞` where one cannot be traversed).
+pub fn profile_time(s: &[f64], b: &[f64], delta: &[f64]) -> f64 {
+    if delta.is_empty() {
+        return traversal_time(s, b);
+    }
+    (0..delta.len())
+        .map(|k| {
+            QuadraticInterval::new(s[k + 1] - s[k], b[k].max(0.0), b[k + 1].max(0.0), delta[k])
+                .map_or(f64::INFINITY, |q| q.duration())
+        })
+        .sum()
 }
 
 /// `T = Σ 2Δs_k / (√b_k + √b_{k+1})`, s.
