@@ -87,13 +87,13 @@ def test_integer_arguments_never_panic(n, result):
     line = pvc.Line([0.0, 0.0], [4.0, 1.0])
     model = pvc.LinearDynamics([1.0, 1.5], [0.5, 0.3], -1.0, 1.0)
     if n >= 2**31:
-        with pytest.raises(pvc.InputError, match="intervals: at most"):
+        with pytest.raises(pvc.InputError, match=r"`intervals`: is \d+; the limit is 20000"):
             pvc.solve(line, model, intervals=n)
     survives(lambda: pvc.solve(line, model, intervals=n if n < 2**31 else 20))
     if n < 2**31:  # a valid but huge dense check would really run
         survives(lambda: pvc.solve(line, model, intervals=20, dense_factor=n))
     else:
-        with pytest.raises(pvc.InputError, match="dense_factor: at most"):
+        with pytest.raises(pvc.InputError, match=r"`dense_factor`: is \d+; the limit is 10000"):
             pvc.solve(line, model, intervals=20, dense_factor=n)
     survives(lambda: pvc.solve(line, model, intervals=20, scp_max_iterations=n if n < 10**6 else 3))
     survives(lambda: pvc.Spline.fit_recording(np.random.default_rng(0).random((50, 2)), 0.5, max_knots=n, initial_segments=n))

@@ -100,3 +100,49 @@ def test_a_bad_problem_file_raises_with_its_location(tmp_path):
     p.write_text('[path]\nkind = "line"\nstart = [0.0]\nend = [1.0]\n[model]\nkind = "linear"\n')
     with pytest.raises(pvc.InputError, match=r"\[\[constraint\]\]"):
         pvc.load_problem(p)
+
+
+# (the file's table and key, the keyword and its value, what both say after the key): one
+# rule (pvc_opt::solve::rules) for the library, the problem file and the keywords
+SETTINGS = [
+    ("solver", "solver_tolerance", {"solver_tolerance": 5.0}, "5.0", "is 5; must be in (0, 1)"),
+    ("solver", "feasibility_tolerance", {"feasibility_tolerance": -1.0}, "-1.0", "is -1; must be > 0"),
+    ("solver", "scp_max_iterations", {"scp_max_iterations": 10001}, "10001", "is 10001; the limit is 10000"),
+    ("grid", "dense_factor", {"dense_factor": 0}, "0", "is 0; must be at least 1"),
+    ("grid.refinement", "max_rounds", {"refinement": {"max_rounds": 101}}, "101", "is 101; the limit is 100"),
+    ("smoothing", "time_slack", {"smoothing": 2.0}, "2.0", "is 2; must be in (0, 1] (at most T = 2·T*)"),
+]
+
+
+@pytest.mark.parametrize("table, key, keywords, value, words", SETTINGS)
+def test_a_bad_setting_gets_the_same_verdict_and_words_from_the_file_and_the_keyword(
+        tmp_path, table, key, keywords, value, words):
+    p = tmp_path / "p.toml"
+    good = ('[path]\nkind = "line"\nstart = [0.0, 0.0]\nend = [1.0, 1.0]\n\n'
+            '[[constraint]]\nkind = "velocity_limits"\nmax = [1.0, 1.0]\n')
+    p.write_text(good + f"[{table}]\n{key} = {value}\n")
+    with pytest.raises(pvc.PvcError) as info:
+        pvc.load_problem(p)
+    assert f"`{table}.{key}`: {words}" in str(info.value), str(info.value)
+    p.write_text(good)
+    problem = pvc.load_problem(p)
+    line, limits = pvc.Line([0.0, 0.0], [1.0, 1.0]), pvc.VelocityLimits([1.0, 1.0])
+    for call in (lambda: pvc.solve(line, limits, **keywords), lambda: pvc.solve(problem, **keywords)):
+        with pytest.raises(pvc.InputError) as info:
+            call()
+        assert str(info.value).endswith(f"`: {words}"), str(info.value)
+
+
+def test_one_interval_is_accepted_from_the_file_and_the_keyword(tmp_path):
+    p = tmp_path / "p.toml"
+    p.write_text('[path]\nkind = "line"\nstart = [0.0, 0.0]\nend = [1.0, 1.0]\n\n'
+                 '[[constraint]]\nkind = "velocity_limits"\nmax = [1.0, 1.0]\n'
+                 '[boundary]\nstart_speed = 0.5\nend_speed = 0.5\n[grid]\nintervals = 1\n')
+    problem = pvc.load_problem(p)
+    assert problem.intervals == 1
+    line, limits = pvc.Line([0.0, 0.0], [1.0, 1.0]), pvc.VelocityLimits([1.0, 1.0])
+    keyword = pvc.solve(line, limits, intervals=1, s_dot_start=0.5, s_dot_end=0.5, refinement=False)
+    from_file = pvc.solve(problem, refinement=False)
+    # one interval of s in [0, 1] between fixed speeds 0.5: T = 2·1 / (0.5 + 0.5)
+    assert keyword.intervals == from_file.intervals == 1
+    assert keyword.T == pytest.approx(2.0, rel=1e-12) and from_file.T == pytest.approx(2.0, rel=1e-12)

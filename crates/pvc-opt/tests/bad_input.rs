@@ -6,7 +6,7 @@ use std::sync::Arc;
 use pvc_opt::models::{AccelerationLimits, JointModels, LinearDynamics, RigidBody, RigidBodyDynamics, VelocityLimits};
 use pvc_opt::path::{FnPath, Line};
 use pvc_opt::rows::{RowKind, RowLabel};
-use pvc_opt::{solve, Backend, ModelError, Problem, SolveError, SolveSettings, SolveStatus};
+use pvc_opt::{solve, Backend, ModelError, Problem, SmoothingSettings, SolveError, SolveSettings, SolveStatus};
 
 fn line(q1: &[f64]) -> Arc<Line> {
     Arc::new(Line::new(&vec![0.0; q1.len()], q1).unwrap())
@@ -189,4 +189,22 @@ fn reachability_backend_takes_velocity_linear_terms_and_auto_follows_its_certifi
     let expected = if proven { pvc_opt::BackendUsed::Reachability } else { pvc_opt::BackendUsed::Scp };
     assert_eq!(auto.backend, expected);
     assert_eq!(auto.iterations.reach_fallback, !proven);
+}
+
+#[test]
+fn a_setting_outside_its_rule_is_refused_with_the_rules_words() {
+    use pvc_opt::solve::rules;
+    let p = Problem::new(line(&[1.0, 1.0])).with(two_axis());
+    let refused = |st: SolveSettings| solve(&p, &st).unwrap_err().to_string();
+    // a Clarabel tolerance of 1 or more is no tolerance (before: only finite and > 0)
+    let e = refused(SolveSettings { solver_tolerance: 5.0, ..settings(10) });
+    assert_eq!(e, format!("invalid setting solver_tolerance: is 5.0; must be {}", rules::SOLVER_TOLERANCE.range()));
+    assert_eq!(rules::SOLVER_TOLERANCE.range(), "in (0, 1)");
+    let smoothing = Some(SmoothingSettings { epsilon: 2.0, ..Default::default() });
+    let e = refused(SolveSettings { smoothing, ..settings(10) });
+    assert_eq!(e, "invalid setting smoothing.epsilon: is 2.0; must be in (0, 1] (at most T = 2·T*)");
+    let e = refused(SolveSettings { dense_factor: rules::MAX_DENSE_FACTOR + 1, ..settings(10) });
+    assert_eq!(e, "invalid setting dense_factor: is 10001; the limit is 10000");
+    let e = refused(SolveSettings { max_clarabel_iterations: 0, ..settings(10) });
+    assert_eq!(e, "invalid setting max_clarabel_iterations: is 0; must be at least 1");
 }

@@ -11,6 +11,7 @@ use pvc_core::path::PathEval;
 use pvc_opt::names::UnknownName;
 use pvc_opt::rows::{Constraint as RConstraint, RowLabel};
 use pvc_opt::solution::Solution;
+use pvc_opt::solve::rules;
 use pvc_opt::trajectory::{sample_profile, Trajectory as RTrajectory};
 use pvc_opt::{
     Backend, Problem as Problem_, RefinementOutcome, RefinementSettings, SmoothingSettings, SolveError as RSolveError,
@@ -20,7 +21,7 @@ use pvc_spec::Spec;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
-use crate::arrays::{count, require_finite, to_py1, to_py2, vector};
+use crate::arrays::{require_finite, to_py1, to_py2, vector};
 use crate::errors::{guarded, input_err, InfeasibleError, ModelError, SolveError};
 use crate::models::{Constraint, GridConstraint, JointModels};
 use crate::paths::{JointPath, Path};
@@ -63,15 +64,16 @@ impl Smoothing {
     ) -> PyResult<Self> {
         let d = SmoothingSettings::default();
         let max_iterations = match max_iterations {
-            Some(m) => count("max_iterations", m, 1)?,
+            Some(m) => count_setting(&rules::SMOOTHING_MAX_ITERATIONS, m)?,
             None => d.max_iterations,
         };
-        Ok(Smoothing(SmoothingSettings {
+        smoothing_checked(SmoothingSettings {
             epsilon: epsilon.unwrap_or(d.epsilon),
             weight_acceleration: weight_acceleration.unwrap_or(d.weight_acceleration),
             weight_input: weight_input.unwrap_or(d.weight_input),
             max_iterations,
-        }))
+        })
+        .map(Smoothing)
     }
     /// Allowed relative increase of the traversal time (default 0.02, the thesis's 2 %).
     #[getter]
@@ -112,7 +114,7 @@ fn smoothing_arg(obj: &Bound<'_, PyAny>) -> PyResult<Option<SmoothingSettings>> 
         return Ok(b.is_true().then(SmoothingSettings::default));
     }
     if let Ok(eps) = obj.extract::<f64>() {
-        return Ok(Some(SmoothingSettings { epsilon: eps, ..SmoothingSettings::default() }));
+        return smoothing_checked(SmoothingSettings { epsilon: eps, ..SmoothingSettings::default() }).map(Some);
     }
     Err(input_err("smoothing: expected None, a bool, a float (epsilon) or pvc.Smoothing(...)"))
 }
@@ -133,13 +135,14 @@ fn refinement_arg(obj: &Bound<'_, PyAny>) -> PyResult<Option<RefinementSettings>
         let key: String = k.extract()?;
         let bad = |what: &str| input_err(format!("refinement[{key:?}]: expected {what}"));
         match key.as_str() {
-            "target" => rf.target = v.extract().map_err(|_| bad("a number"))?,
+            "target" => rf.target = real_setting(&rules::REFINEMENT_TARGET, v.extract().map_err(|_| bad("a number"))?)?,
             "max_rounds" => {
-                rf.max_rounds = count("refinement max_rounds", v.extract().map_err(|_| bad("an integer"))?, 0)?
+                rf.max_rounds =
+                    count_setting(&rules::REFINEMENT_MAX_ROUNDS, v.extract().map_err(|_| bad("an integer"))?)?
             }
             "max_intervals" => {
-                rf.max_intervals =
-                    capped("refinement max_intervals", v.extract().map_err(|_| bad("an integer"))?, MAX_INTERVALS)?
+                let rule = rules::REFINEMENT_MAX_INTERVALS.capped(pvc_spec::settings::MAX_INTERVALS);
+                rf.max_intervals = count_setting(&rule, v.extract().map_err(|_| bad("an integer"))?)?
             }
             _ => return Err(input_err(format!("refinement: unknown key {key:?} (target, max_rounds, max_intervals)"))),
         }
@@ -207,15 +210,31 @@ fn grid_arg(obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
 /// Largest grid a solve accepts (pvc-spec's limit, the same as a problem file's).
 pub const MAX_INTERVALS: i64 = pvc_spec::settings::MAX_INTERVALS as i64;
 
-/// Largest `dense_factor` (pvc-spec's limit).
-pub const MAX_DENSE_FACTOR: i64 = pvc_spec::settings::MAX_DENSE_FACTOR as i64;
+/// A keyword that is a count, checked by its rule (the library's and a problem file's, in
+/// `pvc_opt::solve::rules`), named as the rule names it.
+fn count_setting(rule: &rules::Count, v: i64) -> PyResult<usize> {
+    let ck = pvc_spec::check::Checker::arguments();
+    ck.count_setting(rule.name, rule, v.into()).map_err(|e| input_err(e.to_string()))?;
+    // admitted: v ≥ rule.min ≥ 0 and v ≤ rule.max, a usize
+    Ok(v as usize)
+}
 
-/// A count in `1..=max`.
-fn capped(name: &str, v: i64, max: i64) -> PyResult<usize> {
-    if v > max {
-        return Err(input_err(format!("{name}: at most {max}, got {v}")));
+/// A real keyword, checked by its rule (see [`count_setting`]).
+fn real_setting(rule: &rules::Real, x: f64) -> PyResult<f64> {
+    let ck = pvc_spec::check::Checker::arguments();
+    ck.real_setting(rule.name, rule, x).map_err(|e| input_err(e.to_string()))?;
+    Ok(x)
+}
+
+/// Smoothing settings checked by their rules, each argument named.
+fn smoothing_checked(sm: SmoothingSettings) -> PyResult<SmoothingSettings> {
+    real_setting(&rules::SMOOTHING_EPSILON, sm.epsilon)?;
+    real_setting(&rules::SMOOTHING_WEIGHT_ACCELERATION, sm.weight_acceleration)?;
+    real_setting(&rules::SMOOTHING_WEIGHT_INPUT, sm.weight_input)?;
+    if sm.weight_acceleration + sm.weight_input == 0.0 {
+        return Err(input_err(format!("smoothing: {}", rules::SMOOTHING_WEIGHTS_BOTH_ZERO)));
     }
-    count(name, v, 1)
+    Ok(sm)
 }
 
 /// The keyword settings of `solve`; each left out (None) keeps the base settings: the
@@ -239,7 +258,7 @@ impl SettingArgs<'_, '_> {
     /// `base` with every given setting replaced.
     fn apply(&self, mut st: SolveSettings) -> PyResult<SolveSettings> {
         if let Some(n) = self.intervals {
-            st.intervals = capped("intervals", n, MAX_INTERVALS)?;
+            st.intervals = count_setting(&rules::INTERVALS.capped(pvc_spec::settings::MAX_INTERVALS), n)?;
         }
         if let Some(o) = self.smoothing.filter(|o| !o.is_none()) {
             st.smoothing = smoothing_arg(o)?;
@@ -251,19 +270,25 @@ impl SettingArgs<'_, '_> {
             st.backend = backend_arg(b)?;
         }
         if let Some(f) = self.dense_factor {
-            st.dense_factor = capped("dense_factor", f, MAX_DENSE_FACTOR)?;
+            st.dense_factor = count_setting(&rules::DENSE_FACTOR, f)?;
         }
-        st.scp_tolerance = self.scp_tolerance.unwrap_or(st.scp_tolerance);
+        if let Some(x) = self.scp_tolerance {
+            st.scp_tolerance = real_setting(&rules::SCP_TOLERANCE, x)?;
+        }
         if let Some(n) = self.scp_max_iterations {
-            st.scp_max_iterations = count("scp_max_iterations", n, 1)?;
+            st.scp_max_iterations = count_setting(&rules::SCP_MAX_ITERATIONS, n)?;
         }
         if let Some(n) = self.max_clarabel_iterations {
-            st.max_clarabel_iterations = u32::try_from(count("max_clarabel_iterations", n, 1)?)
-                .map_err(|_| input_err("max_clarabel_iterations: too large"))?;
+            // the rule's limit (100 000) fits a u32
+            st.max_clarabel_iterations = count_setting(&rules::MAX_CLARABEL_ITERATIONS, n)? as u32;
         }
-        st.solver_tolerance = self.solver_tolerance.unwrap_or(st.solver_tolerance);
+        if let Some(x) = self.solver_tolerance {
+            st.solver_tolerance = real_setting(&rules::SOLVER_TOLERANCE, x)?;
+        }
         st.accept_almost_solved = self.accept_almost_solved.unwrap_or(st.accept_almost_solved);
-        st.feasibility_tolerance = self.feasibility_tolerance.unwrap_or(st.feasibility_tolerance);
+        if let Some(x) = self.feasibility_tolerance {
+            st.feasibility_tolerance = real_setting(&rules::FEASIBILITY_TOLERANCE, x)?;
+        }
         st.error_estimate = self.error_estimate.unwrap_or(st.error_estimate);
         Ok(st)
     }
@@ -313,7 +338,7 @@ pub fn solve(
     use crate::arrays::arg;
     let (number, integer, flag) = ("a number", "an integer", "True or False");
     let args = SettingArgs {
-        intervals: arg(intervals, "intervals", "an integer ≥ 2")?,
+        intervals: arg(intervals, "intervals", integer)?,
         smoothing,
         refinement,
         backend: arg(backend, "backend", "a string (\"auto\", \"socp\", \"reachability\")")?,

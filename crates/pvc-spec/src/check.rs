@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use pvc_io::Num;
+use pvc_opt::solve::rules;
 
 use crate::error::SpecError;
 use crate::locate::{closest, Locator};
@@ -145,13 +146,21 @@ impl<'a> Checker<'a> {
 
     /// A count in `min..=max` (`max` a limit: the message names it as such).
     pub fn count(&self, key: &str, x: usize, min: usize, max: usize) -> Result<(), SpecError> {
-        if x < min {
-            return Err(self.error(key, format!("is {x}; must be at least {min}")));
-        }
-        if x > max {
-            return Err(self.error(key, format!("is {x}; the limit is {max}")));
-        }
-        Ok(())
+        self.refused(key, rules::count_refusal(x as i128, min, max))
+    }
+
+    /// A solver setting that is a count, by its rule in pvc-opt (what the library checks).
+    pub fn count_setting(&self, key: &str, rule: &rules::Count, n: i128) -> Result<(), SpecError> {
+        self.refused(key, rule.refusal(n))
+    }
+
+    /// A real solver setting, by its rule in pvc-opt (what the library checks).
+    pub fn real_setting(&self, key: &str, rule: &rules::Real, x: f64) -> Result<(), SpecError> {
+        self.scalar(key, x, |x| rule.admits(x), &rule.range())
+    }
+
+    fn refused(&self, key: &str, why: Option<String>) -> Result<(), SpecError> {
+        why.map_or(Ok(()), |m| Err(self.error(key, m)))
     }
 
     /// Lower and upper limits per joint, `min < max`; `min` defaults to `−max`.

@@ -128,7 +128,7 @@ impl Spec {
 
     /// Replaces `grid.intervals` (the CLI's `--intervals`), checked as the key is.
     pub fn set_intervals(&mut self, n: usize) -> Result<(), SpecError> {
-        Checker::new(&self.locator).count("grid.intervals", n, 2, settings::MAX_INTERVALS)?;
+        settings::intervals(&Checker::new(&self.locator), "grid.intervals", n)?;
         self.settings.intervals = n;
         Ok(())
     }

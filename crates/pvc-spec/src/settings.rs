@@ -1,7 +1,9 @@
 //! `[grid]`, `[solver]` and `[smoothing]` lowered into pvc-opt's `SolveSettings`: every key
 //! left out keeps `SolveSettings::default()` (and `SmoothingSettings::default()`,
-//! `RefinementSettings::default()`), so a default exists only there.
+//! `RefinementSettings::default()`), so a default exists only there; every key is checked by
+//! its rule in `pvc_opt::solve::rules` (the library's), within the limits of pvc-io.
 
+use pvc_opt::solve::rules;
 use pvc_opt::{RefinementSettings, SmoothingSettings, SolveSettings};
 
 use crate::check::Checker;
@@ -12,8 +14,9 @@ use crate::schema::{GridSpec, RefinementSpec, SmoothingSpec, SolverSpec};
 /// documented limit (docs/robustness.md has the measurement behind it).
 pub use pvc_io::limits::MAX_INTERVALS;
 
-/// Largest `dense_factor` (the check evaluates every row `N × dense_factor` times).
-pub const MAX_DENSE_FACTOR: usize = 10_000;
+/// Largest `dense_factor` (the check evaluates every row `N × dense_factor` times): the
+/// library's rule, the same in every face.
+pub use rules::MAX_DENSE_FACTOR;
 
 /// The solver settings of a problem.
 pub fn solve_settings(
@@ -24,14 +27,14 @@ pub fn solve_settings(
 ) -> Result<SolveSettings, SpecError> {
     let mut s = SolveSettings::default();
     if let Some(n) = grid.intervals {
-        ck.count("grid.intervals", n, 2, MAX_INTERVALS)?;
+        intervals(ck, "grid.intervals", n)?;
         s.intervals = n;
     }
     if let Some(b) = grid.backend {
         s.backend = b;
     }
     if let Some(f) = grid.dense_factor {
-        ck.count("grid.dense_factor", f, 1, MAX_DENSE_FACTOR)?;
+        ck.count_setting("grid.dense_factor", &rules::DENSE_FACTOR, f as i128)?;
         s.dense_factor = f;
     }
     s.refinement = match &grid.refinement {
@@ -40,15 +43,16 @@ pub fn solve_settings(
         Some(RefinementSpec::Settings(t)) => {
             let mut r = RefinementSettings::default();
             if let Some(x) = t.target {
-                ck.scalar("grid.refinement.target", x, |x| x > 0.0, "> 0")?;
+                ck.real_setting("grid.refinement.target", &rules::REFINEMENT_TARGET, x)?;
                 r.target = x;
             }
             if let Some(x) = t.max_rounds {
-                ck.count("grid.refinement.max_rounds", x, 0, 100)?;
+                ck.count_setting("grid.refinement.max_rounds", &rules::REFINEMENT_MAX_ROUNDS, x as i128)?;
                 r.max_rounds = x;
             }
             if let Some(x) = t.max_intervals {
-                ck.count("grid.refinement.max_intervals", x, 2, MAX_INTERVALS)?;
+                let rule = rules::REFINEMENT_MAX_INTERVALS.capped(MAX_INTERVALS);
+                ck.count_setting("grid.refinement.max_intervals", &rule, x as i128)?;
                 r.max_intervals = x;
             }
             Some(r)
@@ -66,26 +70,26 @@ pub fn solve_settings(
 
 fn solver_keys(solver: &SolverSpec, s: &mut SolveSettings, ck: &Checker<'_>) -> Result<(), SpecError> {
     if let Some(x) = solver.scp_tolerance {
-        ck.scalar("solver.scp_tolerance", x, |x| x > 0.0 && x < 1.0, "in (0, 1)")?;
+        ck.real_setting("solver.scp_tolerance", &rules::SCP_TOLERANCE, x)?;
         s.scp_tolerance = x;
     }
     if let Some(x) = solver.scp_max_iterations {
-        ck.count("solver.scp_max_iterations", x, 1, 10_000)?;
+        ck.count_setting("solver.scp_max_iterations", &rules::SCP_MAX_ITERATIONS, x as i128)?;
         s.scp_max_iterations = x;
     }
     if let Some(x) = solver.max_clarabel_iterations {
-        ck.count("solver.max_clarabel_iterations", x as usize, 1, 100_000)?;
+        ck.count_setting("solver.max_clarabel_iterations", &rules::MAX_CLARABEL_ITERATIONS, x.into())?;
         s.max_clarabel_iterations = x;
     }
     if let Some(x) = solver.solver_tolerance {
-        ck.scalar("solver.solver_tolerance", x, |x| x > 0.0 && x < 1.0, "in (0, 1)")?;
+        ck.real_setting("solver.solver_tolerance", &rules::SOLVER_TOLERANCE, x)?;
         s.solver_tolerance = x;
     }
     if let Some(x) = solver.accept_almost_solved {
         s.accept_almost_solved = x;
     }
     if let Some(x) = solver.feasibility_tolerance {
-        ck.scalar("solver.feasibility_tolerance", x, |x| x > 0.0, "> 0")?;
+        ck.real_setting("solver.feasibility_tolerance", &rules::FEASIBILITY_TOLERANCE, x)?;
         s.feasibility_tolerance = x;
     }
     Ok(())
@@ -94,21 +98,30 @@ fn solver_keys(solver: &SolverSpec, s: &mut SolveSettings, ck: &Checker<'_>) -> 
 fn smoothing_settings(sm: &SmoothingSpec, ck: &Checker<'_>) -> Result<SmoothingSettings, SpecError> {
     let mut out = SmoothingSettings::default();
     if let Some(x) = sm.time_slack {
-        // T ≤ (1 + slack)·T*: more than doubling the time is not smoothing a minimum-time profile
-        ck.scalar("smoothing.time_slack", x, |x| x > 0.0 && x <= 1.0, "in (0, 1] (at most T = 2·T*)")?;
+        ck.real_setting("smoothing.time_slack", &rules::SMOOTHING_EPSILON, x)?;
         out.epsilon = x;
     }
     if let Some(x) = sm.weight_acceleration {
-        ck.scalar("smoothing.weight_acceleration", x, |x| x >= 0.0, "≥ 0")?;
+        ck.real_setting("smoothing.weight_acceleration", &rules::SMOOTHING_WEIGHT_ACCELERATION, x)?;
         out.weight_acceleration = x;
     }
     if let Some(x) = sm.weight_input {
-        ck.scalar("smoothing.weight_input", x, |x| x >= 0.0, "≥ 0")?;
+        ck.real_setting("smoothing.weight_input", &rules::SMOOTHING_WEIGHT_INPUT, x)?;
         out.weight_input = x;
     }
     if let Some(x) = sm.max_iterations {
-        ck.count("smoothing.max_iterations", x, 1, 1000)?;
+        ck.count_setting("smoothing.max_iterations", &rules::SMOOTHING_MAX_ITERATIONS, x as i128)?;
         out.max_iterations = x;
     }
+    if out.weight_acceleration + out.weight_input == 0.0 {
+        let key = if sm.weight_input.is_some() { "smoothing.weight_input" } else { "smoothing.weight_acceleration" };
+        return Err(ck.error(key, rules::SMOOTHING_WEIGHTS_BOTH_ZERO));
+    }
     Ok(out)
+}
+
+/// `grid.intervals` (or `--intervals`): the library's rule, within [`MAX_INTERVALS`], checked
+/// before the grid is allocated.
+pub fn intervals(ck: &Checker<'_>, key: &str, n: usize) -> Result<(), SpecError> {
+    ck.count_setting(key, &rules::INTERVALS.capped(MAX_INTERVALS), n as i128)
 }

@@ -91,3 +91,55 @@ fn an_interval_count_beyond_the_documented_limit_is_refused_before_any_allocatio
     let e = error(&text);
     assert!(e.contains("`grid.intervals`: is 100000000; the limit is 20000"), "{e}");
 }
+
+/// A setting in a problem file and the same value handed to the library: `(table, key, value,
+/// the library's setting, the words of the rule)`.
+type SettingCase = (&'static str, &'static str, &'static str, fn(&mut pvc_opt::SolveSettings), &'static str);
+
+const SETTING_CASES: [SettingCase; 8] = [
+    ("solver", "solver_tolerance", "5.0", |s| s.solver_tolerance = 5.0, "must be in (0, 1)"),
+    ("solver", "scp_tolerance", "1.0", |s| s.scp_tolerance = 1.0, "must be in (0, 1)"),
+    ("solver", "feasibility_tolerance", "-1.0", |s| s.feasibility_tolerance = -1.0, "must be > 0"),
+    ("solver", "scp_max_iterations", "10001", |s| s.scp_max_iterations = 10_001, "is 10001; the limit is 10000"),
+    ("grid", "dense_factor", "0", |s| s.dense_factor = 0, "is 0; must be at least 1"),
+    ("grid.refinement", "max_rounds", "101", |s| s.refinement.as_mut().unwrap().max_rounds = 101, "the limit is 100"),
+    ("smoothing", "time_slack", "2.0", |s| s.smoothing = Some(eps(2.0)), "must be in (0, 1] (at most T = 2·T*)"),
+    ("smoothing", "weight_input", "-1.0", |s| s.smoothing = Some(weight_input(-1.0)), "must be ≥ 0"),
+];
+
+fn eps(epsilon: f64) -> pvc_opt::SmoothingSettings {
+    pvc_opt::SmoothingSettings { epsilon, ..Default::default() }
+}
+
+fn weight_input(weight_input: f64) -> pvc_opt::SmoothingSettings {
+    pvc_opt::SmoothingSettings { weight_input, ..Default::default() }
+}
+
+const VELOCITY: &str = "[[constraint]]\nkind = \"velocity_limits\"\nmax = [1.0, 1.0]\n";
+
+#[test]
+fn a_bad_setting_gets_the_same_verdict_and_range_in_the_file_and_the_library() {
+    let good = Spec::parse(&format!("{LINE}{VELOCITY}"), Path::new("p.toml")).unwrap();
+    for (table, key, value, set, words) in SETTING_CASES {
+        let e = error(&format!("{LINE}{VELOCITY}[{table}]\n{key} = {value}\n"));
+        let dotted = format!("`{table}.{key}`");
+        assert!(e.starts_with("p.toml:") && e.contains(&dotted) && e.contains(words), "{e}");
+        let mut st = good.settings;
+        set(&mut st);
+        let lib = pvc_opt::solve(&good.problem, &st).unwrap_err();
+        assert!(matches!(lib, pvc_opt::SolveError::InvalidSettings { .. }), "{key}: {lib:?}");
+        assert!(lib.to_string().contains(words), "{lib}");
+    }
+}
+
+#[test]
+fn one_interval_is_accepted_by_the_file_as_by_the_library() {
+    // `intervals` is the least N (the grid built from the path may have more); from a moving
+    // start one interval is a profile
+    let text = format!("{LINE}{VELOCITY}[boundary]\nstart_speed = 0.2\nend_speed = 0.2\n[grid]\nintervals = 1\n");
+    let spec = Spec::parse(&text, Path::new("p.toml")).unwrap();
+    assert_eq!(spec.settings.intervals, 1);
+    assert!(spec.solve().unwrap().traversal_time.is_finite());
+    let e = error(&format!("{LINE}{VELOCITY}[grid]\nintervals = 0\n"));
+    assert!(e.contains("`grid.intervals`: is 0; must be at least 1"), "{e}");
+}

@@ -9,10 +9,11 @@
 //! the finer, non-uniform grid ([`crate::grid`]; the solution's `refinement` says what was
 //! done and whether the target was met); last, `T`'s discretisation error is estimated from
 //! the nested grid with every other node removed (`error_estimate.rs`,
-//! [`Solution::t_error_estimate`]). Files: `settings.rs`, `validate.rs` (settings, problem,
-//! grid, rows), `precheck.rs` (located infeasibilities), `time_optimal.rs` (backend choice, the
-//! SCP loop), `smoothing.rs`, `assemble.rs` (the checked [`Solution`]); `socp.rs` (the conic
-//! program), `scp.rs` (convex restrictions), `smooth.rs` (second-stage objective), `check.rs`.
+//! [`Solution::t_error_estimate`]). Files: `settings.rs`, `rules.rs` (every setting's range,
+//! shared with the problem format and Python), `validate.rs` (settings, problem, grid, rows),
+//! `precheck.rs` (located infeasibilities), `time_optimal.rs` (backend choice, the SCP loop),
+//! `smoothing.rs`, `assemble.rs` (the checked [`Solution`]); `socp.rs` (the conic program),
+//! `scp.rs` (convex restrictions), `smooth.rs` (second-stage objective), `check.rs`.
 //!
 //! ## The SOCP (Verscheure et al. 2009), lean
 //!
@@ -43,6 +44,7 @@
 mod assemble;
 mod error_estimate;
 mod precheck;
+pub mod rules;
 mod settings;
 mod smoothing;
 mod time_optimal;

@@ -1,55 +1,49 @@
 //! Checks before any solve: the settings, the problem (models, dimensions, boundary speeds),
 //! a user's grid, the path and the rows, each error naming what and where.
 
-use super::SolveSettings;
+use super::{rules, SolveSettings};
 use crate::error::SolveError;
 use crate::problem::Problem;
 use crate::rows::GridRows;
 
 pub(super) fn validate_settings(st: &SolveSettings) -> Result<(), SolveError> {
-    let bad = |name: &'static str, reason: &str| Err(SolveError::InvalidSettings { name, reason: reason.into() });
-    if st.intervals < 1 {
-        return bad("intervals", "must be ≥ 1");
-    }
-    if st.intervals > (u32::MAX as usize) / 64 {
-        return bad("intervals", "too large");
-    }
-    if st.dense_factor < 1 {
-        return bad("dense_factor", "must be ≥ 1");
-    }
-    // a relative accuracy in T: 1 or more would accept any profile (SolveSettings::accepted_gap)
-    if !(st.scp_tolerance > 0.0 && st.scp_tolerance < 1.0) {
-        return bad("scp_tolerance", "must be in (0, 1)");
-    }
-    for (name, v) in [("solver_tolerance", st.solver_tolerance), ("feasibility_tolerance", st.feasibility_tolerance)] {
-        if !(v.is_finite() && v > 0.0) {
-            return bad(name, "must be finite and > 0");
-        }
-    }
-    if st.scp_max_iterations < 1 || st.max_clarabel_iterations < 1 {
-        return bad("scp_max_iterations / max_clarabel_iterations", "must be ≥ 1");
-    }
+    count(&rules::INTERVALS, st.intervals)?;
+    count(&rules::DENSE_FACTOR, st.dense_factor)?;
+    real(&rules::SCP_TOLERANCE, st.scp_tolerance)?;
+    real(&rules::SOLVER_TOLERANCE, st.solver_tolerance)?;
+    real(&rules::FEASIBILITY_TOLERANCE, st.feasibility_tolerance)?;
+    count(&rules::SCP_MAX_ITERATIONS, st.scp_max_iterations)?;
+    count(&rules::MAX_CLARABEL_ITERATIONS, st.max_clarabel_iterations as usize)?;
     if let Some(rf) = st.refinement {
-        if !(rf.target.is_finite() && rf.target > 0.0) {
-            return bad("refinement.target", "must be finite and > 0");
-        }
-        if rf.max_intervals > (u32::MAX as usize) / 64 {
-            return bad("refinement.max_intervals", "too large");
-        }
+        real(&rules::REFINEMENT_TARGET, rf.target)?;
+        count(&rules::REFINEMENT_MAX_ROUNDS, rf.max_rounds)?;
+        count(&rules::REFINEMENT_MAX_INTERVALS, rf.max_intervals)?;
     }
     if let Some(sm) = st.smoothing {
-        if !(sm.epsilon.is_finite() && sm.epsilon > 0.0) {
-            return bad("smoothing.epsilon", "must be finite and > 0");
+        real(&rules::SMOOTHING_EPSILON, sm.epsilon)?;
+        real(&rules::SMOOTHING_WEIGHT_ACCELERATION, sm.weight_acceleration)?;
+        real(&rules::SMOOTHING_WEIGHT_INPUT, sm.weight_input)?;
+        if sm.weight_acceleration + sm.weight_input == 0.0 {
+            let reason = rules::SMOOTHING_WEIGHTS_BOTH_ZERO.into();
+            return Err(SolveError::InvalidSettings { name: "smoothing weights", reason });
         }
-        let w_ok = |w: f64| w.is_finite() && w >= 0.0;
-        if !w_ok(sm.weight_acceleration) || !w_ok(sm.weight_input) || sm.weight_acceleration + sm.weight_input == 0.0 {
-            return bad("smoothing weights", "must be finite, ≥ 0 and not both 0");
-        }
-        if sm.max_iterations < 1 {
-            return bad("smoothing.max_iterations", "must be ≥ 1");
-        }
+        count(&rules::SMOOTHING_MAX_ITERATIONS, sm.max_iterations)?;
     }
     Ok(())
+}
+
+fn real(rule: &rules::Real, x: f64) -> Result<(), SolveError> {
+    if rule.admits(x) {
+        return Ok(());
+    }
+    Err(SolveError::InvalidSettings { name: rule.name, reason: format!("is {x:?}; must be {}", rule.range()) })
+}
+
+fn count(rule: &rules::Count, n: usize) -> Result<(), SolveError> {
+    match rule.refusal(n as i128) {
+        Some(reason) => Err(SolveError::InvalidSettings { name: rule.name, reason }),
+        None => Ok(()),
+    }
 }
 
 /// Model errors, dimensions, boundary speeds; returns `(b_0, b_N)`.
