@@ -1085,7 +1085,10 @@ for key, value, words, codes in [
     ("constraint[2]", {"kind": "velocity_limits", "max": [1.0, -1.0]}, ("constraint[2].max", "q2"), (2,)),
     ("constraint[1].input_min", [-1.0, 2.0], ("constraint[1].input", "q2"), (2,)),
     ("constraint[1].mass", [[1.0, 0.0], [0.0, -1.5]], ("constraint[1].mass",), (2,)),
-    ("grid.intervals", 1, ("grid.intervals",), (2,)),
+    ("grid.intervals", 0, ("grid.intervals", "must be at least 1"), (2,)),
+    # 1 is the library's least `intervals` (the knots alone); a straight line from rest to
+    # rest then has one interval, which never moves: the solve says so
+    ("grid.intervals", 1, ("intervals", "rest to rest needs at least 2 intervals"), (3,)),
     ("solver.scp_tolerance", 1.0, ("solver.scp_tolerance", "(0, 1)"), (2,)),
     ("solver.scp_tolerance", float("nan"), ("solver.scp_tolerance",), (2,)),
     ("solver.scp_tolerance", 1e308, ("solver.scp_tolerance", "(0, 1)"), (2,)),

@@ -405,7 +405,8 @@ def solve(
     (``Result.t_error_estimate``; default True, ``grid.error_estimate``).
 
     Releases the GIL while it runs. Raises InfeasibleError (where and which joint),
-    ModelError (joint counts), SolveError (settings, solver status), InputError."""
+    ModelError (joint counts), SolveError (solver status), InputError (a keyword of the wrong
+    type or outside its range, the range of the problem file's key, docs/problem-format.md)."""
 
 class Problem:
     """A problem file read, validated and lowered by the library (docs/problem-format.md):
