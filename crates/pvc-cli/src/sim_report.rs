@@ -72,7 +72,8 @@ pub fn summary_text(spec: &pvc_spec::Spec, run: &Run) -> String {
         m.nominal_traversal_time,
         m.steps
     );
-    out += &format!("max joint error {:.3e} rad (q{})", m.max_joint_error, m.max_joint_error_joint + 1);
+    // the summary numbers the joint 1-based already
+    out += &format!("max joint error {:.3e} rad (q{})", m.max_joint_error, m.max_joint_error_joint);
     if let Some(e) = m.max_tcp_error {
         out += &format!("   max TCP error {:.3} mm", e * 1e3);
     }

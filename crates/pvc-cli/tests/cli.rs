@@ -177,6 +177,23 @@ fn thesis_2axis_simulation_follows_the_profile_and_writes_every_output() {
 }
 
 #[test]
+fn the_simulation_summary_names_the_joint_of_the_largest_error_as_the_json_does() {
+    let run = |json: bool| {
+        let mut c = cli();
+        c.arg("simulate").arg(repo().join("examples/01_thesis_2axis.toml")).args(["--intervals", "60"]);
+        if json {
+            c.arg("--json");
+        }
+        String::from_utf8_lossy(&c.assert().success().get_output().stdout).into_owned()
+    };
+    let joint = serde_json::from_str::<serde_json::Value>(&run(true)).unwrap()["max_joint_error_joint"].as_u64().unwrap();
+    let text = run(false);
+    // 1-based in both, one of the example's 2 joints (the text once said q3)
+    assert!((1..=2).contains(&joint), "{joint}");
+    assert!(text.contains(&format!(" rad (q{joint})")), "{text}");
+}
+
+#[test]
 fn irb140_example_solves_and_simulates_from_its_result_file() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
