@@ -8,6 +8,7 @@ use std::path::Path;
 use pvc_opt::rows::{RowKind, RowLabel};
 use pvc_opt::solution::Solution;
 use pvc_opt::trajectory::TimeLaw;
+use pvc_opt::Discretisation;
 use serde::{Deserialize, Serialize};
 
 use crate::error::CliError;
@@ -78,8 +79,16 @@ pub struct ResultFile {
     pub v1: Vec<f64>,
     /// `v2 = s̈` at the nodes (1/s²).
     pub v2: Vec<f64>,
-    /// `a = s̈` per interval (1/s²), N values.
+    /// `a = s̈` per interval (1/s²), N values (its mean with the second-order discretisation).
     pub a: Vec<f64>,
+    /// The discretisation solved (`first_order`, `second_order`). Absent in result files of
+    /// older versions (first order).
+    #[serde(default)]
+    pub discretisation: Discretisation,
+    /// With `second_order`: the change of `s̈` across each interval (1/s², N values; `s̈ =
+    /// a_k + (t − ½) δ_k` at the fraction `t` of interval `k`). Absent with `first_order`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub delta: Vec<f64>,
     /// Joints (1-based) of the columns of `tau`.
     pub tau_joints: Vec<usize>,
     /// Inputs at the nodes, one row per node (model input unit).
@@ -141,6 +150,7 @@ pub fn units(input_unit: &str) -> BTreeMap<String, String> {
         ("v1", "1/s"),
         ("v2", "1/s^2"),
         ("a", "1/s^2"),
+        ("delta", "1/s^2"),
         ("tau", input_unit),
         ("tau_normalized", "1"),
         ("check", "relative to the bound"),
@@ -181,6 +191,8 @@ impl ResultFile {
             v1: sol.v1.clone(),
             v2: sol.v2.clone(),
             a: sol.a.clone(),
+            discretisation: sol.discretisation,
+            delta: sol.delta.clone(),
             tau_joints: sol.tau_joints.iter().map(|j| j + 1).collect(),
             tau: rows(&sol.tau, nj),
             tau_normalized: rows(&sol.tau_normalized, nj),
@@ -190,7 +202,9 @@ impl ResultFile {
 
     /// The nominal time at each node (s), pvc-opt's `TimeLaw` of the tables.
     pub fn node_times(&self) -> Vec<f64> {
-        TimeLaw::new(&self.s, &self.b).map(|l| l.node_times().to_vec()).unwrap_or_else(|_| vec![0.0; self.s.len()])
+        TimeLaw::with_delta(&self.s, &self.b, &self.delta)
+            .map(|l| l.node_times().to_vec())
+            .unwrap_or_else(|_| vec![0.0; self.s.len()])
     }
 
     /// The flat (row-major) inputs and their normalised values, as a solution holds them.
@@ -213,8 +227,8 @@ impl ResultFile {
         if let Err(e) = pvc_core::profile::Profile::new(&r.s, &r.v1, &r.v2) {
             return Err(bad(pvc_spec::simulate::profile_message(e)));
         }
-        if let Err(e) = TimeLaw::new(&r.s, &r.b) {
-            return Err(bad(format!("profile tables s, b are not usable: {e}")));
+        if let Err(e) = TimeLaw::with_delta(&r.s, &r.b, &r.delta) {
+            return Err(bad(format!("profile tables s, b, delta are not usable: {e}")));
         }
         if !(r.traversal_time.is_finite() && r.traversal_time > 0.0) {
             let t = pvc_io::Num(r.traversal_time);
@@ -280,12 +294,9 @@ fn v2_mismatch(r: &ResultFile) -> Option<String> {
     let n = r.s.len().checked_sub(1).filter(|&n| n > 0 && r.b.len() == n + 1 && r.v2.len() == n + 1)?;
     let a: Vec<f64> = (0..n).map(|k| (r.b[k + 1] - r.b[k]) / (2.0 * (r.s[k + 1] - r.s[k]))).collect();
     let scale = a.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let expected = pvc_opt::solution::node_accelerations(&a, &r.delta);
     (0..=n).find_map(|k| {
-        let expected = match k {
-            0 => a[0],
-            k if k == n => a[n - 1],
-            k => 0.5 * (a[k - 1] + a[k]),
-        };
+        let expected = expected[k];
         let off = (r.v2[k] - expected).abs();
         (off.is_nan() || off > 1e-6 * scale + 1e-12).then(|| {
             let (given, want, s) = (pvc_io::Num(r.v2[k]), pvc_io::Num(expected), pvc_io::Num(r.s[k]));

@@ -119,6 +119,7 @@ fn simulate(spec: &Spec, setup: &SimSetup, r: &ResultFile, mcap: Option<&Path>, 
     let nominal = Nominal {
         s: &r.s,
         b: &r.b,
+        delta: &r.delta,
         v1: &r.v1,
         v2: &r.v2,
         tau: &tau,

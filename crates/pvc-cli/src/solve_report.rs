@@ -106,8 +106,13 @@ fn binding_text(r: &ResultFile) -> String {
 pub fn summary_text(spec: &Spec, r: &ResultFile) -> String {
     let mut out = header_line(spec);
     out += &format!(
-        "T = {:.4} s (time-optimal {:.4} s)   grid N = {}   status {} ({})\n",
-        r.traversal_time, r.time_optimal, r.intervals, r.status, r.backend
+        "T = {:.4} s (time-optimal {:.4} s)   grid N = {}{}   status {} ({})\n",
+        r.traversal_time,
+        r.time_optimal,
+        r.intervals,
+        if r.discretisation == pvc_opt::Discretisation::SecondOrder { " (second order)" } else { "" },
+        r.status,
+        r.backend
     );
     if let Some(e) = r.t_error_estimate {
         out += &format!("discretisation error of T* ≈ {e:+.2e} s (nested grid with every other node removed)\n");
@@ -175,6 +180,7 @@ pub fn summary_json(spec: &Spec, r: &ResultFile) -> serde_json::Value {
         "t_error_estimate": r.t_error_estimate,
         "optimality": r.optimality,
         "intervals": r.intervals,
+        "discretisation": r.discretisation,
         "status": r.status,
         "backend": r.backend,
         "scp_iterations": r.scp_iterations,

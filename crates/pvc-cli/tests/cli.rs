@@ -186,7 +186,8 @@ fn the_simulation_summary_names_the_joint_of_the_largest_error_as_the_json_does(
         }
         String::from_utf8_lossy(&c.assert().success().get_output().stdout).into_owned()
     };
-    let joint = serde_json::from_str::<serde_json::Value>(&run(true)).unwrap()["max_joint_error_joint"].as_u64().unwrap();
+    let joint =
+        serde_json::from_str::<serde_json::Value>(&run(true)).unwrap()["max_joint_error_joint"].as_u64().unwrap();
     let text = run(false);
     // 1-based in both, one of the example's 2 joints (the text once said q3)
     assert!((1..=2).contains(&joint), "{joint}");

@@ -56,6 +56,7 @@ fn a_cli_plan_followed_reproduces_cli_simulate_bit_for_bit() {
     let nominal = Nominal {
         s: &s,
         b: &b,
+        delta: &[],
         v1: &v1,
         v2: &v2,
         tau: &[],

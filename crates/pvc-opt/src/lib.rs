@@ -54,4 +54,4 @@ pub use error::{ModelError, SolveError};
 pub use grid::{RefinementOutcome, RefinementReport, RefinementSettings};
 pub use problem::Problem;
 pub use solution::{BackendUsed, ConstraintCheck, Optimality, Solution, SolveStatus, SolverIterations};
-pub use solve::{solve, solve_on_grid, Backend, SmoothingSettings, SolveSettings};
+pub use solve::{solve, solve_on_grid, Backend, Discretisation, SmoothingSettings, SolveSettings};

@@ -8,9 +8,11 @@ pub use pvc_core::names::UnknownName;
 
 use crate::path::{Boundary, Parametrisation};
 use crate::rows::RowKind;
+use crate::solve::Discretisation;
 use crate::{Backend, BackendUsed, RefinementOutcome, SolveStatus};
 
 names!(Backend, "backend", Auto => "auto", Socp => "socp", Reachability => "reachability");
+names!(Discretisation, "discretisation", FirstOrder => "first_order", SecondOrder => "second_order");
 names!(BackendUsed, "backend", Socp => "socp", Scp => "scp", Reachability => "reachability");
 names!(RowKind, "row kind",
     Input => "input",

@@ -159,6 +159,9 @@ pub struct Solution {
     /// interval `k` and `b` quadratic (crate::second_order). Empty: `s̈ = a_k` constant.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub delta: Vec<f64>,
+    /// The discretisation solved (`SolveSettings::discretisation`).
+    #[serde(default)]
+    pub discretisation: crate::solve::Discretisation,
     /// `v2 = s̈` as a node table for the PVC (1/s², N+1 values): the mean of the two adjacent
     /// intervals' `s̈` at interior nodes, the end interval's at `s_0` and `s_N`.
     pub v2: Vec<f64>,
@@ -235,4 +238,20 @@ impl Solution {
         }
         (ra, rt)
     }
+}
+
+/// `s̈` at the nodes for the PVC's table: the end interval's at `s_0` and `s_N`, the mean of
+/// the two adjacent intervals' at an interior node (each interval's value at that node:
+/// `a_k ∓ δ_k/2` with the second-order discretisation, `delta` empty: `a_k`).
+pub fn node_accelerations(a: &[f64], delta: &[f64]) -> Vec<f64> {
+    let n = a.len();
+    let half = |k: usize| delta.get(k).map_or(0.0, |d| 0.5 * d);
+    let (start, end) = (|k: usize| a[k] - half(k), |k: usize| a[k] + half(k));
+    (0..=n)
+        .map(|k| match k {
+            0 => start(0),
+            x if x == n => end(n - 1),
+            _ => 0.5 * (end(k - 1) + start(k)),
+        })
+        .collect()
 }

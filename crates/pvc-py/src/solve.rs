@@ -12,10 +12,10 @@ use pvc_opt::names::UnknownName;
 use pvc_opt::rows::{Constraint as RConstraint, RowLabel};
 use pvc_opt::solution::Solution;
 use pvc_opt::solve::rules;
-use pvc_opt::trajectory::{sample_profile, Trajectory as RTrajectory};
+use pvc_opt::trajectory::{sample_law, TimeLaw, Trajectory as RTrajectory};
 use pvc_opt::{
-    Backend, Problem as Problem_, RefinementOutcome, RefinementSettings, SmoothingSettings, SolveError as RSolveError,
-    SolveSettings, SolveStatus,
+    Backend, Discretisation, Problem as Problem_, RefinementOutcome, RefinementSettings, SmoothingSettings,
+    SolveError as RSolveError, SolveSettings, SolveStatus,
 };
 use pvc_spec::Spec;
 use pyo3::prelude::*;
@@ -154,6 +154,10 @@ fn backend_arg(name: &str) -> PyResult<Backend> {
     name.parse().map_err(|e: UnknownName| input_err(format!("backend {name:?}: {e}")))
 }
 
+fn discretisation_arg(name: &str) -> PyResult<Discretisation> {
+    name.parse().map_err(|e: UnknownName| input_err(format!("discretisation {name:?}: {e}")))
+}
+
 /// Flattens `*constraints` (each a `pvc.Constraint` or a list/tuple of them).
 fn collect_constraints(args: &Bound<'_, PyTuple>) -> PyResult<Collected> {
     let mut out = Vec::new();
@@ -244,6 +248,7 @@ pub struct SettingArgs<'a, 'py> {
     pub smoothing: Option<&'a Bound<'py, PyAny>>,
     pub refinement: Option<&'a Bound<'py, PyAny>>,
     pub backend: Option<String>,
+    pub discretisation: Option<String>,
     pub dense_factor: Option<i64>,
     pub scp_tolerance: Option<f64>,
     pub scp_max_iterations: Option<i64>,
@@ -268,6 +273,9 @@ impl SettingArgs<'_, '_> {
         }
         if let Some(b) = &self.backend {
             st.backend = backend_arg(b)?;
+        }
+        if let Some(d) = &self.discretisation {
+            st.discretisation = discretisation_arg(d)?;
         }
         if let Some(f) = self.dense_factor {
             st.dense_factor = count_setting(&rules::DENSE_FACTOR, f)?;
@@ -311,7 +319,7 @@ impl SettingArgs<'_, '_> {
     path, *constraints, intervals=None, grid=None, s_dot_start=None, s_dot_end=None, smoothing=None,
     refinement=None, backend=None, dense_factor=None, scp_tolerance=None, scp_max_iterations=None,
     max_clarabel_iterations=None, solver_tolerance=None, accept_almost_solved=None,
-    feasibility_tolerance=None, error_estimate=None
+    feasibility_tolerance=None, error_estimate=None, discretisation=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn solve(
@@ -333,6 +341,7 @@ pub fn solve(
     accept_almost_solved: Option<&Bound<'_, PyAny>>,
     feasibility_tolerance: Option<&Bound<'_, PyAny>>,
     error_estimate: Option<&Bound<'_, PyAny>>,
+    discretisation: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<SolveResult> {
     // every keyword converted here, so that a wrong type is an InputError naming it
     use crate::arrays::arg;
@@ -342,6 +351,7 @@ pub fn solve(
         smoothing,
         refinement,
         backend: arg(backend, "backend", "a string (\"auto\", \"socp\", \"reachability\")")?,
+        discretisation: arg(discretisation, "discretisation", "a string (\"first_order\", \"second_order\")")?,
         dense_factor: arg(dense_factor, "dense_factor", integer)?,
         scp_tolerance: arg(scp_tolerance, "scp_tolerance", number)?,
         scp_max_iterations: arg(scp_max_iterations, "scp_max_iterations", integer)?,
@@ -436,6 +446,7 @@ struct ResultArrays {
     v1: Py<PyArray1<f64>>,
     v2: Py<PyArray1<f64>>,
     a: Py<PyArray1<f64>>,
+    delta: Py<PyArray1<f64>>,
     tau: Py<PyArray2<f64>>,
     tau_normalized: Py<PyArray2<f64>>,
 }
@@ -462,6 +473,7 @@ impl SolveResult {
             v1: to_py1(py, sol.v1.clone()).unbind(),
             v2: to_py1(py, sol.v2.clone()).unbind(),
             a: to_py1(py, sol.a.clone()).unbind(),
+            delta: to_py1(py, if sol.delta.is_empty() { vec![0.0; sol.a.len()] } else { sol.delta.clone() }).unbind(),
             tau: matrix(&sol.tau)?,
             tau_normalized: matrix(&sol.tau_normalized)?,
         };
@@ -497,6 +509,18 @@ impl SolveResult {
     #[getter]
     fn a(&self, py: Python<'_>) -> Py<PyArray1<f64>> {
         self.arrays.a.clone_ref(py)
+    }
+    /// The change of `s_ddot` across each interval (1/s²), shape `(N,)`: `s_ddot = a[k] +
+    /// (t - 1/2) delta[k]` at the fraction `t` of interval `k` (`b` quadratic in `s`); zeros
+    /// with discretisation="first_order" (`s_ddot` constant on each interval).
+    #[getter]
+    fn delta(&self, py: Python<'_>) -> Py<PyArray1<f64>> {
+        self.arrays.delta.clone_ref(py)
+    }
+    /// The discretisation solved: "first_order" or "second_order".
+    #[getter]
+    fn discretisation(&self) -> &'static str {
+        self.solution.discretisation.as_str()
     }
     /// Inputs (rows of kind "input") at the nodes, shape `(N+1, len(tau_joints))`.
     #[getter]
@@ -651,7 +675,8 @@ impl SolveResult {
         let traj = py.detach(|| {
             guarded("sampling a trajectory", || {
                 let refs: Vec<&dyn RConstraint> = cs.iter().map(|c| &**c).collect();
-                sample_profile(&*path, &refs, &sol.s, &sol.b, dt).map_err(|e| input_err(e.to_string()))
+                let law = TimeLaw::with_delta(&sol.s, &sol.b, &sol.delta).map_err(|e| input_err(e.to_string()))?;
+                sample_law(&*path, &refs, &law, dt).map_err(|e| input_err(e.to_string()))
             })
         })?;
         Trajectory::new(py, traj)

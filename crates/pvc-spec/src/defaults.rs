@@ -33,6 +33,7 @@ pub fn defaults() -> Vec<(&'static str, Value)> {
     vec![
         ("grid.intervals", Number(s.intervals as f64)),
         ("grid.backend", Name(s.backend.as_str())),
+        ("grid.discretisation", Name(s.discretisation.as_str())),
         ("grid.dense_factor", Number(s.dense_factor as f64)),
         ("grid.refinement.target", Number(r.target)),
         ("grid.refinement.max_rounds", Number(r.max_rounds as f64)),

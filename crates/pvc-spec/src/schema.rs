@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 
 use pvc_opt::rows::RowKind;
-use pvc_opt::Backend;
+use pvc_opt::{Backend, Discretisation};
 use serde::Deserialize;
 
 /// A whole problem file.
@@ -271,6 +271,9 @@ pub struct GridSpec {
     /// `auto` (default), `socp` or `reachability`.
     #[serde(default)]
     pub backend: Option<Backend>,
+    /// `first_order` (default: `s̈` constant per interval) or `second_order` (`s̈` linear).
+    #[serde(default)]
+    pub discretisation: Option<Discretisation>,
     /// Sub-intervals of the dense check per interval; default pvc-opt's (10).
     #[serde(default)]
     pub dense_factor: Option<usize>,

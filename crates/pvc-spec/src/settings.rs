@@ -33,6 +33,9 @@ pub fn solve_settings(
     if let Some(b) = grid.backend {
         s.backend = b;
     }
+    if let Some(d) = grid.discretisation {
+        s.discretisation = d;
+    }
     if let Some(f) = grid.dense_factor {
         ck.count_setting("grid.dense_factor", &rules::DENSE_FACTOR, f as i128)?;
         s.dense_factor = f;

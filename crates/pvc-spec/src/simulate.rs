@@ -103,6 +103,8 @@ pub struct Nominal<'a> {
     pub s: &'a [f64],
     /// `b = ṡ²` at the nodes (1/s²).
     pub b: &'a [f64],
+    /// The change of `s̈` across each interval (1/s², [`Solution::delta`]; empty: none).
+    pub delta: &'a [f64],
     /// `v1 = ṡ` at the nodes (1/s).
     pub v1: &'a [f64],
     /// `v2 = s̈` at the nodes (1/s²).
@@ -123,6 +125,7 @@ impl<'a> Nominal<'a> {
         Self {
             s: &sol.s,
             b: &sol.b,
+            delta: &sol.delta,
             v1: &sol.v1,
             v2: &sol.v2,
             tau: &sol.tau,
@@ -149,7 +152,8 @@ impl<'a> Nominal<'a> {
     /// The grid points with the nominal time at which the profile reaches them
     /// (`/profile/nominal`); empty when the tables are unusable.
     pub fn points(&self) -> Vec<NominalPoint> {
-        let times = TimeLaw::new(self.s, self.b).map(|l| l.node_times().to_vec()).unwrap_or_default();
+        let times =
+            TimeLaw::with_delta(self.s, self.b, self.delta).map(|l| l.node_times().to_vec()).unwrap_or_default();
         let cols = self.tau.len().checked_div(self.s.len()).unwrap_or(0);
         let row = |v: &[f64], k: usize| v.get(k * cols..(k + 1) * cols).map(<[f64]>::to_vec).unwrap_or_default();
         (0..self.s.len().min(times.len()))

@@ -27,7 +27,7 @@ pub(super) fn finish(
     let n = s.len() - 1;
     let a: Vec<f64> = (0..n).map(|k| (b[k + 1] - b[k]) / (2.0 * (s[k + 1] - s[k]))).collect();
     let delta = super::second_order_delta(rows, &b);
-    let v2 = node_accelerations(&a, &delta);
+    let v2 = crate::solution::node_accelerations(&a, &delta);
     let (chk, (col, node, label), per_interval) = check::check(problem, rows, &b, &a, &delta, st.dense_factor);
     if col > st.feasibility_tolerance {
         let label = label.unwrap_or(RowLabel { kind: crate::rows::RowKind::Other, joint: 0 });
@@ -54,6 +54,7 @@ pub(super) fn finish(
         v1,
         a,
         delta,
+        discretisation: st.discretisation,
         v2,
         tau_joints,
         tau,
@@ -71,20 +72,4 @@ pub(super) fn finish(
         t_error_estimate: None,
     };
     Ok((sol, per_interval))
-}
-
-/// `s̈` at the nodes for the PVC's table: the end interval's at `s_0` and `s_N`, the mean of
-/// the two adjacent intervals' at an interior node (each interval's value at that node:
-/// `a_k ∓ δ_k/2` with the second-order discretisation, `delta` empty: `a_k`).
-fn node_accelerations(a: &[f64], delta: &[f64]) -> Vec<f64> {
-    let n = a.len();
-    let half = |k: usize| delta.get(k).map_or(0.0, |d| 0.5 * d);
-    let (start, end) = (|k: usize| a[k] - half(k), |k: usize| a[k] + half(k));
-    (0..=n)
-        .map(|k| match k {
-            0 => start(0),
-            x if x == n => end(n - 1),
-            _ => 0.5 * (end(k - 1) + start(k)),
-        })
-        .collect()
 }

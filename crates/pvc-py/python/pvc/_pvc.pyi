@@ -371,6 +371,7 @@ def solve(
     accept_almost_solved: Optional[bool] = None,
     feasibility_tolerance: Optional[float] = None,
     error_estimate: Optional[bool] = None,
+    discretisation: Optional[str] = None,
 ) -> Result:
     """The minimum-time speed profile along ``path`` under every constraint given — or of a
     :class:`Problem` loaded from a problem file (then no constraints, grid or boundary speeds:
@@ -402,7 +403,12 @@ def solve(
     accept_almost_solved: accept Clarabel's AlmostSolved when the check proves the
     constraints hold. feasibility_tolerance: largest relative violation at a collocation
     point for a result to be returned. error_estimate: estimate T's discretisation error
-    (``Result.t_error_estimate``; default True, ``grid.error_estimate``).
+    (``Result.t_error_estimate``; default True, ``grid.error_estimate``). discretisation:
+    "first_order" (the default: ``s_ddot`` constant on each interval, T first order in the
+    grid size) or "second_order" (``s_ddot`` linear across each interval, ``Result.delta``:
+    T second order, on the 6-axis benchmark at N = 1000 within 2e-5 of the true minimum time
+    against 1e-3; not with velocity-linear rows such as JointModels, nor with smoothing;
+    docs/accuracy.md).
 
     Releases the GIL while it runs. Raises InfeasibleError (where and which joint),
     ModelError (joint counts), SolveError (solver status), InputError (a keyword of the wrong
@@ -493,7 +499,16 @@ class Result:
         the mean of the two adjacent intervals' ``a``, the end interval's at the ends."""
     @property
     def a(self) -> FloatArray:
-        """``s_ddot`` per interval (1/s²), shape ``(N,)``: ``(b[k+1] - b[k]) / (2 Δs_k)``."""
+        """``s_ddot`` per interval (1/s²), shape ``(N,)``: ``(b[k+1] - b[k]) / (2 Δs_k)``, its
+        mean over the interval with discretisation="second_order"."""
+    @property
+    def delta(self) -> FloatArray:
+        """The change of ``s_ddot`` across each interval (1/s²), shape ``(N,)``: ``s_ddot =
+        a[k] + (t - 1/2) delta[k]`` at the fraction ``t`` of interval ``k``; zeros with
+        discretisation="first_order"."""
+    @property
+    def discretisation(self) -> str:
+        """The discretisation solved: "first_order" or "second_order"."""
     @property
     def tau(self) -> FloatArray:
         """Values of the input rows (torque in N·m, or the thesis's velocity reference in rad/s)
