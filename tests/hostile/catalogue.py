@@ -1092,6 +1092,10 @@ for key, value, words, codes in [
     ("solver.scp_tolerance", 1.0, ("solver.scp_tolerance", "(0, 1)"), (2,)),
     ("solver.scp_tolerance", float("nan"), ("solver.scp_tolerance",), (2,)),
     ("solver.scp_tolerance", 1e308, ("solver.scp_tolerance", "(0, 1)"), (2,)),
+    ("grid.discretisation", "third_order", ("grid.discretisation", "second_order"), (2,)),
+    ("grid.discretisation", 2, ("grid.discretisation",), (2,)),
+    # the default problem's model has velocity-linear rows, which the second order does not take
+    ("grid.discretisation", "second_order", ("discretisation", "velocity-linear"), (3,)),
 ]:
     cli_case(SEM, f"{key}={value}", f"`{key} = {value}`: exit {' or '.join(map(str, codes))} naming the key",
              bad_problem({key: value}, "solve", *words, codes=codes))
@@ -1341,6 +1345,10 @@ for name, expect, body in [
      "refused(lambda: pvc.solve(line, model, intervals=20, scp_tolerance=math.nan), 'scp_tolerance')"),
     ("solve_scp_tolerance_string", "`solve(..., scp_tolerance='1e-5')`: PvcError (a TypeError too is fine) naming scp_tolerance",
      "refused(lambda: pvc.solve(line, model, intervals=20, scp_tolerance='1e-5'), 'scp_tolerance')"),
+    ("solve_discretisation_unknown", "`solve(..., discretisation='third_order')`: PvcError naming discretisation and the known ones",
+     "refused(lambda: pvc.solve(line, model, intervals=20, discretisation='third_order'), 'discretisation', 'second_order')"),
+    ("solve_second_order_velocity_linear", "`solve(line, model, discretisation='second_order')` with velocity-linear rows: PvcError saying so",
+     "refused(lambda: pvc.solve(line, model, intervals=20, discretisation='second_order'), 'discretisation', 'velocity-linear')"),
     ("solve_smoothing_nan", "`solve(..., smoothing=nan)`: PvcError naming smoothing",
      "refused(lambda: pvc.solve(line, model, intervals=20, smoothing=math.nan), 'smoothing')"),
     ("solve_grid_with_nan", "`solve(..., grid=[0, nan, 1])`: PvcError naming grid",

@@ -250,3 +250,32 @@ def test_model_arguments_accept_scalars_lists_ints_and_non_contiguous_arrays(spl
     m = pvc.JointModels(np.array([1, 1, 1]), 0.02, -0.5, np.float32(0.5))
     np.testing.assert_array_equal(m.u_min, [-0.5] * 3)
     np.testing.assert_array_equal(m.T, [0.02] * 3)
+
+
+def test_the_second_order_discretisation_from_a_keyword_and_from_a_file(spline, tmp_path):
+    limits = (pvc.VelocityLimits(QD_MAX), pvc.AccelerationLimits(QDD_MAX))
+    first = pvc.solve(spline, *limits, intervals=200, refinement=False)
+    second = pvc.solve(spline, *limits, intervals=200, refinement=False, discretisation="second_order")
+    assert (first.discretisation, second.discretisation) == ("first_order", "second_order")
+    assert np.all(first.delta == 0) and first.delta.shape == (200,) and np.any(np.abs(second.delta) > 1e-3)
+    # faster, with an error estimate an order of magnitude smaller, the limits still held
+    assert second.T < first.T and 0 < second.t_error_estimate < 0.1 * first.t_error_estimate
+    assert second.dense_violation < 1e-3
+    # v2 at an interior node: the mean of the two intervals' s_ddot at that node, a ∓ delta/2
+    k = 100
+    v2 = 0.5 * (second.a[k - 1] + 0.5 * second.delta[k - 1] + second.a[k] - 0.5 * second.delta[k])
+    assert second.v2[k] == pytest.approx(v2, rel=1e-12, abs=1e-12)
+    traj = second.trajectory(0.002)
+    assert traj.t[-1] == pytest.approx(second.T, rel=1e-12)
+    # the same problem as a file (its waypoints are the fixture's spline knots) gives the same T
+    q = np.asarray(spline.evaluate(np.asarray(spline.breaks))[0])
+    rows = ",\n".join("[" + ", ".join(repr(float(x)) for x in row) + "]" for row in q)
+    (tmp_path / "p.toml").write_text(
+        f'[path]\nkind = "waypoints"\npoints = [\n{rows}\n]\n\n'
+        f'[[constraint]]\nkind = "velocity_limits"\nmax = {list(map(float, QD_MAX))}\n\n'
+        f'[[constraint]]\nkind = "acceleration_limits"\nmax = {list(map(float, QDD_MAX))}\n\n'
+        '[grid]\nintervals = 200\nrefinement = false\ndiscretisation = "second_order"\n'
+    )
+    from_file = pvc.solve(pvc.load_problem(str(tmp_path / "p.toml")))
+    assert from_file.discretisation == "second_order"
+    assert from_file.T == pytest.approx(second.T, rel=1e-9)

@@ -195,6 +195,42 @@ fn the_simulation_summary_names_the_joint_of_the_largest_error_as_the_json_does(
 }
 
 #[test]
+fn a_second_order_result_file_carries_its_delta_and_is_simulated_from() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // the welding example (URDF torques, tool speed) with its robot file by absolute path
+    let text = std::fs::read_to_string(repo().join("examples/05_weld_urdf.toml")).unwrap();
+    let urdf = repo().join("examples/robots/irb140.urdf").canonicalize().unwrap();
+    let text = text
+        .replace("\"robots/irb140.urdf\"", &format!("{:?}", urdf.display().to_string()))
+        .replace("[grid]", "[grid]\ndiscretisation = \"second_order\"");
+    std::fs::write(d.join("weld.toml"), text).unwrap();
+    let out = cli().arg("solve").arg(d.join("weld.toml")).arg("-o").arg(d.join("r.json")).assert().success();
+    assert!(String::from_utf8_lossy(&out.get_output().stdout).contains("(second order)"));
+    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("r.json")).unwrap()).unwrap();
+    let (n, delta) = (r["intervals"].as_u64().unwrap() as usize, r["delta"].as_array().unwrap());
+    assert_eq!((r["discretisation"].as_str(), delta.len()), (Some("second_order"), n));
+    assert!(delta.iter().any(|x| x.as_f64().unwrap().abs() > 0.0));
+    // read back: its traversal time is the exact time of (s, b, delta); the time of (s, b)
+    // alone differs by more than the reader's tolerance (1e-6), so the reader needs delta
+    let f = |k: &str| -> Vec<f64> { r[k].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect() };
+    let (s, b, t) = (f("s"), f("b"), r["traversal_time"].as_f64().unwrap());
+    let linear: f64 = (0..n).map(|k| 2.0 * (s[k + 1] - s[k]) / (b[k].max(0.0).sqrt() + b[k + 1].max(0.0).sqrt())).sum();
+    assert!((linear - t).abs() > 1e-6 * t, "{linear} vs {t}");
+    let sim = cli()
+        .arg("simulate")
+        .arg(d.join("weld.toml"))
+        .arg("--result")
+        .arg(d.join("r.json"))
+        .arg("--json")
+        .assert()
+        .success();
+    let summary: serde_json::Value = serde_json::from_slice(&sim.get_output().stdout).unwrap();
+    assert_eq!(summary["reached_end"], true);
+    assert_eq!(summary["nominal_traversal_time"].as_f64(), r["traversal_time"].as_f64());
+}
+
+#[test]
 fn irb140_example_solves_and_simulates_from_its_result_file() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
