@@ -205,7 +205,13 @@ fn a_second_order_result_file_carries_its_delta_and_is_simulated_from() {
         .replace("\"robots/irb140.urdf\"", &format!("{:?}", urdf.display().to_string()))
         .replace("[grid]", "[grid]\ndiscretisation = \"second_order\"");
     std::fs::write(d.join("weld.toml"), text).unwrap();
-    let out = cli().arg("solve").arg(d.join("weld.toml")).arg("-o").arg(d.join("r.json")).assert().success();
+    let out = cli()
+        .arg("solve")
+        .arg(d.join("weld.toml"))
+        .args(["--intervals", "100", "-o"])
+        .arg(d.join("r.json"))
+        .assert()
+        .success();
     assert!(String::from_utf8_lossy(&out.get_output().stdout).contains("(second order)"));
     let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("r.json")).unwrap()).unwrap();
     let (n, delta) = (r["intervals"].as_u64().unwrap() as usize, r["delta"].as_array().unwrap());
