@@ -114,14 +114,26 @@ fn the_six_axis_fixture_at_n_1000_is_within_1e_4_of_its_continuous_optimum() {
     assert!(second.traversal_time < first.traversal_time - 1e-3);
 }
 
+/// Sweep and SOCP on the fixture at `n` intervals, second order: `[T_sweep, T_socp]`.
+fn both_backends(n: usize) -> [f64; 2] {
+    let problem = fixtures::limits_problem();
+    [Backend::Reachability, Backend::Socp].map(|backend| {
+        let st = SolveSettings { backend, error_estimate: false, ..settings(n, Discretisation::SecondOrder) };
+        solve(&problem, &st).unwrap().traversal_time
+    })
+}
+
+#[test]
+#[ignore = "release-only (the SOCP at N = 10 000, ~20 s in debug)"]
+fn the_sweep_and_the_socp_agree_on_the_second_order_problem_at_n_10000() {
+    let t = both_backends(10_000);
+    assert!((t[0] - t[1]).abs() < 1e-6 * t[1], "{t:?}");
+}
+
 #[test]
 fn the_sweep_and_the_socp_agree_on_the_second_order_problem() {
-    let problem = fixtures::limits_problem();
     for n in [100, 1000] {
-        let t = [Backend::Reachability, Backend::Socp].map(|backend| {
-            let st = SolveSettings { backend, error_estimate: false, ..settings(n, Discretisation::SecondOrder) };
-            solve(&problem, &st).unwrap().traversal_time
-        });
+        let t = both_backends(n);
         println!("N = {n}: sweep {} SOCP {}", t[0], t[1]);
         // the sweep is proven within AUTO_GAP of its optimum where Auto takes it; at N = 100
         // it is not (Auto solves the SOCP) and lies above by its gap

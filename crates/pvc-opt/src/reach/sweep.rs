@@ -321,13 +321,28 @@ pub(super) fn traversal_time(s: &[f64], b: &[f64]) -> f64 {
 
 /// Raises `worst` (value, node) to the largest relative violation of interval `k` with
 /// `b_k = x`, `b_{k+1} = y`: every row at both ends, the chord caps, `b ≥ 0` (NaN counts as ∞).
-/// With the second-order discretisation the rows at the ends hold with the ends' own `s̈`,
-/// `a ∓ δ_k/2` ([`crate::second_order::Polytopes::delta`]).
+/// With the second-order discretisation the half-planes of the interval's polygon take the
+/// place of the rows with an `a` term: what the sweep solved (the rows themselves, with
+/// `δ_k`, which is a second difference of `b` and carries its rounding times `1/Δs²`, are
+/// the collocation check's, against `SolveSettings::feasibility_tolerance`).
 pub(super) fn stage_violation(rows: &GridRows, k: usize, x: f64, y: f64, worst: &mut (f64, usize)) {
     let a = (y - x) * 0.5 / (rows.s[k + 1] - rows.s[k]);
-    let half_delta = rows.second_order.as_ref().map_or(0.0, |p| 0.5 * p.delta(k, x, y));
-    for (node, bk, a) in [(k, x, a - half_delta), (k + 1, y, a + half_delta)] {
-        let mut v = rows.node(node).iter().fold(0.0f64, |v, r| v.max(r.relative_violation(a, bk)));
+    if let Some(p) = &rows.second_order {
+        for q in p.planes(k) {
+            let v = (q.ax * x + q.ay * y - q.r) / (q.ax.abs() * x.abs() + q.ay.abs() * y.abs() + q.r.abs()).max(1e-300);
+            let v = if v.is_nan() { f64::INFINITY } else { v };
+            if v > worst.0 {
+                *worst = (v, q.src.node);
+            }
+        }
+    }
+    let with_a = rows.second_order.is_none();
+    for (node, bk) in [(k, x), (k + 1, y)] {
+        let mut v = rows
+            .node(node)
+            .iter()
+            .filter(|r| with_a || r.m == 0.0)
+            .fold(0.0f64, |v, r| v.max(r.relative_violation(a, bk)));
         if let Some(cap) = rows.chord_caps[node].map(|c| c.b).filter(|&c| bk > c) {
             v = v.max((bk - cap) / if cap == 0.0 { 1.0 } else { cap.abs() });
         }
