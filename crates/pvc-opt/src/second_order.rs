@@ -137,9 +137,8 @@ pub fn grid_rows(path: &dyn PathEval, constraints: &[&dyn Constraint], s: &[f64]
     let mut rows = GridRows::at_nodes(path, constraints, s);
     let mut sampler = RowSampler::new(path, constraints);
     let mut poly = Polytopes { cut_offsets: vec![0], plane_offsets: vec![0], ..Default::default() };
-    let (mut mid, mut scratch, mut ineqs, mut kept) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let (mut bounds, mut checked) = (Vec::new(), Vec::new());
-    let mut clipper = Clipper::default();
+    let (mut mid, mut scratch) = (Vec::new(), Vec::new());
+    let mut projector = Projector::default();
     for k in 0..rows.intervals() {
         mid.clear();
         let (s0, ds) = (s[k], s[k + 1] - s[k]);
@@ -150,13 +149,7 @@ pub fn grid_rows(path: &dyn PathEval, constraints: &[&dyn Constraint], s: &[f64]
         velocity_cuts(&mut sampler, k, s0, ds, &mut scratch, &mut poly.cuts);
         poly.cut_offsets.push(poly.cuts.len());
         let box_ = [rows.cap(k), rows.cap(k + 1)].map(|c| if c.is_finite() { c } else { PRUNE_BOX });
-        project(
-            &poly.cuts[first..],
-            box_,
-            ds,
-            (&mut ineqs, &mut kept, &mut bounds, &mut checked, &mut clipper),
-            &mut poly.planes,
-        );
+        projector.run(&poly.cuts[first..], box_, ds, &mut poly.planes);
         poly.plane_offsets.push(poly.planes.len());
         poly.ds.push(ds);
     }
@@ -209,94 +202,145 @@ fn velocity_cuts(sampler: &mut RowSampler<'_>, k: usize, s0: f64, ds: f64, scrat
     }
 }
 
-/// The half-planes of the projection of `cuts` onto `(b_k, b_{k+1})` that support an edge
-/// of the polygon within `box_`. The planes without `δ` clip the box; then, while a vertex
-/// of the polygon admits no `δ` (its tightest lower bound on `δ` above its tightest upper
-/// one), the plane that this pair of cuts implies (Fourier–Motzkin) clips it off. When every
-/// vertex admits a `δ`, so does the polygon (the projection is convex): it is exact, with a
-/// handful of the `|P|·|N|` pairs.
-fn project(
-    cuts: &[Cut],
-    box_: [f64; 2],
-    ds: f64,
-    (ineqs, kept, bounds, checked, clipper): Scratch<'_>,
-    out: &mut Vec<Plane>,
-) {
-    ineqs.clear();
-    kept.clear();
-    // a δ coefficient below this (relative) is rounding: the cut is a plane as it stands
-    let negligible = |c: &Cut| c.d.abs() <= 1e-12 * ds * (c.x.abs() + c.y.abs());
-    let plane = |cx, cy, h, cut: usize| Ineq { cx, cy, gx: 0.0, gy: 0.0, h, src: cut as u32 };
-    ineqs.extend(cuts.iter().enumerate().filter(|(_, c)| negligible(c)).map(|(i, c)| plane(c.x, c.y, c.h, i)));
-    bounds.clear();
-    for (i, c) in cuts.iter().enumerate().filter(|(_, c)| !negligible(c)) {
-        bounds.push(DeltaBound { x: c.x / c.d, y: c.y / c.d, h: c.h / c.d, upper: c.d > 0.0, cut: i });
-    }
-    let mut feasible = clipper.run(ineqs, [0.0, box_[0]], [0.0, box_[1]]).is_ok();
-    // vertices known to admit a δ: a vertex a clip keeps is copied bit for bit
-    checked.clear();
-    for _ in 0..MAX_PAIRS {
-        if !feasible {
-            break;
-        }
-        let Some(v) = clipper.vertices().find(|v| !checked.contains(v)) else { break };
-        let Some((p, n)) = excluding_pair(bounds, v, ds) else {
-            checked.push(v);
-            continue;
-        };
-        let (p, n) = (&bounds[p], &bounds[n]);
-        // h_n − x_n x − y_n y ≤ δ ≤ h_p − x_p x − y_p y
-        ineqs.push(plane(p.x - n.x, p.y - n.y, p.h - n.h, p.cut));
-        feasible = clipper.add(&ineqs[ineqs.len() - 1], ineqs.len() - 1);
-        // its plane cuts it off by less than the clip's tolerance: it stays, as admitted
-        if clipper.vertices().any(|w| w == v) {
-            checked.push(v);
-        }
-    }
-    if feasible {
-        clipper.keep(ineqs, kept, false);
-    } else {
-        // empty: every plane found, so that the backend locates the conflict
-        kept.extend_from_slice(ineqs);
-    }
-    out.extend(kept.iter().map(|q| Plane { ax: q.cx, ay: q.cy, r: q.h, src: cuts[q.src as usize].src }));
+/// The projection of an interval's cuts onto `(b_k, b_{k+1})`, with its buffers reused
+/// across intervals.
+#[derive(Default)]
+struct Projector {
+    /// The planes found: the cuts without `δ`, then one per pair of cuts.
+    ineqs: Vec<Ineq>,
+    /// Per entry of `ineqs` (its `src`): the cut that names it and, for a pair's plane, the
+    /// pair's cut indices (upper bound, lower bound).
+    origin: Vec<(usize, Option<(usize, usize)>)>,
+    kept: Vec<Ineq>,
+    /// The cuts solved for `δ`, `[x, y, h]`: `δ ≤ h − x·b_k − y·b_{k+1}` (upper) or `≥`
+    /// (lower), with their cut indices.
+    upper: Vec<[f64; 3]>,
+    lower: Vec<[f64; 3]>,
+    upper_cut: Vec<usize>,
+    lower_cut: Vec<usize>,
+    /// The pairs whose planes the last interval kept: tried first (neighbouring intervals
+    /// have the same cuts in the same order, and mostly the same active pairs).
+    warm: Vec<(usize, usize)>,
+    /// Vertices known to admit a `δ` (a vertex a clip keeps is copied bit for bit).
+    checked: Vec<[f64; 2]>,
+    clipper: Clipper,
 }
 
-/// Buffers of [`project`], reused across intervals.
-type Scratch<'a> =
-    (&'a mut Vec<Ineq>, &'a mut Vec<Ineq>, &'a mut Vec<DeltaBound>, &'a mut Vec<[f64; 2]>, &'a mut Clipper);
+impl Projector {
+    /// Appends to `out` the half-planes of the projection of `cuts` that support an edge of
+    /// the polygon within `box_`. The planes without `δ` clip the box; then, while a vertex
+    /// of the polygon admits no `δ` (its tightest lower bound on `δ` above its tightest upper
+    /// one), the plane that this pair of cuts implies (Fourier–Motzkin) clips it off. When
+    /// every vertex admits a `δ`, so does the polygon (the projection is convex): it is
+    /// exact, with a handful of the `|P|·|N|` pairs.
+    fn run(&mut self, cuts: &[Cut], box_: [f64; 2], ds: f64, out: &mut Vec<Plane>) {
+        self.split(cuts, ds);
+        let mut feasible = self.clipper.run(&self.ineqs, [0.0, box_[0]], [0.0, box_[1]]).is_ok();
+        let warm = std::mem::take(&mut self.warm);
+        for &(p, n) in &warm {
+            let fits = |i: usize, up: bool| cuts.get(i).is_some_and(|c| (c.d > 0.0) == up && self.is_bound(c, ds));
+            if feasible && fits(p, true) && fits(n, false) {
+                let [p3, n3] = [p, n].map(|i| [cuts[i].x / cuts[i].d, cuts[i].y / cuts[i].d, cuts[i].h / cuts[i].d]);
+                feasible = self.add_pair(p3, n3, (p, n));
+            }
+        }
+        self.checked.clear();
+        for _ in 0..MAX_PAIRS {
+            if !feasible {
+                break;
+            }
+            let Some(v) = self.clipper.vertices().find(|v| !self.checked.contains(v)) else { break };
+            let Some((p, n)) = self.excluding_pair(v, ds) else {
+                self.checked.push(v);
+                continue;
+            };
+            feasible = self.add_pair(self.upper[p], self.lower[n], (self.upper_cut[p], self.lower_cut[n]));
+            // its plane cuts it off by less than the clip's tolerance: it stays, as admitted
+            if self.clipper.vertices().any(|w| w == v) {
+                self.checked.push(v);
+            }
+        }
+        self.kept.clear();
+        if feasible {
+            self.clipper.keep(&self.ineqs, &mut self.kept, false);
+        } else {
+            // empty: every plane found, so that the backend locates the conflict
+            self.kept.extend_from_slice(&self.ineqs);
+        }
+        self.warm = warm;
+        self.warm.clear();
+        for q in &self.kept {
+            let (cut, pair) = self.origin[q.src as usize];
+            self.warm.extend(pair);
+            out.push(Plane { ax: q.cx, ay: q.cy, r: q.h, src: cuts[cut].src });
+        }
+    }
+
+    /// A `δ` coefficient above rounding (relative): the cut bounds `δ`.
+    fn is_bound(&self, c: &Cut, ds: f64) -> bool {
+        c.d.abs() > 1e-12 * ds * (c.x.abs() + c.y.abs())
+    }
+
+    /// The cuts without `δ` as planes, the others solved for `δ`.
+    fn split(&mut self, cuts: &[Cut], ds: f64) {
+        self.ineqs.clear();
+        self.origin.clear();
+        self.upper.clear();
+        self.lower.clear();
+        self.upper_cut.clear();
+        self.lower_cut.clear();
+        for (i, c) in cuts.iter().enumerate() {
+            if !self.is_bound(c, ds) {
+                self.push(c.x, c.y, c.h, (i, None));
+            } else if c.d > 0.0 {
+                self.upper.push([c.x / c.d, c.y / c.d, c.h / c.d]);
+                self.upper_cut.push(i);
+            } else {
+                self.lower.push([c.x / c.d, c.y / c.d, c.h / c.d]);
+                self.lower_cut.push(i);
+            }
+        }
+    }
+
+    fn push(&mut self, cx: f64, cy: f64, h: f64, origin: (usize, Option<(usize, usize)>)) {
+        self.ineqs.push(Ineq { cx, cy, gx: 0.0, gy: 0.0, h, src: self.origin.len() as u32 });
+        self.origin.push(origin);
+    }
+
+    /// Clips by the plane of the pair `h_n − x_n x − y_n y ≤ δ ≤ h_p − x_p x − y_p y`
+    /// (named by the upper bound's cut); false when the polygon becomes empty.
+    fn add_pair(&mut self, p: [f64; 3], n: [f64; 3], cuts: (usize, usize)) -> bool {
+        self.push(p[0] - n[0], p[1] - n[1], p[2] - n[2], (cuts.0, Some(cuts)));
+        let i = self.ineqs.len() - 1;
+        self.clipper.add(&self.ineqs[i], i)
+    }
+
+    /// The pair `(upper bound, lower bound)` (indices into `upper`, `lower`) that leaves the
+    /// vertex `[x, y]` no `δ`, if any: its tightest upper bound below its tightest lower one.
+    fn excluding_pair(&self, [x, y]: [f64; 2], ds: f64) -> Option<(usize, usize)> {
+        let value = |c: &[f64; 3]| c[2] - c[0] * x - c[1] * y;
+        let (mut hi, mut ih) = (f64::INFINITY, 0);
+        for (i, c) in self.upper.iter().enumerate() {
+            let v = value(c);
+            if v < hi {
+                (hi, ih) = (v, i);
+            }
+        }
+        let (mut lo, mut il) = (f64::NEG_INFINITY, 0);
+        for (i, c) in self.lower.iter().enumerate() {
+            let v = value(c);
+            if v > lo {
+                (lo, il) = (v, i);
+            }
+        }
+        // relative to the bounds and to the scale of s̈ at this vertex, (x + y)/Δs
+        let gap = (lo - hi) / (1e-300 + lo.abs() + hi.abs() + (x.abs() + y.abs()) / ds);
+        (gap > PAIR_TOL).then_some((ih, il))
+    }
+}
 
 /// Most pair planes one interval's projection adds (far above the 2–10 a polygon needs).
 const MAX_PAIRS: usize = 256;
-
-/// A cut solved for `δ`: `δ ≤ h − x·b_k − y·b_{k+1}` (`upper`) or `≥` it.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct DeltaBound {
-    x: f64,
-    y: f64,
-    h: f64,
-    upper: bool,
-    cut: usize,
-}
-
-/// The pair `(upper bound, lower bound)` (indices into `bounds`) that leaves the vertex
-/// `[x, y]` no `δ`, if any: its tightest upper bound below its tightest lower one.
-fn excluding_pair(bounds: &[DeltaBound], [x, y]: [f64; 2], ds: f64) -> Option<(usize, usize)> {
-    let (mut lo, mut hi) = ((f64::NEG_INFINITY, 0), (f64::INFINITY, 0));
-    for (i, c) in bounds.iter().enumerate() {
-        let v = c.h - c.x * x - c.y * y;
-        if c.upper {
-            if v < hi.0 {
-                hi = (v, i);
-            }
-        } else if v > lo.0 {
-            lo = (v, i);
-        }
-    }
-    // relative to the bounds and to the scale of s̈ at this vertex, (x + y)/Δs
-    let gap = (lo.0 - hi.0) / (1e-300 + lo.0.abs() + hi.0.abs() + (x.abs() + y.abs()) / ds);
-    (gap > PAIR_TOL).then_some((hi.1, lo.1))
-}
 
 /// Relative crossing of a vertex's bounds on `δ` below which it counts as admitting one
 /// (rounding of the clipped vertices).
