@@ -345,3 +345,57 @@ const MAX_PAIRS: usize = 256;
 /// Relative crossing of a vertex's bounds on `δ` below which it counts as admitting one
 /// (rounding of the clipped vertices).
 const PAIR_TOL: f64 = 1e-12;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::models::{AccelerationLimits, VelocityLimits};
+    use crate::path::FnPath;
+
+    /// Every point of each interval's box lies in its polygon exactly when some `δ`
+    /// satisfies all its cuts (brute force over a grid of points, against the projection).
+    #[test]
+    fn the_polygon_is_the_projection_of_the_polytope() {
+        let path = FnPath::new(
+            2,
+            (0.0, 1.0),
+            |s, q| q.copy_from_slice(&[(2.0 * s).sin(), s * s]),
+            |s, q| q.copy_from_slice(&[2.0 * (2.0 * s).cos(), 2.0 * s]),
+            |s, q| q.copy_from_slice(&[-4.0 * (2.0 * s).sin(), 2.0]),
+        )
+        .unwrap();
+        let (vel, acc) =
+            (VelocityLimits::new(vec![1.0, 1.5]).unwrap(), AccelerationLimits::symmetric(vec![3.0, 4.0]).unwrap());
+        let cs: [&dyn Constraint; 2] = [&vel, &acc];
+        let s: Vec<f64> = (0..=40).map(|k| k as f64 / 40.0).collect();
+        let rows = grid_rows(&path, &cs, &s);
+        let poly = rows.second_order.as_ref().unwrap();
+        let (mut inside, mut outside) = (0, 0);
+        for k in 0..40 {
+            let (cx, cy) = (rows.cap(k), rows.cap(k + 1));
+            for i in 0..=30 {
+                for j in 0..=30 {
+                    let (x, y) = (cx * i as f64 / 30.0, cy * j as f64 / 30.0);
+                    let (lo, hi) = delta_range(poly.cuts(k), x, y);
+                    let scale = 1.0 + lo.abs().min(1e12) + hi.abs().min(1e12);
+                    let admits = lo <= hi + 1e-9 * scale;
+                    let in_polygon = poly
+                        .planes(k)
+                        .iter()
+                        .all(|q| q.ax * x + q.ay * y <= q.r + 1e-9 * (q.ax.abs() * x + q.ay.abs() * y + q.r.abs()));
+                    // points on the boundary may go either way by rounding
+                    let clear = lo < hi - 1e-6 * scale || lo > hi + 1e-6 * scale;
+                    if clear {
+                        assert_eq!(in_polygon, admits, "interval {k} at ({x}, {y}): δ in [{lo}, {hi}]");
+                    }
+                    if admits {
+                        inside += 1
+                    } else {
+                        outside += 1
+                    }
+                }
+            }
+        }
+        assert!(inside > 1000 && outside > 1000, "{inside} inside, {outside} outside");
+    }
+}
