@@ -20,6 +20,10 @@
 //! timing; `auto_sqrt_*` the solver's whole call on the uniform grid (`Backend::Auto`, no
 //! refinement: rows, sweep — or SCP where the sweep cannot certify — and dense check).
 //!
+//! `second_order_rows/N`, `second_order_sweep/N`: the same for the second-order
+//! discretisation (`Problem::grid_rows_for(.., Discretisation::SecondOrder)`: the rows at the
+//! midpoints, each interval's polytope and its projection; the sweep on those polygons).
+//!
 //! Run: `cargo bench -p pvc-benches --bench reach`. Figures: `benches/README.md`.
 
 use std::hint::black_box;
@@ -31,7 +35,7 @@ use pvc_benches::{limits_problem, thesis_problem, thread_cpu_ns, QDD_MAX, QD_MAX
 use pvc_opt::models::{AccelerationLimits, LinearDynamics, VelocityLimits};
 use pvc_opt::path::{CubicSpline, Line, SplineOptions};
 use pvc_opt::reach;
-use pvc_opt::solve::{solve_on_grid, SolveSettings};
+use pvc_opt::solve::{solve_on_grid, Discretisation, SolveSettings};
 use pvc_opt::Problem;
 
 /// CPU time of `iters` calls of `f` on this thread. The kernel's counter may advance only at
@@ -74,6 +78,22 @@ fn rows_and_sweep(c: &mut Criterion) {
             b.iter_custom(|it| cpu_time(it, || problem.grid_rows(black_box(s))))
         });
         c.bench_with_input(BenchmarkId::new("reach_sweep", n), &rows, |b, rows| {
+            b.iter_custom(|it| {
+                cpu_time(it, || reach::solve(black_box(rows), 0.0, 0.0).expect("the fixture is feasible"))
+            })
+        });
+    }
+}
+
+fn second_order(c: &mut Criterion) {
+    let problem = limits_problem();
+    for n in [100usize, 1_000, 10_000] {
+        let s = grid(n);
+        let rows = problem.grid_rows_for(&s, Discretisation::SecondOrder);
+        c.bench_with_input(BenchmarkId::new("second_order_rows", n), &s, |b, s| {
+            b.iter_custom(|it| cpu_time(it, || problem.grid_rows_for(black_box(s), Discretisation::SecondOrder)))
+        });
+        c.bench_with_input(BenchmarkId::new("second_order_sweep", n), &rows, |b, rows| {
             b.iter_custom(|it| {
                 cpu_time(it, || reach::solve(black_box(rows), 0.0, 0.0).expect("the fixture is feasible"))
             })
@@ -125,6 +145,6 @@ fn sqrt_sweep(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).warm_up_time(Duration::from_millis(300)).measurement_time(Duration::from_secs(2));
-    targets = rows_and_sweep, dof_scaling, sqrt_sweep
+    targets = rows_and_sweep, second_order, dof_scaling, sqrt_sweep
 }
 criterion_main!(benches);

@@ -7,6 +7,19 @@ const T_INF: f64 = 1.325484;
 
 fn main() {
     let problem = pvc_benches::limits_problem();
+    if std::env::args().any(|a| a == "--rows-10000") {
+        let s = pvc_opt::grid::uniform(0.0, 1.0, std::env::var("SO_N").map_or(10_000, |v| v.parse().unwrap()));
+        for d in [Discretisation::FirstOrder, Discretisation::SecondOrder] {
+            let mut best = f64::INFINITY;
+            for _ in 0..5 {
+                let t0 = std::time::Instant::now();
+                std::hint::black_box(problem.grid_rows_for(&s, d));
+                best = best.min(t0.elapsed().as_secs_f64() * 1e3);
+            }
+            println!("{d:?}: {best:.2} ms");
+        }
+        return;
+    }
     let s = pvc_opt::grid::uniform(0.0, 1.0, 1000);
     for d in [Discretisation::FirstOrder, Discretisation::SecondOrder] {
         let mut best = f64::INFINITY;

@@ -73,7 +73,9 @@ pub struct Plane {
 pub struct Polytopes {
     /// `Δs_k` of every interval.
     pub ds: Vec<f64>,
-    pub cuts: Vec<Cut>,
+    /// Every interval's cuts as `[x, y, d, h]` (what `δ` is recovered from; the rows they
+    /// came from are the planes' business).
+    pub cuts: Vec<[f64; 4]>,
     pub cut_offsets: Vec<usize>,
     pub planes: Vec<Plane>,
     pub plane_offsets: Vec<usize>,
@@ -88,7 +90,7 @@ pub const SAMPLES: [f64; 3] = [0.0, 0.5, 1.0];
 
 impl Polytopes {
     /// The cuts of interval `k`.
-    pub fn cuts(&self, k: usize) -> &[Cut] {
+    pub fn cuts(&self, k: usize) -> &[[f64; 4]] {
         &self.cuts[self.cut_offsets[k]..self.cut_offsets[k + 1]]
     }
 
@@ -118,11 +120,11 @@ impl Polytopes {
 }
 
 /// The bounds `[lo, hi]` the cuts put on `δ` at `(x, y)`.
-fn delta_range(cuts: &[Cut], x: f64, y: f64) -> (f64, f64) {
+fn delta_range(cuts: &[[f64; 4]], x: f64, y: f64) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-    for c in cuts.iter().filter(|c| c.d != 0.0) {
-        let v = (c.h - c.x * x - c.y * y) / c.d;
-        if c.d > 0.0 {
+    for &[cx, cy, d, h] in cuts.iter().filter(|c| c[2] != 0.0) {
+        let v = (h - cx * x - cy * y) / d;
+        if d > 0.0 {
             hi = hi.min(v);
         } else {
             lo = lo.max(v);
@@ -137,19 +139,25 @@ pub fn grid_rows(path: &dyn PathEval, constraints: &[&dyn Constraint], s: &[f64]
     let mut rows = GridRows::at_nodes(path, constraints, s);
     let mut sampler = RowSampler::new(path, constraints);
     let mut poly = Polytopes { cut_offsets: vec![0], plane_offsets: vec![0], ..Default::default() };
-    let (mut mid, mut scratch) = (Vec::new(), Vec::new());
+    let (mut mid, mut scratch, mut cuts) = (Vec::new(), Vec::new(), Vec::new());
     let mut projector = Projector::default();
     for k in 0..rows.intervals() {
         mid.clear();
         let (s0, ds) = (s[k], s[k + 1] - s[k]);
         sampler.rows_at(s0 + 0.5 * ds, &mut mid);
-        let first = poly.cuts.len();
         let samples = [rows.node(k), &mid[..], rows.node(k + 1)];
-        accel_cuts(&samples, k, s0, ds, &mut poly.cuts);
-        velocity_cuts(&mut sampler, k, s0, ds, &mut scratch, &mut poly.cuts);
+        cuts.clear();
+        accel_cuts(&samples, k, s0, ds, &mut cuts);
+        velocity_cuts(&mut sampler, k, s0, ds, &mut scratch, &mut cuts);
+        if k == 0 {
+            // every interval has about as many cuts as the first: one allocation, not a
+            // doubling series of copies (81 cuts per interval on the 6-axis fixture)
+            poly.cuts.reserve(cuts.len() * rows.intervals());
+        }
+        poly.cuts.extend(cuts.iter().map(|c| [c.x, c.y, c.d, c.h]));
         poly.cut_offsets.push(poly.cuts.len());
         let box_ = [rows.cap(k), rows.cap(k + 1)].map(|c| if c.is_finite() { c } else { PRUNE_BOX });
-        projector.run(&poly.cuts[first..], box_, ds, &mut poly.planes);
+        projector.run(&cuts, box_, ds, &mut poly.planes);
         poly.plane_offsets.push(poly.planes.len());
         poly.ds.push(ds);
     }
