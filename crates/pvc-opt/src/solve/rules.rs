@@ -1,5 +1,5 @@
 //! The admissible range of every setting of [`SolveSettings`](super::SolveSettings), once:
-//! [`validate_settings`](super::validate) checks them, pvc-spec checks a problem file's keys
+//! `validate_settings` (solve/validate.rs) checks them, pvc-spec checks a problem file's keys
 //! by them (adding the file, line and its `grid.`/`solver.` key) and Python's `pvc.solve`
 //! its keywords, so the verdict and the words of the range are the same on every face.
 //!

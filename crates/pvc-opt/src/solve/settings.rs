@@ -40,8 +40,8 @@ pub enum Discretisation {
 /// Settings of the smoothing stage (thesis §4.3).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SmoothingSettings {
-    /// Allowed relative increase of the traversal time: `T ≤ (1+ε)·T*`. Default 0.02 (the
-    /// thesis's 2 %).
+    /// Allowed relative increase of the traversal time: `T ≤ (1+ε)·T*`, in (0, 1]. Default
+    /// 0.02 (the thesis's 2 %).
     pub epsilon: f64,
     /// Weight of the squared differences of `a`, relative to their time-optimal value.
     /// Default 1.
@@ -80,16 +80,17 @@ pub struct SolveSettings {
     /// optimum (on the IRB140 example the changes run 2e-4, 1.5e-6, 1e-10), so the remaining
     /// change is far below the tolerance (its distance to the optimum is not bounded).
     pub scp_tolerance: f64,
-    /// SCP iterations at most; if reached, the (feasible) last iterate is returned with
-    /// `iterations.scp_converged = false`. Default 30.
+    /// SCP iterations at most, 1 … 10 000 ([`rules::SCP_MAX_ITERATIONS`](super::rules::SCP_MAX_ITERATIONS)); if reached, the
+    /// (feasible) last iterate is returned with `iterations.scp_converged = false`. Default 30.
     pub scp_max_iterations: usize,
-    /// Sub-intervals per interval of the dense check, ≥ 1 (1: no dense check). Default 10.
+    /// Sub-intervals per interval of the dense check, 1 … 10 000 (1: no dense check;
+    /// [`rules::DENSE_FACTOR`](super::rules::DENSE_FACTOR)). Default 10.
     pub dense_factor: usize,
     /// Second stage; `None` (default) returns the time-optimal profile.
     pub smoothing: Option<SmoothingSettings>,
-    /// Clarabel's interior-point iteration limit per convex solve. Default 200.
+    /// Clarabel's interior-point iteration limit per convex solve, 1 … 100 000. Default 200.
     pub max_clarabel_iterations: u32,
-    /// Clarabel's gap and feasibility tolerances. Default 1e-8.
+    /// Clarabel's gap and feasibility tolerances, in (0, 1). Default 1e-8.
     pub solver_tolerance: f64,
     /// Accept Clarabel's `AlmostSolved` when the check proves the constraints hold; the
     /// solution's status then says `AlmostSolved`. Default true.
