@@ -177,6 +177,18 @@ fn thesis_2axis_simulation_follows_the_profile_and_writes_every_output() {
 }
 
 #[test]
+fn the_six_axis_example_simulates_to_the_end_with_its_own_settings() {
+    // kinematic only: double integrators at the profile's own acceleration limits; its
+    // [simulate.pvc] alpha is what lets the PVC reach the end (α = 0 stalls at σ = 0.987)
+    let out =
+        cli().arg("simulate").arg(repo().join("examples/03_six_axis_waypoints.toml")).arg("--json").assert().success();
+    let summary: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    assert_eq!(summary["reached_end"], true, "{summary}");
+    let ratio = summary["time_ratio"].as_f64().unwrap();
+    assert!((1.0..1.05).contains(&ratio), "T/T* = {ratio}");
+}
+
+#[test]
 fn the_simulation_summary_names_the_joint_of_the_largest_error_as_the_json_does() {
     let run = |json: bool| {
         let mut c = cli();
