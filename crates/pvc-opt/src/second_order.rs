@@ -104,9 +104,12 @@ impl Polytopes {
         self.plane_offsets.windows(2).map(|w| w[1] - w[0]).max().unwrap_or(0)
     }
 
-    /// `δ_k` for `(b_k, b_{k+1}) = (x, y)`: the admissible value nearest 0 (the midpoint of
-    /// the bounds where rounding leaves them crossed), below the largest with which `b` stays
-    /// positive between the nodes, `Δs δ < (√x + √y)²` ([`crate::interval_time`]).
+    /// `δ_k` for `(b_k, b_{k+1}) = (x, y)`: the admissible value nearest 0, below the largest
+    /// with which `b` stays positive between the nodes, `Δs δ < (√x + √y)²`
+    /// ([`crate::interval_time`]). Where rounding leaves no admissible value (the bounds
+    /// crossed: `δ` is a second difference of `b`, so `(x, y)` a rounding outside the polygon
+    /// moves them by that times `1/Δs²`), the value that breaks the cuts least, relative to
+    /// each cut's own size ([`least_broken`]).
     pub fn delta(&self, k: usize, x: f64, y: f64) -> f64 {
         let (lo, hi) = delta_range(self.cuts(k), x, y);
         let ds = self.ds[k];
@@ -114,9 +117,30 @@ impl Polytopes {
         if lo <= hi {
             0.0_f64.clamp(lo, hi)
         } else {
-            0.5 * (lo + hi)
+            least_broken(self.cuts(k), x, y, [hi, lo])
         }
     }
+}
+
+/// The `δ` in `[a, b]` that minimises the largest relative violation of the cuts at `(x, y)`
+/// (a convex piecewise-linear function of `δ`: golden-section search).
+fn least_broken(cuts: &[[f64; 4]], x: f64, y: f64, [mut a, mut b]: [f64; 2]) -> f64 {
+    let worst = |delta: f64| {
+        cuts.iter().fold(0.0_f64, |w, &[cx, cy, d, h]| {
+            let scale = (cx * x).abs() + (cy * y).abs() + h.abs() + f64::MIN_POSITIVE;
+            w.max((cx * x + cy * y + d * delta - h) / scale)
+        })
+    };
+    const INV_PHI: f64 = 0.618_033_988_749_895;
+    for _ in 0..80 {
+        let (c, e) = (b - INV_PHI * (b - a), a + INV_PHI * (b - a));
+        if worst(c) <= worst(e) {
+            b = e;
+        } else {
+            a = c;
+        }
+    }
+    0.5 * (a + b)
 }
 
 /// The bounds `[lo, hi]` the cuts put on `δ` at `(x, y)`.

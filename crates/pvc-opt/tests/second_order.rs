@@ -173,3 +173,12 @@ fn velocity_linear_rows_and_smoothing_are_refused_naming_the_setting() {
     let e = solve(&line(0.3), &smooth).unwrap_err();
     assert!(e.to_string().contains("smoothing"), "{e}");
 }
+
+#[test]
+#[ignore = "release-only (N = 20 000, the limit of a problem file)"]
+fn at_the_interval_limit_the_rows_hold_at_the_nodes() {
+    // δ is a second difference of b: a sweep answer a rounding outside the polygon crosses
+    // its bounds by that times 1/Δs²; the δ chosen there must still hold the rows
+    let sol = solve(&fixtures::limits_problem(), &settings(20_000, Discretisation::SecondOrder)).unwrap();
+    assert!(sol.check.collocation_max < 1e-8, "{:?}", sol.check);
+}
