@@ -111,47 +111,44 @@ impl Polytopes {
     /// moves them by that times `1/Δs²`), the value that breaks the cuts least, relative to
     /// each cut's own size ([`least_broken`]).
     pub fn delta(&self, k: usize, x: f64, y: f64) -> f64 {
-        let (lo, hi) = delta_range(self.cuts(k), x, y);
+        let cuts = self.cuts(k);
+        let ((lo, il), (hi, ih)) = delta_range(cuts, x, y);
         let ds = self.ds[k];
-        let hi = hi.min((1.0 - 1e-9) * (x.max(0.0).sqrt() + y.max(0.0).sqrt()).powi(2) / ds);
-        if lo <= hi {
-            0.0_f64.clamp(lo, hi)
+        let positive = (1.0 - 1e-9) * (x.max(0.0).sqrt() + y.max(0.0).sqrt()).powi(2) / ds;
+        if lo <= hi.min(positive) {
+            0.0_f64.clamp(lo, hi.min(positive))
+        } else if hi <= positive {
+            least_broken(cuts[il], cuts[ih], x, y).clamp(hi, lo)
         } else {
-            least_broken(self.cuts(k), x, y, [hi, lo])
+            lo.min(positive)
         }
     }
 }
 
-/// The `δ` in `[a, b]` that minimises the largest relative violation of the cuts at `(x, y)`
-/// (a convex piecewise-linear function of `δ`: golden-section search).
-fn least_broken(cuts: &[[f64; 4]], x: f64, y: f64, [mut a, mut b]: [f64; 2]) -> f64 {
-    let worst = |delta: f64| {
-        cuts.iter().fold(0.0_f64, |w, &[cx, cy, d, h]| {
-            let scale = (cx * x).abs() + (cy * y).abs() + h.abs() + f64::MIN_POSITIVE;
-            w.max((cx * x + cy * y + d * delta - h) / scale)
-        })
+/// Where the lower bound of cut `n` lies above the upper bound of cut `p` at `(x, y)`: the `δ`
+/// between them at which both are broken by the same amount relative to their own size (the
+/// other cuts hold with room there: the crossing is a rounding).
+fn least_broken(n: [f64; 4], p: [f64; 4], x: f64, y: f64) -> f64 {
+    // cut c is broken by (cx x + cy y + d δ − h)/scale, increasing in δ for p, decreasing for n
+    let line = |[cx, cy, d, h]: [f64; 4]| {
+        let scale = (cx * x).abs() + (cy * y).abs() + h.abs() + f64::MIN_POSITIVE;
+        (d / scale, (cx * x + cy * y - h) / scale)
     };
-    const INV_PHI: f64 = 0.618_033_988_749_895;
-    for _ in 0..80 {
-        let (c, e) = (b - INV_PHI * (b - a), a + INV_PHI * (b - a));
-        if worst(c) <= worst(e) {
-            b = e;
-        } else {
-            a = c;
-        }
-    }
-    0.5 * (a + b)
+    let ((sp, op), (sn, on)) = (line(p), line(n));
+    (on - op) / (sp - sn)
 }
 
-/// The bounds `[lo, hi]` the cuts put on `δ` at `(x, y)`.
-fn delta_range(cuts: &[[f64; 4]], x: f64, y: f64) -> (f64, f64) {
-    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-    for &[cx, cy, d, h] in cuts.iter().filter(|c| c[2] != 0.0) {
+/// The bounds `[lo, hi]` the cuts put on `δ` at `(x, y)`, each with the cut that sets it.
+fn delta_range(cuts: &[[f64; 4]], x: f64, y: f64) -> ((f64, usize), (f64, usize)) {
+    let (mut lo, mut hi) = ((f64::NEG_INFINITY, 0), (f64::INFINITY, 0));
+    for (i, &[cx, cy, d, h]) in cuts.iter().enumerate().filter(|(_, c)| c[2] != 0.0) {
         let v = (h - cx * x - cy * y) / d;
         if d > 0.0 {
-            hi = hi.min(v);
-        } else {
-            lo = lo.max(v);
+            if v < hi.0 {
+                hi = (v, i);
+            }
+        } else if v > lo.0 {
+            lo = (v, i);
         }
     }
     (lo, hi)
@@ -408,7 +405,7 @@ mod tests {
             for i in 0..=30 {
                 for j in 0..=30 {
                     let (x, y) = (cx * i as f64 / 30.0, cy * j as f64 / 30.0);
-                    let (lo, hi) = delta_range(poly.cuts(k), x, y);
+                    let ((lo, _), (hi, _)) = delta_range(poly.cuts(k), x, y);
                     let scale = 1.0 + lo.abs().min(1e12) + hi.abs().min(1e12);
                     let admits = lo <= hi + 1e-9 * scale;
                     let in_polygon = poly
