@@ -197,6 +197,25 @@ impl<'a> RowSampler<'a> {
             c.b_only_rows(&point, out);
         }
     }
+
+    /// Calls `f(t, bmax, row)` at the interior chord samples `t = i/(CHORD_SAMPLES − 1)` of the
+    /// interval `[s0, s0 + ds]`: the smallest limit of the `b`-only rows there ([`bmax_of`]),
+    /// for the chord cuts and the second order's velocity cuts.
+    pub(crate) fn chord_samples(
+        &mut self,
+        s0: f64,
+        ds: f64,
+        scratch: &mut Vec<Row>,
+        mut f: impl FnMut(f64, f64, Option<RowLabel>),
+    ) {
+        for i in 1..CHORD_SAMPLES - 1 {
+            let t = i as f64 / (CHORD_SAMPLES - 1) as f64;
+            scratch.clear();
+            self.b_only_rows_at(s0 + t * ds, scratch);
+            let (bmax, label) = bmax_of(scratch);
+            f(t, bmax, label);
+        }
+    }
 }
 
 /// Rows of all constraints on a grid: what a backend consumes.
@@ -279,13 +298,9 @@ impl GridRows {
             let right = node(k + 1);
             samples.clear();
             samples.push(Sample { t: 0.0, bmax: left.0, label: left.1 });
-            for i in 1..CHORD_SAMPLES - 1 {
-                let t = i as f64 / (CHORD_SAMPLES - 1) as f64;
-                scratch.clear();
-                sampler.b_only_rows_at(w[0] + t * (w[1] - w[0]), &mut scratch);
-                let (bmax, label) = bmax_of(&scratch);
-                samples.push(Sample { t, bmax, label });
-            }
+            sampler.chord_samples(w[0], w[1] - w[0], &mut scratch, |t, bmax, label| {
+                samples.push(Sample { t, bmax, label })
+            });
             samples.push(Sample { t: 1.0, bmax: right.0, label: right.1 });
             let first = chord_cuts.len();
             chord::cuts(&samples, w[0], w[1] - w[0], &mut hull, &mut chord_cuts);
@@ -321,7 +336,7 @@ impl GridRows {
 
 /// The smallest [`b_upper`] of the `b`-only rows and its row (`+∞`, `None` if none bounds
 /// `b`; NaN if one is NaN).
-pub(crate) fn bmax_of(rows: &[Row]) -> (f64, Option<RowLabel>) {
+fn bmax_of(rows: &[Row]) -> (f64, Option<RowLabel>) {
     let mut best = (f64::INFINITY, None);
     for r in rows.iter().filter(|r| r.is_b_only()) {
         let u = b_upper(r);

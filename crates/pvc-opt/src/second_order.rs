@@ -16,7 +16,7 @@
 //! plus terms of order `Δs²` (those the first-order scheme leaves to the dense check too), so
 //! between samples `½` apart it leaves its chord by at most `μ|δ|`, `μ = (|m'| + Δs max|c|)/16`
 //! (`m'` the change of `m` per unit `t`, from the samples). The `b`-only rows (velocity limits,
-//! the tool speed) are held at [`CHORD_SAMPLES`] points of the quadratic `b`, as exact as the
+//! the tool speed) are held at [`CHORD_SAMPLES`](crate::rows::CHORD_SAMPLES) points of the quadratic `b`, as exact as the
 //! sampling. That is a polytope in `(b_k, b_{k+1}, δ_k)` per interval ([`Cut`]s).
 //!
 //! The time is taken as `Σ 2Δs_k/(√b_k + √b_{k+1})` for the solve (exact for linear `b`, and
@@ -35,7 +35,7 @@
 
 use pvc_core::path::PathEval;
 
-use crate::rows::{bmax_of, Constraint, GridRows, Row, RowLabel, RowSampler, CHORD_SAMPLES};
+use crate::rows::{Constraint, GridRows, Row, RowLabel, RowSampler};
 use crate::socp::{Clipper, Ineq};
 
 /// Where a cut or plane came from: the row `label`'s `upper` or lower side at `s`, `node`
@@ -71,8 +71,6 @@ pub struct Plane {
 /// `cuts[cut_offsets[k]..cut_offsets[k + 1]]` and likewise for the planes.
 #[derive(Clone, Debug, Default)]
 pub struct Polytopes {
-    /// `Δs_k` of every interval.
-    pub ds: Vec<f64>,
     /// Every interval's cuts as `[x, y, d, h]` (what `δ` is recovered from; the rows they
     /// came from are the planes' business).
     pub cuts: Vec<[f64; 4]>,
@@ -109,11 +107,11 @@ impl Polytopes {
     /// ([`crate::interval_time`]). Where rounding leaves no admissible value (the bounds
     /// crossed: `δ` is a second difference of `b`, so `(x, y)` a rounding outside the polygon
     /// moves them by that times `1/Δs²`), the value that breaks the cuts least, relative to
-    /// each cut's own size ([`least_broken`]).
-    pub fn delta(&self, k: usize, x: f64, y: f64) -> f64 {
+    /// each cut's own size.
+    /// `ds` is the interval's length `Δs_k`.
+    pub fn delta(&self, k: usize, ds: f64, x: f64, y: f64) -> f64 {
         let cuts = self.cuts(k);
         let ((lo, il), (hi, ih)) = delta_range(cuts, x, y);
-        let ds = self.ds[k];
         let positive = (1.0 - 1e-9) * (x.max(0.0).sqrt() + y.max(0.0).sqrt()).powi(2) / ds;
         if lo <= hi.min(positive) {
             0.0_f64.clamp(lo, hi.min(positive))
@@ -180,7 +178,6 @@ pub fn grid_rows(path: &dyn PathEval, constraints: &[&dyn Constraint], s: &[f64]
         let box_ = [rows.cap(k), rows.cap(k + 1)].map(|c| if c.is_finite() { c } else { PRUNE_BOX });
         projector.run(&cuts, box_, ds, &mut poly.planes);
         poly.plane_offsets.push(poly.planes.len());
-        poly.ds.push(ds);
     }
     rows.second_order = Some(poly);
     rows
@@ -200,8 +197,8 @@ fn accel_cuts(samples: &[&[Row]; 3], k: usize, s0: f64, ds: f64, out: &mut Vec<C
         for (i, (&t, r)) in SAMPLES.iter().zip(rs).enumerate() {
             let node = k + usize::from(i == 2);
             // m·a(t) + c·b(t) in (b_k, b_{k+1}, δ)
-            let h = 0.5 / ds;
-            let coef = [-r.m * h + r.c * (1.0 - t), r.m * h + r.c * t, r.m * (t - 0.5) + r.c * ds * (t * t - t)];
+            let half = 0.5 / ds;
+            let coef = [-r.m * half + r.c * (1.0 - t), r.m * half + r.c * t, r.m * (t - 0.5) + r.c * ds * (t * t - t)];
             let src = |upper| PlaneSrc { node, s: s0 + t * ds, label: r.label, upper };
             for (sgn, bound, upper) in [(1.0, r.hi, true), (-1.0, r.lo, false)] {
                 if !bound.is_finite() {
@@ -219,16 +216,12 @@ fn accel_cuts(samples: &[&[Row]; 3], k: usize, s0: f64, ds: f64, out: &mut Vec<C
 
 /// `b(t) ≤ bmax(t)` at the interior chord samples of interval `k`.
 fn velocity_cuts(sampler: &mut RowSampler<'_>, k: usize, s0: f64, ds: f64, scratch: &mut Vec<Row>, out: &mut Vec<Cut>) {
-    for i in 1..CHORD_SAMPLES - 1 {
-        let t = i as f64 / (CHORD_SAMPLES - 1) as f64;
-        scratch.clear();
-        sampler.b_only_rows_at(s0 + t * ds, scratch);
-        let (bmax, label) = bmax_of(scratch);
-        let Some(label) = label else { continue };
-        let node = k + usize::from(t > 0.5);
-        let src = PlaneSrc { node, s: s0 + t * ds, label, upper: true };
-        out.push(Cut { x: 1.0 - t, y: t, d: ds * (t * t - t), h: bmax, src });
-    }
+    sampler.chord_samples(s0, ds, scratch, |t, bmax, label| {
+        if let Some(label) = label {
+            let src = PlaneSrc { node: k + usize::from(t > 0.5), s: s0 + t * ds, label, upper: true };
+            out.push(Cut { x: 1.0 - t, y: t, d: ds * (t * t - t), h: bmax, src });
+        }
+    });
 }
 
 /// The projection of an interval's cuts onto `(b_k, b_{k+1})`, with its buffers reused

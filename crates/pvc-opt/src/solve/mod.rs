@@ -207,9 +207,9 @@ fn solve_fixed(
 /// `δ_k` of every interval of the second-order profile `b` on `rows`
 /// ([`crate::second_order::Polytopes::delta`]); empty for the first-order scheme.
 pub(crate) fn second_order_delta(rows: &GridRows, b: &[f64]) -> Vec<f64> {
-    rows.second_order
-        .as_ref()
-        .map_or(Vec::new(), |p| (0..rows.intervals()).map(|k| p.delta(k, b[k], b[k + 1])).collect())
+    rows.second_order.as_ref().map_or(Vec::new(), |p| {
+        (0..rows.intervals()).map(|k| p.delta(k, rows.s[k + 1] - rows.s[k], b[k], b[k + 1])).collect()
+    })
 }
 
 /// The grid built from the path ([`crate::path_grid`]), the path finite at every node.
