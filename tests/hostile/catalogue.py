@@ -1094,11 +1094,21 @@ for key, value, words, codes in [
     ("solver.scp_tolerance", 1e308, ("solver.scp_tolerance", "(0, 1)"), (2,)),
     ("grid.discretisation", "third_order", ("grid.discretisation", "second_order"), (2,)),
     ("grid.discretisation", 2, ("grid.discretisation",), (2,)),
-    # the default problem's model has velocity-linear rows, which the second order does not take
-    ("grid.discretisation", "second_order", ("discretisation", "velocity-linear"), (3,)),
 ]:
     cli_case(SEM, f"{key}={value}", f"`{key} = {value}`: exit {' or '.join(map(str, codes))} naming the key",
              bad_problem({key: value}, "solve", *words, codes=codes))
+
+
+@case(SEM, "`discretisation = \"second_order\"` on the damped (velocity-linear) model: solved by SCP, exit 0, "
+           "a finite traversal time above the exact 4.340154 s")
+def second_order_on_velocity_linear_rows_solves(ctx):
+    r = ctx.run("solve", ctx.problem({"grid.discretisation": "second_order"}), "-o", "r.json")
+    if r.rc != 0:
+        raise Failure(f"exit {r.rc}: {r.err.strip()[-300:]}")
+    res = json.loads((ctx.dir / "r.json").read_text())
+    t = res.get("traversal_time")
+    if res.get("discretisation") != "second_order" or not (isinstance(t, float) and 4.340154 < t < 4.5):
+        raise Failure(f"discretisation {res.get('discretisation')}, traversal_time {t}")
 
 
 @case(SEM, "`input_max = [1e-300, 1]`: a finite traversal time (exit 0) or a clear refusal, never T = inf")
@@ -1328,6 +1338,16 @@ def py_case(name: str, expect: str, body: str, timeout: float = 120):
     CASES.append(Case(PY, name, expect, fn, python=True))
 
 
+py_case("solve_second_order_velocity_linear",
+        "`solve(line, model, discretisation='second_order')` on the damped model: solved by SCP, a finite T above "
+        "the exact 4.340154 s",
+        """
+        r = pvc.solve(line, model, intervals=20, discretisation='second_order')
+        if not (r.discretisation == 'second_order' and 4.340154 < r.T < 4.5):
+            print(f"FAIL discretisation {r.discretisation}, T {r.T}"); sys.exit(1)
+        """)
+
+
 for name, expect, body in [
     ("solve_intervals_as_string", "`solve(..., intervals='10')`: PvcError (a TypeError too is fine) naming intervals",
      "refused(lambda: pvc.solve(line, model, intervals='10'), 'intervals')"),
@@ -1347,8 +1367,6 @@ for name, expect, body in [
      "refused(lambda: pvc.solve(line, model, intervals=20, scp_tolerance='1e-5'), 'scp_tolerance')"),
     ("solve_discretisation_unknown", "`solve(..., discretisation='third_order')`: PvcError naming discretisation and the known ones",
      "refused(lambda: pvc.solve(line, model, intervals=20, discretisation='third_order'), 'discretisation', 'second_order')"),
-    ("solve_second_order_velocity_linear", "`solve(line, model, discretisation='second_order')` with velocity-linear rows: PvcError saying so",
-     "refused(lambda: pvc.solve(line, model, intervals=20, discretisation='second_order'), 'discretisation', 'velocity-linear')"),
     ("solve_smoothing_nan", "`solve(..., smoothing=nan)`: PvcError naming smoothing",
      "refused(lambda: pvc.solve(line, model, intervals=20, smoothing=math.nan), 'smoothing')"),
     ("solve_grid_with_nan", "`solve(..., grid=[0, nan, 1])`: PvcError naming grid",

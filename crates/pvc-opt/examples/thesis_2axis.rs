@@ -1,8 +1,8 @@
 //! The thesis's 2-axis example (eq. 2.8–2.11): `M = diag(1, 1.5)`, `D = diag(0.5, 0.3)`,
 //! `|τ_i| ≤ 1`, straight line `f(s) = [4, 1]·s`, rest to rest.
 //!
-//! Solves it with the default backend (the reachability sweep) and with the Clarabel SOCP
-//! (SCP for the damping terms) at a few grid sizes, then
+//! Solves it with the default backend (the reachability sweep), with the Clarabel SOCP
+//! (SCP for the damping terms) and with the second-order discretisation at a few grid sizes, then
 //! once more with the smoothing stage, and prints the traversal time, status, iterations,
 //! solve time and the largest violations of the exact constraints, and the estimate of `T`'s
 //! discretisation error against the exact optimum with what the estimate costs.
@@ -13,7 +13,7 @@ use std::sync::Arc;
 
 use pvc_opt::models::LinearDynamics;
 use pvc_opt::path::Line;
-use pvc_opt::{solve, Backend, Problem, SmoothingSettings, Solution, SolveSettings};
+use pvc_opt::{solve, Backend, Discretisation, Problem, SmoothingSettings, Solution, SolveSettings};
 
 /// The exact optimum (phase-plane integration, `tests/reference`), s.
 const T_EXACT: f64 = 4.340154008;
@@ -55,6 +55,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             sol.time_optimal - T_EXACT,
             sol.t_error_estimate.unwrap_or(f64::NAN),
             without.solve_time.as_secs_f64() * 1e3,
+        );
+        // the second order: SCP over linearised polygons, the grid graded in time near rest
+        let second = SolveSettings { intervals: n, discretisation: Discretisation::SecondOrder, ..Default::default() };
+        let sol = solve(&problem, &second)?;
+        report(&format!("N = {n}, second order"), &sol);
+        println!(
+            "{:<22} T − T_exact = {:.3e} s, estimate {:.3e} s on {} intervals",
+            "",
+            sol.time_optimal - T_EXACT,
+            sol.t_error_estimate.unwrap_or(f64::NAN),
+            sol.intervals(),
         );
     }
     let smoothing = SmoothingSettings { epsilon: 0.02, ..Default::default() };

@@ -20,6 +20,44 @@
 
 use crate::problem::Problem;
 
+/// The grid `s` with every interval that the profile `b` (first order: `s̈` constant per
+/// interval) traverses in more than the mean interval time `T/N` split into
+/// `⌈Δt_k N/T⌉` pieces of equal time, at most [`MAX_PIECES`]; `None` where none is.
+///
+/// Why: with velocity-linear rows (`d·√b`) the speed near rest grows like `√s` (`s̈` depends on
+/// `ṡ`), so `b` is not smooth in `s` there and a grid uniform in `s` leaves the second-order
+/// discretisation first-order accurate in `T` (thesis 2-axis, N = 1000: 1.1e-3 s). The profile
+/// is smooth in time: pieces of equal time grade the grid like `ṡ` near rest (an interval
+/// from rest is split at `(j/m)²`) and restore `Δs²` (7.7e-6 s). At most doubles the count.
+pub fn split_by_time(s: &[f64], b: &[f64], max_intervals: usize) -> Option<Vec<f64>> {
+    let n = s.len() - 1;
+    let dt: Vec<f64> =
+        (0..n).map(|k| 2.0 * (s[k + 1] - s[k]) / (b[k].max(0.0).sqrt() + b[k + 1].max(0.0).sqrt())).collect();
+    let mean = dt.iter().sum::<f64>() / n as f64;
+    if !(mean.is_finite() && mean > 0.0) {
+        return None;
+    }
+    // an interval of exactly the mean time stays whole (its ratio may round above 1)
+    let pieces: Vec<usize> = dt.iter().map(|&t| ((t / mean - 1e-9).ceil() as usize).clamp(1, MAX_PIECES)).collect();
+    let total: usize = pieces.iter().sum();
+    if total == n || total > max_intervals {
+        return None;
+    }
+    let mut out = Vec::with_capacity(total + 1);
+    out.push(s[0]);
+    for k in 0..n {
+        let ds = s[k + 1] - s[k];
+        let (v0, a) = (b[k].max(0.0).sqrt(), (b[k + 1] - b[k]) / (2.0 * ds));
+        for j in 1..pieces[k] {
+            let t = dt[k] * j as f64 / pieces[k] as f64;
+            out.push((s[k] + v0 * t + 0.5 * a * t * t).clamp(s[k], s[k + 1]));
+        }
+        out.push(s[k + 1]);
+    }
+    out.dedup();
+    Some(out)
+}
+
 /// Largest number of pieces one interval is split into in one round.
 pub const MAX_PIECES: usize = 64;
 
@@ -188,6 +226,22 @@ pub const GRADING: f64 = 4.0;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn slow_intervals_are_split_into_pieces_of_equal_time() {
+        // from rest at s̈ = 1/2 (b = s) over [0, 0.04], then at b = 0.04 (ṡ = 0.2) to 1:
+        // 0.4 s, then 0.2 s per interval, mean 0.24 s: the first interval in ⌈0.4/0.24⌉ = 2
+        // pieces of 0.2 s (s = t²/4: at 0.01, the (j/m)² of a start from rest)
+        let s = [0.0, 0.04, 0.08, 0.12, 0.16];
+        let b = [0.0, 0.04, 0.04, 0.04, 0.04];
+        let r = split_by_time(&s, &b, 100).unwrap();
+        assert_eq!(r.len(), s.len() + 1);
+        assert!((r[1] - 0.01).abs() < 1e-15, "{r:?}");
+        assert_eq!(&r[2..], &s[1..]);
+        // no interval slower than the mean: nothing to split; a cap below the count: refused
+        assert_eq!(split_by_time(&s[1..], &b[1..], 100), None);
+        assert_eq!(split_by_time(&s, &b, 4), None);
+    }
 
     #[test]
     fn refine_splits_only_violated_intervals_and_keeps_the_nodes() {

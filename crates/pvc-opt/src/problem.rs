@@ -101,7 +101,9 @@ impl Problem {
     pub fn grid_rows_for(&self, s: &[f64], d: Discretisation) -> GridRows {
         match d {
             Discretisation::FirstOrder => self.grid_rows(s),
-            Discretisation::SecondOrder => crate::second_order::grid_rows(&*self.path, &self.constraint_refs(), s),
+            Discretisation::SecondOrder => {
+                crate::second_order::grid_rows(&*self.path, &self.constraint_refs(), s, None)
+            }
         }
     }
 

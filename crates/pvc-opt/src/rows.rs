@@ -257,10 +257,11 @@ impl GridRows {
         &self.rows[k * self.rows_per_node..(k + 1) * self.rows_per_node]
     }
 
-    /// True when some row has a velocity-linear term (`d ≠ 0`): the SOCP then needs SCP and
-    /// the reachability backend does not apply.
+    /// True when the backends meet a velocity-linear term (`d ≠ 0`): the SOCP then needs SCP
+    /// and the reachability sweep its `√b` stages. Never with the second-order polytopes,
+    /// whose `d` terms are linearised ([`crate::second_order`]).
     pub fn has_sqrt_terms(&self) -> bool {
-        self.rows.iter().any(|r| r.d != 0.0)
+        self.second_order.is_none() && self.rows.iter().any(|r| r.d != 0.0)
     }
 
     /// The chord cuts `x·b_k + y·b_{k+1} ≤ rhs` of interval `k` (see [`crate::chord`]).

@@ -28,8 +28,15 @@
 //! sweep's certificate and the located errors carry over. After the solve, `δ_k` is the
 //! admissible value nearest 0 ([`Polytopes::delta`]).
 //!
-//! Rows with a velocity-linear term (`d·√b`) are not supported here: `√b(t)` is not linear
-//! in `δ_k`.
+//! A velocity-linear term `d·√b(t)` (damped and identified models) is not linear in
+//! `(b_k, b_{k+1}, δ_k)`. It is replaced at each sample by its tangent at a reference profile
+//! `b̄(t)` ([`Linearisation`]): `√b ≤ √b̄/2 + b/(2√b̄)`, exact at `b = b̄`, which turns the
+//! row into one with `c + d/(2√b̄)` for `c` and `g + d√b̄/2` for `g`. The solve iterates,
+//! each answer the next reference (`solve/on_grid.rs`); at its fixed point the rows
+//! hold exactly at the samples. On the side where `d·√b` enters concavely the tangent is an
+//! upper bound, so every iterate keeps that side; on the convex side it is not, and only the
+//! fixed point (and the checks of the answer) holds it. At the fixed ends `b` is known and
+//! `√b` is used as it is.
 //!
 //! Units: `b` in 1/s², `a` and `δ` in 1/s², `s` dimensionless.
 
@@ -77,6 +84,9 @@ pub struct Polytopes {
     pub cut_offsets: Vec<usize>,
     pub planes: Vec<Plane>,
     pub plane_offsets: Vec<usize>,
+    /// Some row has a velocity-linear term, linearised ([`Linearisation`]): the polygons are
+    /// one step of SCP.
+    pub linearised: bool,
 }
 
 /// Where nothing bounds `b` at a node, the polygon is pruned inside `b ≤ PRUNE_BOX` (1/s²;
@@ -152,12 +162,71 @@ fn delta_range(cuts: &[[f64; 4]], x: f64, y: f64) -> ((f64, usize), (f64, usize)
     (lo, hi)
 }
 
+/// The reference profile at which the velocity-linear terms are linearised (module docs):
+/// `b` at the nodes (1/s², `b_0` and `b_N` the fixed boundary values) and, per interval,
+/// `δ` (1/s²; empty: 0, the first-order profile's linear `b`).
+#[derive(Clone, Copy, Debug)]
+pub struct Linearisation<'a> {
+    pub b: &'a [f64],
+    pub delta: &'a [f64],
+}
+
+impl Linearisation<'_> {
+    /// The tangent of `√b` at sample `t` of interval `k` (length `ds`) as `(slope, offset)`:
+    /// `√b(t) ≈ slope·b(t) + offset`. At the fixed end nodes, `(0, √b)`. The point is floored
+    /// at `1e-8` of the largest `b` (the slope `1/(2√b̄)` is infinite at rest).
+    fn tangent(&self, k: usize, t: f64, ds: f64, floor: f64) -> (f64, f64) {
+        let n = self.b.len() - 1;
+        let node = match t {
+            0.0 => Some(k),
+            1.0 => Some(k + 1),
+            _ => None,
+        };
+        if let Some(j) = node.filter(|&j| j == 0 || j == n) {
+            return (0.0, self.b[j].max(0.0).sqrt());
+        }
+        let delta = self.delta.get(k).copied().unwrap_or(0.0);
+        let bt = (1.0 - t) * self.b[k] + t * self.b[k + 1] + ds * (t * t - t) * delta;
+        let root = bt.max(floor).sqrt();
+        (0.5 / root, 0.5 * root)
+    }
+
+    fn floor(&self) -> f64 {
+        let top = self.b.iter().copied().fold(0.0, f64::max);
+        if top > 0.0 {
+            1e-8 * top
+        } else {
+            1e-8
+        }
+    }
+}
+
 /// The rows of every constraint on the grid `s`, with the second-order polytopes of every
-/// interval (module docs) in place of the chord cuts.
-pub fn grid_rows(path: &dyn PathEval, constraints: &[&dyn Constraint], s: &[f64]) -> GridRows {
-    let mut rows = GridRows::at_nodes(path, constraints, s);
+/// interval (module docs) in place of the chord cuts; the velocity-linear terms linearised
+/// at `lin` (ignored where no row has one; where one has and `lin` is `None`, at `b̄ = 1`).
+pub fn grid_rows(
+    path: &dyn PathEval,
+    constraints: &[&dyn Constraint],
+    s: &[f64],
+    lin: Option<&Linearisation<'_>>,
+) -> GridRows {
+    with_polytopes(GridRows::at_nodes(path, constraints, s), path, constraints, lin)
+}
+
+/// [`grid_rows`] from the rows at the nodes (`GridRows::at_nodes`).
+pub(crate) fn with_polytopes(
+    mut rows: GridRows,
+    path: &dyn PathEval,
+    constraints: &[&dyn Constraint],
+    lin: Option<&Linearisation<'_>>,
+) -> GridRows {
+    let s = rows.s.clone();
+    let ones = vec![1.0; s.len()];
+    let lin = lin.copied().unwrap_or(Linearisation { b: &ones, delta: &[] });
+    let floor = lin.floor();
     let mut sampler = RowSampler::new(path, constraints);
-    let mut poly = Polytopes { cut_offsets: vec![0], plane_offsets: vec![0], ..Default::default() };
+    let linearised = rows.rows.iter().any(|r| r.d != 0.0);
+    let mut poly = Polytopes { cut_offsets: vec![0], plane_offsets: vec![0], linearised, ..Default::default() };
     let (mut mid, mut scratch, mut cuts) = (Vec::new(), Vec::new(), Vec::new());
     let mut projector = Projector::default();
     for k in 0..rows.intervals() {
@@ -166,7 +235,8 @@ pub fn grid_rows(path: &dyn PathEval, constraints: &[&dyn Constraint], s: &[f64]
         sampler.rows_at(s0 + 0.5 * ds, &mut mid);
         let samples = [rows.node(k), &mid[..], rows.node(k + 1)];
         cuts.clear();
-        accel_cuts(&samples, k, s0, ds, &mut cuts);
+        let tangents = SAMPLES.map(|t| lin.tangent(k, t, ds, floor));
+        accel_cuts(&samples, &tangents, k, s0, ds, &mut cuts);
         velocity_cuts(&mut sampler, k, s0, ds, &mut scratch, &mut cuts);
         if k == 0 {
             // every interval has about as many cuts as the first: one allocation, not a
@@ -183,18 +253,20 @@ pub fn grid_rows(path: &dyn PathEval, constraints: &[&dyn Constraint], s: &[f64]
     rows
 }
 
-/// The cuts of the rows with an `a` term at the three samples of interval `k`, each finite
-/// side twice (`±μ` for the margin `μ|δ|`).
-fn accel_cuts(samples: &[&[Row]; 3], k: usize, s0: f64, ds: f64, out: &mut Vec<Cut>) {
+/// The cuts of the rows with an `a` or a `√b` term at the three samples of interval `k`,
+/// each finite side twice (`±μ` for the margin `μ|δ|`); `d·√b` by its tangent at each
+/// sample (`(slope, offset)`, [`Linearisation`]).
+fn accel_cuts(samples: &[&[Row]; 3], tangents: &[(f64, f64); 3], k: usize, s0: f64, ds: f64, out: &mut Vec<Cut>) {
     for (j, r0) in samples[0].iter().enumerate() {
-        let rs = [r0, &samples[1][j], &samples[2][j]];
-        if rs.iter().all(|r| r.m == 0.0) {
+        let raw = [r0, &samples[1][j], &samples[2][j]];
+        if raw.iter().all(|r| r.is_b_only()) {
             continue;
         }
+        let rs: [Row; 3] = std::array::from_fn(|i| linearised(raw[i], tangents[i]));
         let m_slope = 2.0 * (rs[1].m - rs[0].m).abs().max((rs[2].m - rs[1].m).abs());
         let c_max = rs.iter().map(|r| r.c.abs()).fold(0.0, f64::max);
         let mu = (m_slope + ds * c_max) / 16.0;
-        for (i, (&t, r)) in SAMPLES.iter().zip(rs).enumerate() {
+        for (i, (&t, r)) in SAMPLES.iter().zip(&rs).enumerate() {
             let node = k + usize::from(i == 2);
             // m·a(t) + c·b(t) in (b_k, b_{k+1}, δ)
             let half = 0.5 / ds;
@@ -212,6 +284,11 @@ fn accel_cuts(samples: &[&[Row]; 3], k: usize, s0: f64, ds: f64, out: &mut Vec<C
             }
         }
     }
+}
+
+/// The row `r` with `d·√b` replaced by its tangent `d·(slope·b + offset)`.
+fn linearised(r: &Row, (slope, offset): (f64, f64)) -> Row {
+    Row { c: r.c + r.d * slope, g: r.g + r.d * offset, d: 0.0, ..*r }
 }
 
 /// `b(t) ≤ bmax(t)` at the interior chord samples of interval `k`.
@@ -243,6 +320,8 @@ struct Projector {
     /// The pairs whose planes the last interval kept: tried first (neighbouring intervals
     /// have the same cuts in the same order, and mostly the same active pairs).
     warm: Vec<(usize, usize)>,
+    /// How many of `ineqs` are cuts without `δ` (the pair planes follow).
+    plain: usize,
     /// Vertices known to admit a `δ` (a vertex a clip keeps is copied bit for bit).
     checked: Vec<[f64; 2]>,
     clipper: Clipper,
@@ -255,11 +334,45 @@ impl Projector {
     /// one), the plane that this pair of cuts implies (Fourier–Motzkin) clips it off. When
     /// every vertex admits a `δ`, so does the polygon (the projection is convex): it is
     /// exact, with a handful of the `|P|·|N|` pairs.
+    /// The clip's tolerance scales with the box: where nothing bounds `b` (the box at
+    /// [`PRUNE_BOX`]) and the polygon lies far inside it, it is projected again inside its own
+    /// extent (a superset of the projection: a plane the tolerance let pass only enlarges it).
     fn run(&mut self, cuts: &[Cut], box_: [f64; 2], ds: f64, out: &mut Vec<Plane>) {
         self.split(cuts, ds);
-        let mut feasible = self.clipper.run(&self.ineqs, [0.0, box_[0]], [0.0, box_[1]]).is_ok();
         let warm = std::mem::take(&mut self.warm);
-        for &(p, n) in &warm {
+        let mut box_ = box_;
+        let mut feasible = self.project(cuts, box_, ds, &warm);
+        for _ in 0..BOX_ROUNDS {
+            let extent = [0, 1].map(|i| (2.0 * self.clipper.max(i)).clamp(1e-12 * box_[i], box_[i]));
+            if !feasible || extent.iter().zip(&box_).all(|(e, b)| *e > b / 16.0) {
+                break;
+            }
+            box_ = extent;
+            feasible = self.project(cuts, box_, ds, &warm);
+        }
+        self.kept.clear();
+        if feasible {
+            self.clipper.keep(&self.ineqs, &mut self.kept, false);
+        } else {
+            // empty: every plane found, so that the backend locates the conflict
+            self.kept.extend_from_slice(&self.ineqs);
+        }
+        self.warm = warm;
+        self.warm.clear();
+        for q in &self.kept {
+            let (cut, pair) = self.origin[q.src as usize];
+            self.warm.extend(pair);
+            out.push(Plane { ax: q.cx, ay: q.cy, r: q.h, src: cuts[cut].src });
+        }
+    }
+
+    /// Clips `box_` by the cuts without `δ`, then by pair planes (the `warm` pairs first)
+    /// until every vertex admits a `δ` ([`Self::run`]); false when the polygon is empty.
+    fn project(&mut self, cuts: &[Cut], box_: [f64; 2], ds: f64, warm: &[(usize, usize)]) -> bool {
+        self.ineqs.truncate(self.plain);
+        self.origin.truncate(self.plain);
+        let mut feasible = self.clipper.run(&self.ineqs, [0.0, box_[0]], [0.0, box_[1]]).is_ok();
+        for &(p, n) in warm {
             let fits = |i: usize, up: bool| cuts.get(i).is_some_and(|c| (c.d > 0.0) == up && self.is_bound(c, ds));
             if feasible && fits(p, true) && fits(n, false) {
                 let [p3, n3] = [p, n].map(|i| [cuts[i].x / cuts[i].d, cuts[i].y / cuts[i].d, cuts[i].h / cuts[i].d]);
@@ -282,20 +395,7 @@ impl Projector {
                 self.checked.push(v);
             }
         }
-        self.kept.clear();
-        if feasible {
-            self.clipper.keep(&self.ineqs, &mut self.kept, false);
-        } else {
-            // empty: every plane found, so that the backend locates the conflict
-            self.kept.extend_from_slice(&self.ineqs);
-        }
-        self.warm = warm;
-        self.warm.clear();
-        for q in &self.kept {
-            let (cut, pair) = self.origin[q.src as usize];
-            self.warm.extend(pair);
-            out.push(Plane { ax: q.cx, ay: q.cy, r: q.h, src: cuts[cut].src });
-        }
+        feasible
     }
 
     /// A `δ` coefficient above rounding (relative): the cut bounds `δ`.
@@ -322,6 +422,7 @@ impl Projector {
                 self.lower_cut.push(i);
             }
         }
+        self.plain = self.ineqs.len();
     }
 
     fn push(&mut self, cx: f64, cy: f64, h: f64, origin: (usize, Option<(usize, usize)>)) {
@@ -361,6 +462,9 @@ impl Projector {
     }
 }
 
+/// Most re-projections of an interval inside its polygon's extent ([`Projector::run`]).
+const BOX_ROUNDS: usize = 4;
+
 /// Most pair planes one interval's projection adds (far above the 2–10 a polygon needs).
 const MAX_PAIRS: usize = 256;
 
@@ -374,27 +478,13 @@ mod tests {
     use crate::models::{AccelerationLimits, VelocityLimits};
     use crate::path::FnPath;
 
-    /// Every point of each interval's box lies in its polygon exactly when some `δ`
-    /// satisfies all its cuts (brute force over a grid of points, against the projection).
-    #[test]
-    fn the_polygon_is_the_projection_of_the_polytope() {
-        let path = FnPath::new(
-            2,
-            (0.0, 1.0),
-            |s, q| q.copy_from_slice(&[(2.0 * s).sin(), s * s]),
-            |s, q| q.copy_from_slice(&[2.0 * (2.0 * s).cos(), 2.0 * s]),
-            |s, q| q.copy_from_slice(&[-4.0 * (2.0 * s).sin(), 2.0]),
-        )
-        .unwrap();
-        let (vel, acc) =
-            (VelocityLimits::new(vec![1.0, 1.5]).unwrap(), AccelerationLimits::symmetric(vec![3.0, 4.0]).unwrap());
-        let cs: [&dyn Constraint; 2] = [&vel, &acc];
-        let s: Vec<f64> = (0..=40).map(|k| k as f64 / 40.0).collect();
-        let rows = grid_rows(&path, &cs, &s);
+    /// Inside `[0, cx] × [0, cy]` of every interval of `rows`: a point lies in the polygon
+    /// exactly when some `δ` satisfies all its cuts (brute force over a grid of points).
+    fn assert_projection(rows: &GridRows, caps: impl Fn(usize) -> (f64, f64)) {
         let poly = rows.second_order.as_ref().unwrap();
         let (mut inside, mut outside) = (0, 0);
-        for k in 0..40 {
-            let (cx, cy) = (rows.cap(k), rows.cap(k + 1));
+        for k in 0..rows.intervals() {
+            let (cx, cy) = caps(k);
             for i in 0..=30 {
                 for j in 0..=30 {
                     let (x, y) = (cx * i as f64 / 30.0, cy * j as f64 / 30.0);
@@ -419,5 +509,41 @@ mod tests {
             }
         }
         assert!(inside > 1000 && outside > 1000, "{inside} inside, {outside} outside");
+    }
+
+    /// Velocity-linear rows linearised at a reference, and nothing that bounds `b`: the box
+    /// is [`PRUNE_BOX`], 10¹² times the polygon, and the projection must still be exact
+    /// (the clip's tolerance scales with the box: projected again inside the extent).
+    #[test]
+    fn without_speed_limits_the_polygon_of_linearised_rows_is_the_projection() {
+        let path = crate::path::Line::new(&[0.0, 0.0], &[4.0, 1.0]).unwrap();
+        let model =
+            crate::models::LinearDynamics::diagonal(&[1.0, 1.5], &[0.5, 0.3], vec![-1.0; 2], vec![1.0; 2]).unwrap();
+        let cs: [&dyn Constraint; 1] = [&model];
+        let s: Vec<f64> = (0..=20).map(|k| k as f64 / 20.0).collect();
+        let b: Vec<f64> = s.iter().map(|&x: &f64| 0.25 * (4.0 * x * (1.0 - x)).sqrt()).collect();
+        let rows = grid_rows(&path, &cs, &s, Some(&Linearisation { b: &b, delta: &[] }));
+        assert!(rows.cap(5).is_infinite());
+        assert_projection(&rows, |_| (0.3, 0.3));
+    }
+
+    /// Every point of each interval's box lies in its polygon exactly when some `δ`
+    /// satisfies all its cuts (brute force over a grid of points, against the projection).
+    #[test]
+    fn the_polygon_is_the_projection_of_the_polytope() {
+        let path = FnPath::new(
+            2,
+            (0.0, 1.0),
+            |s, q| q.copy_from_slice(&[(2.0 * s).sin(), s * s]),
+            |s, q| q.copy_from_slice(&[2.0 * (2.0 * s).cos(), 2.0 * s]),
+            |s, q| q.copy_from_slice(&[-4.0 * (2.0 * s).sin(), 2.0]),
+        )
+        .unwrap();
+        let (vel, acc) =
+            (VelocityLimits::new(vec![1.0, 1.5]).unwrap(), AccelerationLimits::symmetric(vec![3.0, 4.0]).unwrap());
+        let cs: [&dyn Constraint; 2] = [&vel, &acc];
+        let s: Vec<f64> = (0..=40).map(|k| k as f64 / 40.0).collect();
+        let rows = grid_rows(&path, &cs, &s, None);
+        assert_projection(&rows, |k| (rows.cap(k), rows.cap(k + 1)));
     }
 }

@@ -2,7 +2,8 @@
 //! interval) against exact answers: a straight line in joint space traversed with a
 //! non-uniform parametrisation (so `f'` varies along `s` and both schemes have a
 //! discretisation error) has the closed-form optimum of the line; and the 6-axis fixture
-//! against its continuous optimum.
+//! against its continuous optimum; the thesis's damped 2-axis example (velocity-linear rows)
+//! against its exact optimum.
 
 #[allow(dead_code)]
 #[path = "../../../benches/lib.rs"]
@@ -11,10 +12,10 @@ mod fixtures;
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use pvc_opt::models::{AccelerationLimits, JointModels, VelocityLimits};
-use pvc_opt::path::FnPath;
+use pvc_opt::models::{AccelerationLimits, LinearDynamics, VelocityLimits};
+use pvc_opt::path::{FnPath, Line};
 use pvc_opt::solve::{solve, Backend, Discretisation, SolveSettings};
-use pvc_opt::{Problem, SmoothingSettings, SolveError};
+use pvc_opt::{Problem, SmoothingSettings, SolveError, SolveStatus};
 
 /// Joint displacements of the line (rad), and its limits (rad/s, rad/s²).
 const L: [f64; 2] = [1.2, -0.8];
@@ -163,15 +164,53 @@ fn the_trajectory_of_a_second_order_profile_ends_at_its_time_and_holds_the_limit
     assert!(worst <= sol.check.dense_max + 1e-9, "{worst:e} vs dense {:e}", sol.check.dense_max);
 }
 #[test]
-fn velocity_linear_rows_and_smoothing_are_refused_naming_the_setting() {
-    let mut problem = line(0.3);
-    problem = problem.with(JointModels::new(vec![1.0, 1.0], vec![0.1, 0.1], vec![-5.0; 2], vec![5.0; 2]).unwrap());
-    let e = solve(&problem, &settings(50, Discretisation::SecondOrder)).unwrap_err();
-    assert!(matches!(e, SolveError::InvalidSettings { name: "discretisation", .. }), "{e}");
+fn smoothing_is_refused_naming_the_setting() {
     let smooth =
         SolveSettings { smoothing: Some(SmoothingSettings::default()), ..settings(50, Discretisation::SecondOrder) };
     let e = solve(&line(0.3), &smooth).unwrap_err();
+    assert!(matches!(e, SolveError::InvalidSettings { name: "discretisation", .. }), "{e}");
     assert!(e.to_string().contains("smoothing"), "{e}");
+}
+
+/// The thesis's damped 2-axis example (`M q̈ + D q̇ = τ`, `|τ| ≤ 1`, eq. 2.8–2.11): its exact
+/// minimum time (phase-plane integration, `tests/reference`), s.
+const THESIS_T: f64 = 4.340154008;
+
+fn thesis_2axis() -> Problem {
+    let model = LinearDynamics::diagonal(&[1.0, 1.5], &[0.5, 0.3], vec![-1.0; 2], vec![1.0; 2]).unwrap();
+    Problem::new(Arc::new(Line::new(&[0.0, 0.0], &[4.0, 1.0]).unwrap())).with(model).boundary_speeds(0.0, 0.0)
+}
+
+/// Velocity-linear rows (`d·√b`) by SCP over linearised polygons, on a grid graded in time
+/// near rest (`grid::split_by_time`): `T` converges like `Δs²` (first order: like `Δs`), the
+/// exact rows hold at the samples and between them to the dense check, and the estimate
+/// tracks the true error.
+#[test]
+fn the_damped_thesis_example_converges_at_second_order_and_within_2e_5_at_n_1000() {
+    let defaults =
+        |n| SolveSettings { intervals: n, discretisation: Discretisation::SecondOrder, ..Default::default() };
+    let mut errors = Vec::new();
+    for n in [250, 1000] {
+        let sol = solve(&thesis_2axis(), &defaults(n)).unwrap();
+        let error = sol.time_optimal - THESIS_T;
+        assert_eq!(sol.status, SolveStatus::Solved, "N = {n}");
+        assert!(sol.check.collocation_max <= 1e-6, "N = {n}: {:?}", sol.check);
+        assert!(sol.check.dense_max <= 1e-3, "N = {n}: dense {:e}", sol.check.dense_max);
+        let estimate = sol.t_error_estimate.unwrap();
+        assert!(estimate > 0.5 * error && estimate < 2.0 * error, "N = {n}: estimate {estimate:e}, error {error:e}");
+        errors.push((n, sol.intervals(), error, sol.check.dense_max));
+    }
+    let (_, intervals, e1000, dense) = errors[1];
+    // the targets at N = 1000: within 2e-5 s of the exact time, dense check ≤ 1e-4
+    assert!(e1000 > 0.0 && e1000 <= 2e-5, "{errors:?}");
+    assert!(dense <= 1e-4, "{errors:?}");
+    // 4× the intervals: 16× smaller at second order (first order: 4×)
+    assert!(errors[0].2 / e1000 > 10.0, "{errors:?}");
+    // graded near rest: at most twice the intervals asked for
+    assert!((1000..=2000).contains(&intervals), "{errors:?}");
+    let first = SolveSettings { discretisation: Discretisation::FirstOrder, ..defaults(1000) };
+    let t1 = solve(&thesis_2axis(), &first).unwrap().time_optimal;
+    assert!(t1 - THESIS_T > 100.0 * e1000, "first order {:e}", t1 - THESIS_T);
 }
 
 #[test]

@@ -91,7 +91,7 @@ impl Clipper {
         self.poly.iter().map(|v| v.0)
     }
 
-    pub(super) fn max(&self, axis: usize) -> f64 {
+    pub(crate) fn max(&self, axis: usize) -> f64 {
         self.poly.iter().map(|v| v.0[axis]).fold(f64::NEG_INFINITY, f64::max)
     }
 

@@ -17,9 +17,7 @@
 //! of a solve by the sweep and 40–60 % by the SOCP/SCP. Where SCP solves, both `T` carry its
 //! stopping error (`scp_tolerance`·T): an estimate below that is noise.
 
-use super::precheck::precheck;
-use super::time_optimal::time_optimal;
-use super::validate::validate_rows;
+use super::on_grid::{time_optimal_on, OnGrid};
 use super::{profile_time, Backend, SolveSettings};
 use crate::problem::Problem;
 use crate::solution::{BackendUsed, Solution, SolverIterations};
@@ -33,16 +31,13 @@ pub(super) fn t_error_estimate(problem: &Problem, sol: &Solution, b0: f64, bn: f
     if nc == n || (nc < 2 && b0 + bn == 0.0) {
         return None;
     }
-    let rows = problem.grid_rows_for(&coarse, st.discretisation);
-    validate_rows(&rows, problem.path().dof()).ok()?;
-    precheck(&rows, b0, bn).ok()?;
     // where the sweep solved the fine grid it solves the coarse one, its gap bound accepted
     // (Auto would hand an uncertified sweep to the SOCP, 10× the cost): T_c is then at most
     // the gap above the coarse optimum, far below T_c − T_N
     let backend = if sol.backend == BackendUsed::Reachability { Backend::Reachability } else { st.backend };
     let st = SolveSettings { smoothing: None, backend, ..*st };
     let mut it = SolverIterations::default();
-    let (b, ..) = time_optimal(&rows, b0, bn, &st, &mut it).ok()?;
+    let OnGrid { rows, b, .. } = time_optimal_on(problem, &coarse, b0, bn, &st, &mut it).ok()?;
     let t_coarse = profile_time(&coarse, &b, &super::second_order_delta(&rows, &b));
     let dt = t_coarse - sol.time_optimal;
     // T_c − T_N ≈ C (h_c^p − h^p): the error C h^p is (T_c − T_N) / ((N/N_c)^p − 1)

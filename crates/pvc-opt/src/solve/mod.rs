@@ -1,7 +1,10 @@
 //! `solve`: from a [`Problem`] to a checked [`Solution`].
 //!
 //! Steps: validate the settings, the models and the path; rows on the grid built from the
-//! path ([`crate::path_grid`]; or the user's, [`solve_on_grid`]); [`crate::rows`] says which discretisation); located pre-checks
+//! path ([`crate::path_grid`]; or the user's, [`solve_on_grid`]; with the second order and
+//! velocity-linear rows first graded in time near rest, [`grid::split_by_time`];
+//! [`crate::rows`] and [`crate::second_order`] say which rows each discretisation has);
+//! located pre-checks
 //! (constant rows out of bounds, boundary speeds above the velocity limits, no admissible `a`
 //! at a fixed end); the backend; the optional smoothing stage; the check of the exact rows at
 //! the collocation points and on a `dense_factor`× denser grid; then, while the dense check
@@ -12,6 +15,7 @@
 //! [`Solution::t_error_estimate`]). Files: `settings.rs`, `rules.rs` (every setting's range,
 //! shared with the problem format and Python), `validate.rs` (settings, problem, grid, rows),
 //! `precheck.rs` (located infeasibilities), `time_optimal.rs` (backend choice, the SCP loop),
+//! `on_grid.rs` (the rows of the discretisation and the backend; the second order's SCP),
 //! `smoothing.rs`, `assemble.rs` (the checked [`Solution`]); `socp.rs` (the conic program),
 //! `scp.rs` (convex restrictions), `smooth.rs` (second-stage objective), `check.rs`.
 //!
@@ -43,6 +47,7 @@
 
 mod assemble;
 mod error_estimate;
+mod on_grid;
 mod precheck;
 pub mod rules;
 mod settings;
@@ -60,10 +65,9 @@ use crate::rows::GridRows;
 use crate::solution::{Solution, SolveStatus, SolverIterations};
 
 use assemble::finish;
-use precheck::precheck;
+use on_grid::{time_optimal_on, OnGrid};
 use smoothing::smoothing;
-use time_optimal::time_optimal;
-use validate::{path_finite_at, validate_grid, validate_problem, validate_rows, validate_settings};
+use validate::{path_finite_at, validate_grid, validate_problem, validate_settings};
 
 pub use settings::{Backend, Discretisation, SmoothingSettings, SolveSettings, AUTO_GAP};
 
@@ -99,6 +103,7 @@ fn solve_refined(
     settings: &SolveSettings,
     start: Instant,
 ) -> Result<Solution, SolveError> {
+    let s = time_graded(problem, s, settings)?;
     let mut sol = refined(problem, s, settings, start)?;
     if settings.error_estimate {
         let (b0, bn) = validate_problem(problem)?;
@@ -106,6 +111,25 @@ fn solve_refined(
         sol.solve_time = start.elapsed();
     }
     Ok(sol)
+}
+
+/// With refinement on, the second order and velocity-linear rows: `s` with the intervals that
+/// the first-order optimum traverses slowly split into pieces of equal time
+/// ([`grid::split_by_time`], where the speed grows like `√s` from rest); else `s`.
+fn time_graded(problem: &Problem, s: Vec<f64>, settings: &SolveSettings) -> Result<Vec<f64>, SolveError> {
+    let Some(rf) = settings.refinement else { return Ok(s) };
+    if settings.discretisation != Discretisation::SecondOrder {
+        return Ok(s);
+    }
+    let (path, cs) = (problem.path(), problem.constraint_refs());
+    if !GridRows::at_nodes(path, &cs, &s).has_sqrt_terms() {
+        return Ok(s);
+    }
+    let (b0, bn) = validate_problem(problem)?;
+    let first = SolveSettings { discretisation: Discretisation::FirstOrder, ..*settings };
+    let mut it = SolverIterations::default();
+    let OnGrid { b, .. } = time_optimal_on(problem, &s, b0, bn, &first, &mut it)?;
+    Ok(grid::split_by_time(&s, &b, rf.max_intervals).unwrap_or(s))
 }
 
 /// The solve on `s`, then the refinement loop of [`crate::grid`].
@@ -166,30 +190,20 @@ fn solve_fixed(
     start: Instant,
 ) -> Result<(Solution, Vec<f64>), SolveError> {
     let (b0, bn) = validate_problem(problem)?;
-    let rows = problem.grid_rows_for(s, settings.discretisation);
-    validate_rows(&rows, problem.path().dof())?;
-    if rows.second_order.is_some() && rows.has_sqrt_terms() {
-        return Err(SolveError::InvalidSettings {
-            name: "discretisation",
-            reason: "second_order needs rows without velocity-linear terms (d·√b, e.g. the joint models)".into(),
-        });
-    }
-    if rows.second_order.is_some() && settings.smoothing.is_some() {
+    if settings.discretisation == Discretisation::SecondOrder && settings.smoothing.is_some() {
         return Err(SolveError::InvalidSettings {
             name: "discretisation",
             reason: "second_order has no smoothing stage".into(),
         });
     }
-    precheck(&rows, b0, bn)?;
-    let n = rows.intervals();
-    if n == 1 && b0 + bn == 0.0 {
+    if s.len() == 2 && b0 + bn == 0.0 {
         return Err(SolveError::InvalidSettings {
             name: "intervals",
             reason: "rest to rest needs at least 2 intervals".into(),
         });
     }
     let mut it = SolverIterations { scp_converged: true, ..Default::default() };
-    let (mut b, status, backend, optimality) = time_optimal(&rows, b0, bn, settings, &mut it)?;
+    let OnGrid { rows, mut b, status, backend, optimality } = time_optimal_on(problem, s, b0, bn, settings, &mut it)?;
     let time_optimal = profile_time(s, &b, &second_order_delta(&rows, &b));
     let mut status = status;
     if let Some(sm) = settings.smoothing {

@@ -32,8 +32,10 @@ pub enum Discretisation {
     /// `s̈` linear across each interval ([`crate::second_order`]): `T` is second order in the
     /// grid size (on the 6-axis fixture at N = 1000, within 2e-5 of the continuous optimum
     /// where the first-order scheme is 1e-3 above it; benches/README.md). Rows with a
-    /// velocity-linear term (`d·√b`: the thesis's joint models) and smoothing are not
-    /// supported with it.
+    /// velocity-linear term (`d·√b`: damped and identified models) go through SCP over
+    /// linearised polygons, on a grid graded in time near rest when refinement is on (the
+    /// thesis's damped 2-axis example at N = 1000: 7.7e-6 s from its exact optimum, first
+    /// order 8.0e-3 s). Smoothing is not supported with it.
     SecondOrder,
 }
 

@@ -95,7 +95,8 @@ pub(super) fn time_optimal(
     it: &mut SolverIterations,
 ) -> Result<(Vec<f64>, SolveStatus, BackendUsed, Optimality), SolveError> {
     let has_d = rows.has_sqrt_terms();
-    let accepted = st.accepted_gap(has_d);
+    // a step of the second order's SCP needs the sweep no nearer its optimum than SCP's tolerance
+    let accepted = st.accepted_gap(has_d || rows.second_order.as_ref().is_some_and(|p| p.linearised));
     let try_reach = match st.backend {
         Backend::Reachability => true,
         Backend::Auto => st.smoothing.is_none(),
