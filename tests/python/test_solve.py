@@ -279,3 +279,21 @@ def test_the_second_order_discretisation_from_a_keyword_and_from_a_file(spline, 
     from_file = pvc.solve(pvc.load_problem(str(tmp_path / "p.toml")))
     assert from_file.discretisation == "second_order"
     assert from_file.T == pytest.approx(second.T, rel=1e-9)
+
+
+def test_the_second_order_on_the_damped_thesis_example_is_within_2e_5_s_of_its_exact_time(tmp_path):
+    # M q'' + D q' = tau (velocity-linear rows), exact T = 4.340154008 s (tests/reference):
+    # by SCP on a grid graded in time near rest
+    line = pvc.Line([0.0, 0.0], [4.0, 1.0])
+    model = pvc.LinearDynamics([1.0, 1.5], [0.5, 0.3], -1.0, 1.0)
+    exact = 4.340154008
+    first = pvc.solve(line, model, intervals=1000)
+    second = pvc.solve(line, model, intervals=1000, discretisation="second_order")
+    assert second.discretisation == "second_order" and second.backend == "scp"
+    assert 0 < second.T - exact < 2e-5 < first.T - exact
+    assert second.dense_violation < 1e-4 and 0.5 < second.t_error_estimate / (second.T - exact) < 2
+    # the bundled example with its commented option on: within 2e-4 s at its 200 intervals
+    text = (pathlib.Path(__file__).parents[2] / "examples" / "01_thesis_2axis.toml").read_text()
+    (tmp_path / "p.toml").write_text(text.replace('# discretisation = "second_order"', 'discretisation = "second_order"'))
+    from_file = pvc.solve(pvc.load_problem(str(tmp_path / "p.toml")))
+    assert from_file.discretisation == "second_order" and 0 < from_file.T - exact < 2e-4

@@ -334,9 +334,10 @@ impl Projector {
     /// one), the plane that this pair of cuts implies (Fourier–Motzkin) clips it off. When
     /// every vertex admits a `δ`, so does the polygon (the projection is convex): it is
     /// exact, with a handful of the `|P|·|N|` pairs.
-    /// The clip's tolerance scales with the box: where nothing bounds `b` (the box at
-    /// [`PRUNE_BOX`]) and the polygon lies far inside it, it is projected again inside its own
-    /// extent (a superset of the projection: a plane the tolerance let pass only enlarges it).
+    /// The clip's tolerance is `1e-12` of the box: where the polygon lies far inside it (less
+    /// than [`FAR_INSIDE`] of it on an axis; where nothing bounds `b` the box is [`PRUNE_BOX`])
+    /// it is projected again inside twice its own extent (a superset of the projection: a plane
+    /// the tolerance let pass only enlarges it).
     fn run(&mut self, cuts: &[Cut], box_: [f64; 2], ds: f64, out: &mut Vec<Plane>) {
         self.split(cuts, ds);
         let warm = std::mem::take(&mut self.warm);
@@ -344,7 +345,7 @@ impl Projector {
         let mut feasible = self.project(cuts, box_, ds, &warm);
         for _ in 0..BOX_ROUNDS {
             let extent = [0, 1].map(|i| (2.0 * self.clipper.max(i)).clamp(1e-12 * box_[i], box_[i]));
-            if !feasible || extent.iter().zip(&box_).all(|(e, b)| *e > b / 16.0) {
+            if !feasible || extent.iter().zip(&box_).all(|(e, b)| *e > b * FAR_INSIDE) {
                 break;
             }
             box_ = extent;
@@ -461,6 +462,13 @@ impl Projector {
         (gap > PAIR_TOL).then_some((ih, il))
     }
 }
+
+/// A polygon smaller than this fraction of its box on an axis is projected again inside twice
+/// its own extent ([`Projector::run`]). The clip's tolerance is `1e-12` of the box, and `δ` is
+/// a second difference of `b` (an error in `b` times `1/Δs²`): at `1e-3` instead, the graded
+/// grid's shortest intervals near rest (thesis 2-axis, N = 10 000) broke the rows at the nodes
+/// by 1.8e-5.
+const FAR_INSIDE: f64 = 1.0 / 16.0;
 
 /// Most re-projections of an interval inside its polygon's extent ([`Projector::run`]).
 const BOX_ROUNDS: usize = 4;

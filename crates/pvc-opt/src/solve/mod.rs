@@ -196,12 +196,6 @@ fn solve_fixed(
             reason: "second_order has no smoothing stage".into(),
         });
     }
-    if s.len() == 2 && b0 + bn == 0.0 {
-        return Err(SolveError::InvalidSettings {
-            name: "intervals",
-            reason: "rest to rest needs at least 2 intervals".into(),
-        });
-    }
     let mut it = SolverIterations { scp_converged: true, ..Default::default() };
     let OnGrid { rows, mut b, status, backend, optimality } = time_optimal_on(problem, s, b0, bn, settings, &mut it)?;
     let time_optimal = profile_time(s, &b, &second_order_delta(&rows, &b));

@@ -38,6 +38,10 @@ pub(super) fn time_optimal_on(
     let direct = |rows: GridRows, it: &mut SolverIterations| -> Result<OnGrid, SolveError> {
         validate_rows(&rows, dof)?;
         precheck(&rows, b0, bn)?;
+        if rows.intervals() == 1 && b0 + bn == 0.0 {
+            let reason = "rest to rest needs at least 2 intervals".into();
+            return Err(SolveError::InvalidSettings { name: "intervals", reason });
+        }
         let (b, status, backend, optimality) = time_optimal(&rows, b0, bn, st, it)?;
         Ok(OnGrid { rows, b, status, backend, optimality })
     };
