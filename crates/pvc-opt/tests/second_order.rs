@@ -213,6 +213,20 @@ fn the_damped_thesis_example_converges_at_second_order_and_within_2e_5_at_n_1000
     assert!(t1 - THESIS_T > 100.0 * e1000, "first order {:e}", t1 - THESIS_T);
 }
 
+/// Both backends on the damped example's second order: every SCP step by the sweep (which
+/// certifies it here) or by the SOCP, from the same first reference and grid.
+#[test]
+fn the_sweep_and_the_socp_agree_on_the_damped_second_order_problem() {
+    let by = |backend| {
+        let st = SolveSettings { backend, ..settings(100, Discretisation::SecondOrder) };
+        solve(&thesis_2axis(), &st).unwrap()
+    };
+    let (sweep, socp) = (by(Backend::Reachability), by(Backend::Socp));
+    assert_eq!(sweep.intervals(), socp.intervals());
+    let rel = (sweep.time_optimal - socp.time_optimal).abs() / socp.time_optimal;
+    assert!(rel < 1e-6, "sweep {} vs SOCP {}: {rel:e}", sweep.time_optimal, socp.time_optimal);
+}
+
 #[test]
 #[ignore = "release-only (N = 20 000, the limit of a problem file)"]
 fn at_the_interval_limit_the_rows_hold_at_the_nodes() {
