@@ -104,12 +104,22 @@ fn solve_refined(
     start: Instant,
 ) -> Result<Solution, SolveError> {
     let s = time_graded(problem, s, settings)?;
-    let mut sol = refined(problem, s, settings, start)?;
-    if settings.error_estimate {
-        let (b0, bn) = validate_problem(problem)?;
-        sol.t_error_estimate = error_estimate::t_error_estimate(problem, &sol, b0, bn, settings);
-        sol.solve_time = start.elapsed();
+    if !settings.error_estimate {
+        return refined(problem, s, settings, start);
     }
+    let (b0, bn) = validate_problem(problem)?;
+    // the estimate's coarse solve needs only the final grid, which refinement mostly leaves
+    // as it is: where the sweep may solve, it runs beside the fine solve on a second thread
+    let sweep = settings.backend == Backend::Reachability
+        || (settings.backend == Backend::Auto && settings.smoothing.is_none());
+    let (sol, early) = std::thread::scope(|scope| {
+        let early = sweep.then(|| error_estimate::Coarse::start(scope, problem, &s, b0, bn, settings)).flatten();
+        let sol = refined(problem, s.clone(), settings, start);
+        (sol, early.and_then(|h| h.join().ok().flatten()))
+    });
+    let mut sol = sol?;
+    sol.t_error_estimate = error_estimate::t_error_estimate(problem, &sol, b0, bn, settings, early);
+    sol.solve_time = start.elapsed();
     Ok(sol)
 }
 
