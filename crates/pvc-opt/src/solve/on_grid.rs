@@ -25,7 +25,8 @@ pub(super) struct OnGrid {
     pub optimality: Optimality,
 }
 
-/// The time-optimal profile on the grid `s` (validated), from rest values `b0`, `bn`.
+/// The time-optimal profile on the grid `s` (validated), with the boundary values `b0`, `bn`
+/// (1/s²).
 pub(super) fn time_optimal_on(
     problem: &Problem,
     s: &[f64],
@@ -34,53 +35,73 @@ pub(super) fn time_optimal_on(
     st: &SolveSettings,
     it: &mut SolverIterations,
 ) -> Result<OnGrid, SolveError> {
-    let dof = problem.path().dof();
-    let direct = |rows: GridRows, it: &mut SolverIterations| -> Result<OnGrid, SolveError> {
-        validate_rows(&rows, dof)?;
+    let run = Run { problem, b0, bn, st };
+    if st.discretisation == Discretisation::FirstOrder {
+        return run.solve(problem.grid_rows(s), it);
+    }
+    let (path, cs) = (problem.path(), problem.constraint_refs());
+    let nodes = GridRows::at_nodes(path, &cs, s);
+    if !nodes.has_sqrt_terms() {
+        return run.solve(second_order::with_polytopes(nodes, path, &cs, None), it);
+    }
+    run.second_order_scp(s, &nodes, it)
+}
+
+/// What every solve on one grid shares.
+struct Run<'a> {
+    problem: &'a Problem,
+    b0: f64,
+    bn: f64,
+    st: &'a SolveSettings,
+}
+
+impl Run<'_> {
+    /// The rows checked (validation, located pre-checks), then the backend.
+    fn solve(&self, rows: GridRows, it: &mut SolverIterations) -> Result<OnGrid, SolveError> {
+        let (b0, bn) = (self.b0, self.bn);
+        validate_rows(&rows, self.problem.path().dof())?;
         precheck(&rows, b0, bn)?;
         if rows.intervals() == 1 && b0 + bn == 0.0 {
             let reason = "rest to rest needs at least 2 intervals".into();
             return Err(SolveError::InvalidSettings { name: "intervals", reason });
         }
-        let (b, status, backend, optimality) = time_optimal(&rows, b0, bn, st, it)?;
+        let (b, status, backend, optimality) = time_optimal(&rows, b0, bn, self.st, it)?;
         Ok(OnGrid { rows, b, status, backend, optimality })
-    };
-    if st.discretisation == Discretisation::FirstOrder {
-        return direct(problem.grid_rows(s), it);
     }
-    let (path, cs) = (problem.path(), problem.constraint_refs());
-    let nodes = GridRows::at_nodes(path, &cs, s);
-    if !nodes.has_sqrt_terms() {
-        return direct(second_order::with_polytopes(nodes, path, &cs, None), it);
-    }
-    // the first reference: the first-order optimum (the sweep solves it exactly)
-    let first = direct(problem.grid_rows(s), it)?;
-    let (mut b, mut delta) = (first.b, Vec::new());
-    let mut t_prev = f64::INFINITY;
-    let mut last = None;
-    it.scp_converged = false;
-    for i in 1..=st.scp_max_iterations {
-        let lin = Linearisation { b: &b, delta: &delta };
-        let rows = second_order::with_polytopes(nodes.clone(), path, &cs, Some(&lin));
-        let mut inner = SolverIterations::default();
-        let next = direct(rows, &mut inner)?;
-        it.clarabel_total += inner.clarabel_total;
-        it.reach_fallback |= inner.reach_fallback;
-        it.scp = i;
-        delta = second_order_delta(&next.rows, &next.b);
-        b = next.b.clone();
-        let t = profile_time(s, &b, &delta);
-        let done = (t_prev - t).abs() <= st.scp_tolerance * t;
-        t_prev = t;
-        last = Some(next);
-        if done {
-            it.scp_converged = true;
-            break;
+
+    /// SCP over the second order's polytopes linearised at the last answer (module docs);
+    /// `nodes` the rows at the nodes of `s`.
+    fn second_order_scp(&self, s: &[f64], nodes: &GridRows, it: &mut SolverIterations) -> Result<OnGrid, SolveError> {
+        let (path, cs) = (self.problem.path(), self.problem.constraint_refs());
+        // the first reference: the first-order optimum (the sweep solves it exactly)
+        let first = self.solve(self.problem.grid_rows(s), it)?;
+        let (mut b, mut delta) = (first.b, Vec::new());
+        let mut t_prev = f64::INFINITY;
+        let mut last = None;
+        it.scp_converged = false;
+        for i in 1..=self.st.scp_max_iterations {
+            let lin = Linearisation { b: &b, delta: &delta };
+            let rows = second_order::with_polytopes(nodes.clone(), path, &cs, Some(&lin));
+            let mut inner = SolverIterations::default();
+            let next = self.solve(rows, &mut inner)?;
+            it.clarabel_total += inner.clarabel_total;
+            it.reach_fallback |= inner.reach_fallback;
+            it.scp = i;
+            delta = second_order_delta(&next.rows, &next.b);
+            b = next.b.clone();
+            let t = profile_time(s, &b, &delta);
+            let done = (t_prev - t).abs() <= self.st.scp_tolerance * t;
+            t_prev = t;
+            last = Some(next);
+            if done {
+                it.scp_converged = true;
+                break;
+            }
         }
+        let reason = "must be ≥ 1".into();
+        let last = last.ok_or(SolveError::InvalidSettings { name: "scp_max_iterations", reason })?;
+        // each iterate is the optimum of its linearisation; the sequence stops at a stationary point
+        let optimality = Optimality { certified: false, time_lower_bound: None, gap_bound: None };
+        Ok(OnGrid { backend: BackendUsed::Scp, optimality, ..last })
     }
-    let last =
-        last.ok_or(SolveError::InvalidSettings { name: "scp_max_iterations", reason: "must be ≥ 1".into() })?;
-    // each iterate is the optimum of its linearisation; the sequence stops at a stationary point
-    let optimality = Optimality { certified: false, time_lower_bound: None, gap_bound: None };
-    Ok(OnGrid { backend: BackendUsed::Scp, optimality, ..last })
 }
