@@ -77,8 +77,9 @@ pub struct SolveSettings {
     /// The relative accuracy in `T` asked of a solve with velocity-linear rows (dimensionless):
     /// SCP stops when the traversal time changes by at most this fraction between two
     /// iterates, and [`Backend::Auto`] keeps the sweep's answer where it proves it within
-    /// this fraction of the optimum ([`SolveSettings::accepted_gap`]). Default 1e-5. Every
-    /// iterate is feasible and `T` decreases monotonically; convergence is fast near the
+    /// this fraction of the optimum ([`SolveSettings::accepted_gap`]). Default 1e-5. In the
+    /// first order every iterate is feasible and `T` decreases monotonically (in the second
+    /// order only the fixed point holds the rows' convex sides); convergence is fast near the
     /// optimum (on the IRB140 example the changes run 2e-4, 1.5e-6, 1e-10), so the remaining
     /// change is far below the tolerance (its distance to the optimum is not bounded).
     pub scp_tolerance: f64,
