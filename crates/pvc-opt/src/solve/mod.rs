@@ -110,10 +110,11 @@ fn solve_refined(
     let (b0, bn) = validate_problem(problem)?;
     // the estimate's coarse solve needs only the final grid, which refinement mostly leaves
     // as it is: where the sweep may solve, it runs beside the fine solve on a second thread
-    let sweep = settings.backend == Backend::Reachability
-        || (settings.backend == Backend::Auto && settings.smoothing.is_none());
     let (sol, early) = std::thread::scope(|scope| {
-        let early = sweep.then(|| error_estimate::Coarse::start(scope, problem, &s, b0, bn, settings)).flatten();
+        let early = settings
+            .tries_sweep()
+            .then(|| error_estimate::Coarse::start(scope, problem, &s, b0, bn, settings))
+            .flatten();
         let sol = refined(problem, s.clone(), settings, start);
         (sol, early.and_then(|h| h.join().ok().flatten()))
     });

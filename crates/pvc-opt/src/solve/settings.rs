@@ -146,6 +146,16 @@ impl Default for SolveSettings {
 pub const AUTO_GAP: f64 = 1e-6;
 
 impl SolveSettings {
+    /// True when the time-optimal stage tries the reachability sweep first: `Reachability`,
+    /// or `Auto` without smoothing.
+    pub fn tries_sweep(&self) -> bool {
+        match self.backend {
+            Backend::Reachability => true,
+            Backend::Auto => self.smoothing.is_none(),
+            Backend::Socp => false,
+        }
+    }
+
     /// The largest proven optimality gap, relative to `T`, with which the reachability sweep's
     /// answer is accepted as solved: by [`Backend::Auto`] (above it the SOCP or SCP solves the
     /// problem) and as the status `Solved` of [`Backend::Reachability`] (above it

@@ -97,12 +97,7 @@ pub(super) fn time_optimal(
     let has_d = rows.has_sqrt_terms();
     // a step of the second order's SCP needs the sweep no nearer its optimum than SCP's tolerance
     let accepted = st.accepted_gap(has_d || rows.second_order.as_ref().is_some_and(|p| p.linearised));
-    let try_reach = match st.backend {
-        Backend::Reachability => true,
-        Backend::Auto => st.smoothing.is_none(),
-        Backend::Socp => false,
-    };
-    if try_reach {
+    if st.tries_sweep() {
         match reach::solve(rows, b0, bn) {
             // Auto returns the discrete optimum: a sweep that may lie above it (non-monotone
             // stages, issue 6) by more than the accepted gap is finished by the SOCP (SCP)
