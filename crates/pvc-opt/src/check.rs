@@ -45,7 +45,8 @@ fn worst_of(per_interval: &[(f64, Option<(f64, RowLabel)>)]) -> (f64, Option<(f6
 /// are the collocation check's), `b` linear in `s`, `a = a_k` (with the second-order
 /// discretisation `a` linear, `b` quadratic: [`state_at`]), rows from the path at each `s`,
 /// the worst relative violation inside interval `k`, with where and which row (`None` when
-/// nothing is violated). Grid refinement splits on these.
+/// nothing is violated). Grid refinement splits on these. The intervals are checked in chunks
+/// on the cores ([`crate::parallel`]).
 pub(crate) fn dense_by_interval(
     problem: &Problem,
     s: &[f64],
@@ -55,30 +56,39 @@ pub(crate) fn dense_by_interval(
     factor: usize,
 ) -> Vec<(f64, Option<(f64, RowLabel)>)> {
     let constraints = problem.constraint_refs();
-    let mut sampler = RowSampler::new(problem.path(), &constraints);
-    let mut out: Vec<Row> = Vec::new();
-    let mut per_interval = Vec::with_capacity(a.len());
-    for k in 0..a.len() {
-        let mut worst = (0.0, None);
-        for i in 1..factor {
-            let t = i as f64 / factor as f64;
-            let ds = s[k + 1] - s[k];
-            let sk = s[k] + t * ds;
-            let (ak, bk) = state_at(b, a, delta, k, ds, t);
-            out.clear();
-            sampler.rows_at(sk, &mut out);
-            for r in &out {
-                // a path or model turning non-finite between nodes counts as violated
-                let v = r.relative_violation(ak, bk);
-                let v = if v.is_nan() { f64::INFINITY } else { v };
-                if v > worst.0 {
-                    worst = (v, Some((sk, r.label)));
-                }
+    crate::parallel::concat(a.len(), |intervals| {
+        let mut sampler = RowSampler::new(problem.path(), &constraints);
+        let mut out: Vec<Row> = Vec::new();
+        intervals.map(|k| dense_on_interval(&mut sampler, &mut out, (s, b, a, delta), k, factor)).collect()
+    })
+}
+
+/// [`dense_by_interval`] of interval `k` of the profile `(s, b, a, delta)`; `out` is scratch.
+fn dense_on_interval(
+    sampler: &mut RowSampler<'_>,
+    out: &mut Vec<Row>,
+    (s, b, a, delta): (&[f64], &[f64], &[f64], &[f64]),
+    k: usize,
+    factor: usize,
+) -> (f64, Option<(f64, RowLabel)>) {
+    let mut worst = (0.0, None);
+    for i in 1..factor {
+        let t = i as f64 / factor as f64;
+        let ds = s[k + 1] - s[k];
+        let sk = s[k] + t * ds;
+        let (ak, bk) = state_at(b, a, delta, k, ds, t);
+        out.clear();
+        sampler.rows_at(sk, out);
+        for r in out.iter() {
+            // a path or model turning non-finite between nodes counts as violated
+            let v = r.relative_violation(ak, bk);
+            let v = if v.is_nan() { f64::INFINITY } else { v };
+            if v > worst.0 {
+                worst = (v, Some((sk, r.label)));
             }
         }
-        per_interval.push(worst);
     }
-    per_interval
+    worst
 }
 
 /// Both checks as reported in a solution, the collocation check's worst point, and the dense

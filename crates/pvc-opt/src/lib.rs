@@ -34,6 +34,7 @@ pub mod interval_time;
 mod model_error;
 pub mod models;
 pub mod names;
+pub mod parallel;
 pub mod path;
 pub mod path_grid;
 pub mod plan_writer;

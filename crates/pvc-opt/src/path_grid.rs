@@ -99,10 +99,18 @@ fn by_length(knots: &[f64], min_intervals: usize) -> Vec<f64> {
 }
 
 /// Per interval of `s`, the a-priori estimate of the relative violation of the rows between
-/// its nodes (module docs, step 3; before the division by [`ESTIMATE_RATIO`]).
+/// its nodes (module docs, step 3; before the division by [`ESTIMATE_RATIO`]), in chunks of
+/// intervals on the cores ([`crate::parallel`]).
 pub fn estimated_violations(problem: &Problem, s: &[f64]) -> Vec<f64> {
     let constraints = problem.constraint_refs();
-    let mut sampler = RowSampler::new(problem.path(), &constraints);
+    crate::parallel::concat(s.len() - 1, |intervals| {
+        let mut sampler = RowSampler::new(problem.path(), &constraints);
+        estimated_on(&mut sampler, &s[intervals.start..=intervals.end])
+    })
+}
+
+/// [`estimated_violations`] of the intervals of `s`, evaluated by `sampler`.
+fn estimated_on(sampler: &mut RowSampler<'_>, s: &[f64]) -> Vec<f64> {
     let (mut left, mut mid, mut right) = (Vec::new(), Vec::new(), Vec::new());
     let (mut lines, mut devs) = (Vec::new(), Vec::new());
     sampler.rows_at(s[0], &mut left);

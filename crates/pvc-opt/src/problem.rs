@@ -65,7 +65,7 @@ impl Problem {
     }
 
     /// The path.
-    pub fn path(&self) -> &dyn PathEval {
+    pub fn path(&self) -> &(dyn PathEval + Send + Sync) {
         &*self.path
     }
 

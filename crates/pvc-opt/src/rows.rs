@@ -282,34 +282,30 @@ impl GridRows {
     }
 
     /// Evaluates every constraint on the grid `s` of `path`, and the `b`-only rows at the
-    /// interior samples of every interval for its chord cuts.
-    pub fn build(path: &dyn PathEval, constraints: &[&dyn Constraint], s: &[f64]) -> Self {
+    /// interior samples of every interval for its chord cuts (in chunks of intervals on the
+    /// cores, [`crate::parallel`]).
+    pub fn build(path: &(dyn PathEval + Sync), constraints: &[&dyn Constraint], s: &[f64]) -> Self {
         let Self { rows_per_node, rows, .. } = Self::at_nodes(path, constraints, s);
-        let mut sampler = RowSampler::new(path, constraints);
         // the interval's end samples are its nodes: take them from the rows just built
-        let node = |k: usize| bmax_of(&rows[k * rows_per_node..(k + 1) * rows_per_node]);
-        let (mut scratch, mut hull) = (Vec::new(), Vec::new());
-        let mut samples = Vec::with_capacity(CHORD_SAMPLES);
+        let node_limits: Vec<_> =
+            (0..s.len()).map(|k| bmax_of(&rows[k * rows_per_node..(k + 1) * rows_per_node])).collect();
+        let parts = crate::parallel::chunks(s.len() - 1, |intervals| {
+            ChordPart::sample(&mut RowSampler::new(path, constraints), s, &node_limits, intervals)
+        });
         let mut chord_cuts = Vec::new();
         let mut chord_offsets = Vec::with_capacity(s.len());
         chord_offsets.push(0);
         let mut chord_caps = vec![None; s.len()];
-        let mut left = node(0);
-        for (k, w) in s.windows(2).enumerate() {
-            let right = node(k + 1);
-            samples.clear();
-            samples.push(Sample { t: 0.0, bmax: left.0, label: left.1 });
-            sampler.chord_samples(w[0], w[1] - w[0], &mut scratch, |t, bmax, label| {
-                samples.push(Sample { t, bmax, label })
-            });
-            samples.push(Sample { t: 1.0, bmax: right.0, label: right.1 });
-            let first = chord_cuts.len();
-            chord::cuts(&samples, w[0], w[1] - w[0], &mut hull, &mut chord_cuts);
-            chord_offsets.push(chord_cuts.len());
-            let ([x, y], cut) = chord::interval_caps(&chord_cuts[first..], left.0, right.0);
-            chord_caps[k] = chord::tighter(chord_caps[k], x, k, cut);
-            chord_caps[k + 1] = chord::tighter(chord_caps[k + 1], y, k, cut);
-            left = right;
+        let mut k = 0;
+        for part in parts {
+            let base = chord_cuts.len();
+            chord_cuts.extend(part.cuts);
+            for (end, ([x, y], cut)) in part.ends.into_iter().zip(part.caps) {
+                chord_offsets.push(base + end);
+                chord_caps[k] = chord::tighter(chord_caps[k], x, k, cut);
+                chord_caps[k + 1] = chord::tighter(chord_caps[k + 1], y, k, cut);
+                k += 1;
+            }
         }
         Self { s: s.to_vec(), rows_per_node, rows, chord_cuts, chord_offsets, chord_caps, second_order: None }
     }
@@ -332,6 +328,46 @@ impl GridRows {
             chord_caps: vec![None; n],
             second_order: None,
         }
+    }
+}
+
+/// The chord cuts of a run of intervals and the caps each puts on its two nodes
+/// ([`chord::interval_caps`]), for [`GridRows::build`] to put together.
+struct ChordPart {
+    /// The cuts of the intervals, in order.
+    cuts: Vec<ChordCut>,
+    /// Per interval, the end of its cuts in `cuts`.
+    ends: Vec<usize>,
+    /// Per interval, the caps of its two nodes and the cut that sets them.
+    caps: Vec<([f64; 2], Option<usize>)>,
+}
+
+impl ChordPart {
+    /// The cuts of the intervals `intervals` of `s`, whose nodes' own limits are `node_limits`
+    /// ([`bmax_of`] of every node), sampled by `sampler`.
+    fn sample(
+        sampler: &mut RowSampler<'_>,
+        s: &[f64],
+        node_limits: &[(f64, Option<RowLabel>)],
+        intervals: std::ops::Range<usize>,
+    ) -> Self {
+        let mut part = Self { cuts: Vec::new(), ends: Vec::with_capacity(intervals.len()), caps: Vec::new() };
+        let (mut scratch, mut hull) = (Vec::new(), Vec::new());
+        let mut samples = Vec::with_capacity(CHORD_SAMPLES);
+        for k in intervals {
+            let (left, right) = (node_limits[k], node_limits[k + 1]);
+            samples.clear();
+            samples.push(Sample { t: 0.0, bmax: left.0, label: left.1 });
+            sampler.chord_samples(s[k], s[k + 1] - s[k], &mut scratch, |t, bmax, label| {
+                samples.push(Sample { t, bmax, label })
+            });
+            samples.push(Sample { t: 1.0, bmax: right.0, label: right.1 });
+            let first = part.cuts.len();
+            chord::cuts(&samples, s[k], s[k + 1] - s[k], &mut hull, &mut part.cuts);
+            part.ends.push(part.cuts.len());
+            part.caps.push(chord::interval_caps(&part.cuts[first..], left.0, right.0));
+        }
+        part
     }
 }
 

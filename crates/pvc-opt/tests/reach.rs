@@ -110,7 +110,7 @@ fn uniform(n: usize) -> Vec<f64> {
     (0..=n).map(|k| k as f64 / n as f64).collect()
 }
 
-fn rows(path: &dyn PathEval, cs: &[&dyn Constraint], n: usize) -> GridRows {
+fn rows(path: &(dyn PathEval + Sync), cs: &[&dyn Constraint], n: usize) -> GridRows {
     GridRows::build(path, cs, &uniform(n))
 }
 
