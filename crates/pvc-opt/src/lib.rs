@@ -24,7 +24,8 @@
 //! Modules: [`models`] (dynamics and limits → rows), [`problem`] (path + constraints +
 //! boundary speeds), [`solve`](mod@solve) (settings, backends, SCP, smoothing), [`solution`] (result and
 //! its check), [`error`]; the SOCP itself is built in the private `socp` module, the convex
-//! restrictions of SCP in `scp`, the smoothing objective in `smooth`, the checks in `check`.
+//! restrictions of SCP in `scp`, the smoothing objective in `smooth`, the checks in `check`;
+//! [`parallel`] shares a grid's intervals out over the cores (the same answer on any number).
 
 mod check;
 pub mod chord;

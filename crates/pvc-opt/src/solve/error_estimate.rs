@@ -82,7 +82,7 @@ impl Coarse {
         let backend = if fine_backend == BackendUsed::Reachability { Backend::Reachability } else { st.backend };
         let st = SolveSettings { smoothing: None, backend, ..*st };
         let mut it = SolverIterations::default();
-        let time = time_optimal_on(problem, &s, b0, bn, &st, &mut it)
+        let time = time_optimal_on(problem, &s, b0, bn, &st, None, &mut it)
             .ok()
             .map(|OnGrid { rows, b, .. }| profile_time(&s, &b, &super::second_order_delta(&rows, &b)));
         Some(Self { fine: fine.to_vec(), fine_backend, s, time })

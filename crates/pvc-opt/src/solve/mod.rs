@@ -65,7 +65,7 @@ use crate::rows::GridRows;
 use crate::solution::{Solution, SolveStatus, SolverIterations};
 
 use assemble::finish;
-use on_grid::{time_optimal_on, OnGrid};
+use on_grid::{time_optimal_on, OnGrid, RowsOf};
 use smoothing::smoothing;
 use validate::{path_finite_at, validate_grid, validate_problem, validate_settings};
 
@@ -105,17 +105,19 @@ fn solve_refined(
 ) -> Result<Solution, SolveError> {
     let s = time_graded(problem, s, settings)?;
     if !settings.error_estimate {
-        return refined(problem, s, settings, start);
+        return refined(problem, s, None, settings, start);
     }
     let (b0, bn) = validate_problem(problem)?;
     // the estimate's coarse solve needs only the final grid, which refinement mostly leaves
-    // as it is: where the sweep may solve, it runs beside the fine solve on a second thread
+    // as it is: where the sweep may solve, it runs on a second thread beside the fine solve's
+    // sweep (started once the fine rows, which take every core, are built)
     let (sol, early) = std::thread::scope(|scope| {
+        let rows = settings.tries_sweep().then(|| on_grid::rows_of(problem, &s, settings));
         let early = settings
             .tries_sweep()
             .then(|| error_estimate::Coarse::start(scope, problem, &s, b0, bn, settings))
             .flatten();
-        let sol = refined(problem, s.clone(), settings, start);
+        let sol = refined(problem, s.clone(), rows, settings, start);
         (sol, early.and_then(|h| h.join().ok().flatten()))
     });
     let mut sol = sol?;
@@ -139,13 +141,20 @@ fn time_graded(problem: &Problem, s: Vec<f64>, settings: &SolveSettings) -> Resu
     let (b0, bn) = validate_problem(problem)?;
     let first = SolveSettings { discretisation: Discretisation::FirstOrder, ..*settings };
     let mut it = SolverIterations::default();
-    let OnGrid { b, .. } = time_optimal_on(problem, &s, b0, bn, &first, &mut it)?;
+    let OnGrid { b, .. } = time_optimal_on(problem, &s, b0, bn, &first, None, &mut it)?;
     Ok(grid::split_by_time(&s, &b, rf.max_intervals).unwrap_or(s))
 }
 
-/// The solve on `s`, then the refinement loop of [`crate::grid`].
-fn refined(problem: &Problem, s: Vec<f64>, settings: &SolveSettings, start: Instant) -> Result<Solution, SolveError> {
-    let (mut sol, mut violations) = solve_fixed(problem, &s, settings, start)?;
+/// The solve on `s` (its rows `rows`, where already built), then the refinement loop of
+/// [`crate::grid`].
+fn refined(
+    problem: &Problem,
+    s: Vec<f64>,
+    rows: Option<RowsOf>,
+    settings: &SolveSettings,
+    start: Instant,
+) -> Result<Solution, SolveError> {
+    let (mut sol, mut violations) = solve_fixed(problem, &s, rows, settings, start)?;
     let Some(rf) = settings.refinement else { return Ok(sol) };
     let round = |sol: &Solution| RefinementRound {
         intervals: sol.intervals(),
@@ -173,7 +182,7 @@ fn refined(problem: &Problem, s: Vec<f64>, settings: &SolveSettings, start: Inst
         let Some(finer) = grid::refine(&sol.s, &violations, rf.target, rf.max_intervals) else {
             break RefinementOutcome::MaxIntervals;
         };
-        match solve_fixed(problem, &finer, settings, start) {
+        match solve_fixed(problem, &finer, None, settings, start) {
             Ok(next) => (sol, violations) = next,
             Err(e) => break RefinementOutcome::SolveFailed { error: e.to_string() },
         }
@@ -192,11 +201,13 @@ fn refined(problem: &Problem, s: Vec<f64>, settings: &SolveSettings, start: Inst
     Ok(sol)
 }
 
-/// One solve on the grid `s` (validated): rows, pre-checks, backend, smoothing, check; with
-/// the dense check's violation per interval.
+/// One solve on the grid `s` (validated): rows (`rows`, where already built:
+/// [`on_grid::rows_of`]), pre-checks, backend, smoothing, check; with the dense check's
+/// violation per interval.
 fn solve_fixed(
     problem: &Problem,
     s: &[f64],
+    rows: Option<RowsOf>,
     settings: &SolveSettings,
     start: Instant,
 ) -> Result<(Solution, Vec<f64>), SolveError> {
@@ -208,7 +219,8 @@ fn solve_fixed(
         });
     }
     let mut it = SolverIterations { scp_converged: true, ..Default::default() };
-    let OnGrid { rows, mut b, status, backend, optimality } = time_optimal_on(problem, s, b0, bn, settings, &mut it)?;
+    let OnGrid { rows, mut b, status, backend, optimality } =
+        time_optimal_on(problem, s, b0, bn, settings, rows, &mut it)?;
     let time_optimal = profile_time(s, &b, &second_order_delta(&rows, &b));
     let mut status = status;
     if let Some(sm) = settings.smoothing {

@@ -26,25 +26,43 @@ pub(super) struct OnGrid {
 }
 
 /// The time-optimal profile on the grid `s` (validated), with the boundary values `b0`, `bn`
-/// (1/s²).
+/// (1/s²); `rows`: the rows of `s` from [`rows_of`], where the caller built them already.
 pub(super) fn time_optimal_on(
     problem: &Problem,
     s: &[f64],
     b0: f64,
     bn: f64,
     st: &SolveSettings,
+    rows: Option<RowsOf>,
     it: &mut SolverIterations,
 ) -> Result<OnGrid, SolveError> {
     let run = Run { problem, b0, bn, st };
+    match rows.unwrap_or_else(|| rows_of(problem, s, st)) {
+        RowsOf::Fixed(rows) => run.solve(rows, it),
+        RowsOf::Scp { nodes } => run.second_order_scp(s, &nodes, it),
+    }
+}
+
+/// The rows of a grid in the settings' discretisation, as [`time_optimal_on`] starts from.
+pub(super) enum RowsOf {
+    /// The rows every backend takes as they are.
+    Fixed(GridRows),
+    /// The second order with velocity-linear rows, whose polygons depend on a reference
+    /// profile (SCP): the rows at the nodes alone.
+    Scp { nodes: GridRows },
+}
+
+/// The rows of the grid `s` in the settings' discretisation ([`RowsOf`]).
+pub(super) fn rows_of(problem: &Problem, s: &[f64], st: &SolveSettings) -> RowsOf {
     if st.discretisation == Discretisation::FirstOrder {
-        return run.solve(problem.grid_rows(s), it);
+        return RowsOf::Fixed(problem.grid_rows(s));
     }
     let (path, cs) = (problem.path(), problem.constraint_refs());
     let nodes = GridRows::at_nodes(path, &cs, s);
-    if !nodes.has_sqrt_terms() {
-        return run.solve(second_order::with_polytopes(nodes, path, &cs, None), it);
+    if nodes.has_sqrt_terms() {
+        return RowsOf::Scp { nodes };
     }
-    run.second_order_scp(s, &nodes, it)
+    RowsOf::Fixed(second_order::with_polytopes(nodes, path, &cs, None))
 }
 
 /// What every solve on one grid shares.

@@ -407,10 +407,11 @@ def solve(
     "first_order" (the default: ``s_ddot`` constant on each interval, T first order in the
     grid size) or "second_order" (``s_ddot`` linear across each interval, ``Result.delta``:
     T second order, on the 6-axis benchmark at N = 1000 within 2e-5 of the true minimum time
-    against 1e-3; not with velocity-linear rows such as JointModels, nor with smoothing;
-    docs/accuracy.md).
+    against 1e-3; with velocity-linear rows such as JointModels by SCP over linearised
+    polygons; not with smoothing; docs/accuracy.md).
 
-    Releases the GIL while it runs. Raises InfeasibleError (where and which joint),
+    Releases the GIL while it runs, and uses up to one thread per core (the same answer, to
+    the last bit, on any number of cores). Raises InfeasibleError (where and which joint),
     ModelError (joint counts), SolveError (solver status), InputError (a keyword of the wrong
     type or outside its range, the range of the problem file's key, docs/problem-format.md)."""
 
