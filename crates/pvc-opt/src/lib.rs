@@ -25,7 +25,7 @@
 //! boundary speeds), [`solve`](mod@solve) (settings, backends, SCP, smoothing), [`solution`] (result and
 //! its check), [`error`]; the SOCP itself is built in the private `socp` module, the convex
 //! restrictions of SCP in `scp`, the smoothing objective in `smooth`, the checks in `check`;
-//! [`parallel`] shares a grid's intervals out over the cores (the same answer on any number).
+//! `parallel` shares a grid's intervals out over the cores (the same answer on any number).
 
 mod check;
 pub mod chord;
@@ -35,7 +35,7 @@ pub mod interval_time;
 mod model_error;
 pub mod models;
 pub mod names;
-pub mod parallel;
+mod parallel;
 pub mod path;
 pub mod path_grid;
 pub mod plan_writer;

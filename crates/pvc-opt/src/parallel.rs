@@ -1,19 +1,26 @@
 //! The loops over a grid's intervals split over the cores.
 //!
-//! The rows between the nodes, the dense check and the a-priori estimate of the grid are
-//! independent per interval: the intervals are cut into chunks of [`CHUNK`] (fixed
-//! boundaries, whatever the number of cores), each chunk is computed from scratch with its own
-//! buffers (a loop that carries state from one interval to the next, as the second order's
-//! projection warm-starts from the previous interval, starts cold at each chunk), the
-//! chunks are shared out over scoped threads, and the results are put together in order. So
-//! a solve gives the same answer, bit for bit, on any number of cores, and where no thread can
-//! be made, when the chunks run on the calling thread instead.
+//! The first order's rows between the nodes (the chord samples), the dense check and the
+//! a-priori estimate of the grid are independent per interval: the intervals are cut into
+//! chunks of [`CHUNK`] (fixed boundaries, whatever the number of cores), each chunk is
+//! computed from scratch with its own buffers, the chunks are shared out over scoped
+//! threads, and the results are put together in order. So a solve gives the same answer, bit
+//! for bit, on any number of cores, and where no thread can be made, when the chunks run on
+//! the calling thread instead.
+//!
+//! Helper threads take only cores that no other helper holds ([`reserve`]: the error
+//! estimate's coarse solve holds one while it runs). More runnable threads than cores would
+//! make a chunk wait for the scheduler's next time slice, milliseconds, in a solve of a few.
+//! Not chunked: the second order's polytopes (megabytes per solve, which helper threads
+//! allocate from memory of their own: the page faults cost more than the split saves,
+//! benches/README.md) and the sweep (sequential by nature).
 
 use std::ops::Range;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::OnceLock;
 
 /// Intervals per chunk: small enough to share the intervals out evenly.
-pub const CHUNK: usize = 64;
+pub(crate) const CHUNK: usize = 64;
 
 /// Fewest intervals worth a thread of their own. A thread costs tens of microseconds to
 /// start; the dense check spends about 1 µs on an interval (6 joints, 9 points), the chord
@@ -21,13 +28,14 @@ pub const CHUNK: usize = 64;
 const PER_THREAD: usize = 256;
 
 /// `f` on the chunks `0..CHUNK`, `CHUNK..2·CHUNK`, … of `0..n` (one chunk `0..0` where `n =
-/// 0`), the results in the chunks' order. Runs of consecutive chunks go to at most one thread
-/// per core and per [`PER_THREAD`] intervals; the first run is computed on this thread, as is a run whose thread cannot be
-/// made. A panic in a chunk is resumed here.
+/// 0`), the results in the chunks' order. Runs of consecutive chunks go to this thread and
+/// to at most one helper per free core ([`reserve`]) and per [`PER_THREAD`] intervals; a run
+/// whose thread cannot be made is computed here too. A panic in a chunk is resumed here.
 pub(crate) fn chunks<T: Send>(n: usize, f: impl Fn(Range<usize>) -> T + Sync) -> Vec<T> {
     let count = n.div_ceil(CHUNK).max(1);
     let chunk = |i: usize| i * CHUNK..((i + 1) * CHUNK).min(n);
-    let threads = cores().min(n / PER_THREAD).max(1);
+    let helpers = reserve((n / PER_THREAD).saturating_sub(1));
+    let threads = 1 + helpers.count();
     let run = |t: usize| -> Vec<T> { (t * count / threads..(t + 1) * count / threads).map(|i| f(chunk(i))).collect() };
     if threads == 1 {
         return run(0);
@@ -49,6 +57,41 @@ pub(crate) fn chunks<T: Send>(n: usize, f: impl Fn(Range<usize>) -> T + Sync) ->
         }
         out
     })
+}
+
+/// Helper threads running in this process (held [`Helpers`]).
+static RUNNING: AtomicUsize = AtomicUsize::new(0);
+
+/// Up to `want` helper threads: as many as there are cores besides the caller's and those of
+/// the helpers already running (none on one core). Held until the [`Helpers`] is dropped.
+pub(crate) fn reserve(want: usize) -> Helpers {
+    let mut running = RUNNING.load(Ordering::Relaxed);
+    loop {
+        let take = want.min(cores().saturating_sub(1 + running));
+        if take == 0 {
+            return Helpers(0);
+        }
+        match RUNNING.compare_exchange_weak(running, running + take, Ordering::AcqRel, Ordering::Relaxed) {
+            Ok(_) => return Helpers(take),
+            Err(now) => running = now,
+        }
+    }
+}
+
+/// Cores held for helper threads ([`reserve`]), given back when dropped.
+pub(crate) struct Helpers(usize);
+
+impl Helpers {
+    /// How many.
+    pub(crate) fn count(&self) -> usize {
+        self.0
+    }
+}
+
+impl Drop for Helpers {
+    fn drop(&mut self) {
+        RUNNING.fetch_sub(self.0, Ordering::AcqRel);
+    }
 }
 
 /// [`chunks`] for a `Vec` per chunk: one `Vec` in the order of the intervals.
@@ -79,6 +122,25 @@ mod tests {
             }
             assert_eq!(concat(n, |r| r.collect()), (0..n).collect::<Vec<_>>(), "{n}");
         }
+    }
+
+    #[test]
+    fn a_solve_with_no_core_free_gives_the_same_answer_to_the_last_bit() {
+        use crate::models::{AccelerationLimits, VelocityLimits};
+        let flat = [0.0, 0.0, 1.0, -0.5, 0.3, 0.8, 1.5, 0.2];
+        let path = crate::path::CubicSpline::through_waypoints(&flat, 2, &Default::default()).expect("a spline");
+        let problem = crate::Problem::new(std::sync::Arc::new(path))
+            .with(VelocityLimits::new(vec![1.0, 1.5]).expect("limits"))
+            .with(AccelerationLimits::symmetric(vec![2.0, 3.0]).expect("limits"));
+        let st = crate::SolveSettings { intervals: 1000, ..Default::default() };
+        let free = crate::solve(&problem, &st).expect("solves");
+        // every core taken (by other tests' solves too, where they run beside this one): the
+        // chunks and the estimate's coarse solve then run on this thread, one after the other
+        let held = reserve(usize::MAX);
+        let busy = crate::solve(&problem, &st).expect("solves");
+        drop(held);
+        assert_eq!((free.b, free.t_error_estimate), (busy.b, busy.t_error_estimate));
+        assert_eq!(free.check.dense_max, busy.check.dense_max);
     }
 
     #[test]

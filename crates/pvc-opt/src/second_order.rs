@@ -205,7 +205,7 @@ impl Linearisation<'_> {
 /// interval (module docs) in place of the chord cuts; the velocity-linear terms linearised
 /// at `lin` (ignored where no row has one; where one has and `lin` is `None`, at `b̄ = 1`).
 pub fn grid_rows(
-    path: &(dyn PathEval + Sync),
+    path: &dyn PathEval,
     constraints: &[&dyn Constraint],
     s: &[f64],
     lin: Option<&Linearisation<'_>>,
@@ -213,47 +213,23 @@ pub fn grid_rows(
     with_polytopes(GridRows::at_nodes(path, constraints, s), path, constraints, lin)
 }
 
-/// [`grid_rows`] from the rows at the nodes (`GridRows::at_nodes`), in chunks of intervals on
-/// the cores ([`crate::parallel`]).
+/// [`grid_rows`] from the rows at the nodes (`GridRows::at_nodes`).
 pub(crate) fn with_polytopes(
     mut rows: GridRows,
-    path: &(dyn PathEval + Sync),
+    path: &dyn PathEval,
     constraints: &[&dyn Constraint],
     lin: Option<&Linearisation<'_>>,
 ) -> GridRows {
-    let ones = vec![1.0; rows.s.len()];
+    let s = rows.s.clone();
+    let ones = vec![1.0; s.len()];
     let lin = lin.copied().unwrap_or(Linearisation { b: &ones, delta: &[] });
-    let parts = crate::parallel::chunks(rows.intervals(), |intervals| {
-        polytopes_of(&rows, &mut RowSampler::new(path, constraints), &lin, intervals)
-    });
-    let mut parts = parts.into_iter();
-    let mut poly = parts.next().unwrap_or_default();
-    for part in parts {
-        let (cuts, planes) = (poly.cuts.len(), poly.planes.len());
-        poly.cuts.extend(part.cuts);
-        poly.cut_offsets.extend(part.cut_offsets[1..].iter().map(|o| o + cuts));
-        poly.planes.extend(part.planes);
-        poly.plane_offsets.extend(part.plane_offsets[1..].iter().map(|o| o + planes));
-    }
-    poly.linearised = rows.rows.iter().any(|r| r.d != 0.0);
-    rows.second_order = Some(poly);
-    rows
-}
-
-/// The polytopes of the intervals `intervals` of `rows` (offsets from 0), the rows between the
-/// nodes evaluated by `sampler`, `d·√b` linearised at `lin`.
-fn polytopes_of(
-    rows: &GridRows,
-    sampler: &mut RowSampler<'_>,
-    lin: &Linearisation<'_>,
-    intervals: std::ops::Range<usize>,
-) -> Polytopes {
-    let (s, floor) = (&rows.s, lin.floor());
-    let mut poly = Polytopes { cut_offsets: vec![0], plane_offsets: vec![0], ..Default::default() };
+    let floor = lin.floor();
+    let mut sampler = RowSampler::new(path, constraints);
+    let linearised = rows.rows.iter().any(|r| r.d != 0.0);
+    let mut poly = Polytopes { cut_offsets: vec![0], plane_offsets: vec![0], linearised, ..Default::default() };
     let (mut mid, mut scratch, mut cuts) = (Vec::new(), Vec::new(), Vec::new());
     let mut projector = Projector::default();
-    let count = intervals.len();
-    for k in intervals {
+    for k in 0..rows.intervals() {
         mid.clear();
         let (s0, ds) = (s[k], s[k + 1] - s[k]);
         sampler.rows_at(s0 + 0.5 * ds, &mut mid);
@@ -261,11 +237,11 @@ fn polytopes_of(
         cuts.clear();
         let tangents = SAMPLES.map(|t| lin.tangent(k, t, ds, floor));
         accel_cuts(&samples, &tangents, k, s0, ds, &mut cuts);
-        velocity_cuts(sampler, k, s0, ds, &mut scratch, &mut cuts);
-        if poly.cuts.is_empty() {
+        velocity_cuts(&mut sampler, k, s0, ds, &mut scratch, &mut cuts);
+        if k == 0 {
             // every interval has about as many cuts as the first: one allocation, not a
             // doubling series of copies (81 cuts per interval on the 6-axis fixture)
-            poly.cuts.reserve(cuts.len() * count);
+            poly.cuts.reserve(cuts.len() * rows.intervals());
         }
         poly.cuts.extend(cuts.iter().map(|c| [c.x, c.y, c.d, c.h]));
         poly.cut_offsets.push(poly.cuts.len());
@@ -273,7 +249,8 @@ fn polytopes_of(
         projector.run(&cuts, box_, ds, &mut poly.planes);
         poly.plane_offsets.push(poly.planes.len());
     }
-    poly
+    rows.second_order = Some(poly);
+    rows
 }
 
 /// The cuts of the rows with an `a` or a `√b` term at the three samples of interval `k`,

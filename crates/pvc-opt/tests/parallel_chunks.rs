@@ -1,17 +1,13 @@
-//! The loops over a grid's intervals run in chunks on the cores (`pvc_opt::parallel`): every
-//! interval must come out as it does when its chunk is the whole grid, whatever thread
-//! computed it. On a 1000-interval grid (two threads or more wherever there are two cores),
-//! compared to the last bit: each interval's chord cuts, node caps, dense check and a-priori
-//! estimate against the interval built alone (the grid of its two nodes); the second order's
-//! polytopes, whose projection carries a warm start from one interval to the next, against
-//! each chunk built alone.
+//! The loops over a grid's intervals run in chunks on the cores (pvc-opt's `parallel` module): every
+//! interval must come out as it does when it is the whole grid, whatever thread computed it.
+//! On a 1000-interval grid (two threads wherever two cores are free), compared to the last
+//! bit: each interval's chord cuts, node caps, dense check and a-priori estimate against the
+//! interval built alone (the grid of its two nodes).
 
 #[allow(dead_code)]
 #[path = "../../../benches/lib.rs"]
 mod fixtures;
 
-use pvc_opt::parallel::CHUNK;
-use pvc_opt::solve::Discretisation;
 use pvc_opt::{grid, path_grid, solve_on_grid, SolveSettings};
 
 const N: usize = 1000;
@@ -36,28 +32,6 @@ fn every_interval_of_a_grid_built_in_chunks_is_the_interval_built_alone() {
         assert_eq!(rows.chord_caps[k].map(|c| c.b), expected, "cap of node {k}");
     }
     assert!(rows.chord_caps.iter().any(Option::is_some), "the fixture's velocity limits bind between nodes");
-
-    // the projection warm-starts from the previous interval: cold at each chunk's start
-    let second = problem.grid_rows_for(&s, Discretisation::SecondOrder);
-    let poly = second.second_order.as_ref().expect("polytopes");
-    let planes = |p: &[pvc_opt::second_order::Plane]| p.iter().map(|q| (q.ax, q.ay, q.r, q.src)).collect::<Vec<_>>();
-    for start in (0..N).step_by(CHUNK) {
-        let end = (start + CHUNK).min(N);
-        let block = problem.grid_rows_for(&s[start..=end], Discretisation::SecondOrder);
-        let block = block.second_order.as_ref().expect("polytopes");
-        for k in start..end {
-            assert_eq!(poly.cuts(k), block.cuts(k - start), "second-order cuts of interval {k}");
-            let shifted = block.planes(k - start).iter().map(|q| {
-                let src = pvc_opt::second_order::PlaneSrc { node: q.src.node + start, ..q.src };
-                pvc_opt::second_order::Plane { src, ..*q }
-            });
-            assert_eq!(
-                planes(poly.planes(k)),
-                planes(&shifted.collect::<Vec<_>>()),
-                "second-order polygon of interval {k}"
-            );
-        }
-    }
 
     let settings = SolveSettings { refinement: None, error_estimate: false, ..SolveSettings::default() };
     let sol = solve_on_grid(&problem, &s, &settings).expect("the fixture solves");

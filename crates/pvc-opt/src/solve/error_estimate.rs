@@ -91,7 +91,7 @@ impl Coarse {
     /// The coarse solve of the grid `s` as the sweep would do it, started on a second thread
     /// while the fine solve runs (the fine grid stays `s` unless refinement splits it; the
     /// answer is the same as [`Coarse::solve`]'s where it [`fits`](Self::fits)). `None` where
-    /// no thread can be made (the estimate is then solved afterwards).
+    /// no core is free or no thread can be made (the estimate is then solved afterwards).
     pub(super) fn start<'a>(
         scope: &'a std::thread::Scope<'a, '_>,
         problem: &'a Problem,
@@ -100,8 +100,18 @@ impl Coarse {
         bn: f64,
         st: &'a SolveSettings,
     ) -> Option<std::thread::ScopedJoinHandle<'a, Option<Self>>> {
+        // a core of its own while it runs: the fine solve's chunks take only the others
+        let core = crate::parallel::reserve(1);
+        if core.count() == 0 {
+            return None;
+        }
         let thread = std::thread::Builder::new().name("pvc-error-estimate".into());
-        thread.spawn_scoped(scope, move || Self::solve(problem, s, BackendUsed::Reachability, b0, bn, st)).ok()
+        thread
+            .spawn_scoped(scope, move || {
+                let _core = core;
+                Self::solve(problem, s, BackendUsed::Reachability, b0, bn, st)
+            })
+            .ok()
     }
 
     /// Solved for the grid and the backend choice of `sol`.

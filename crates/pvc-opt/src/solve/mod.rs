@@ -109,10 +109,12 @@ fn solve_refined(
     }
     let (b0, bn) = validate_problem(problem)?;
     // the estimate's coarse solve needs only the final grid, which refinement mostly leaves
-    // as it is: where the sweep may solve, it runs on a second thread beside the fine solve's
-    // sweep (started once the fine rows, which take every core, are built)
+    // as it is: where the sweep may solve, it runs on a core of its own beside the fine solve,
+    // started once the first order's rows, whose chunks take every core, are built (the
+    // second order's polytopes are built on one core: beside them)
     let (sol, early) = std::thread::scope(|scope| {
-        let rows = settings.tries_sweep().then(|| on_grid::rows_of(problem, &s, settings));
+        let chunked = settings.discretisation == Discretisation::FirstOrder;
+        let rows = (settings.tries_sweep() && chunked).then(|| on_grid::rows_of(problem, &s, settings));
         let early = settings
             .tries_sweep()
             .then(|| error_estimate::Coarse::start(scope, problem, &s, b0, bn, settings))
