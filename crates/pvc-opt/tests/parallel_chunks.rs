@@ -1,5 +1,6 @@
-//! The loops over a grid's intervals run in chunks on the cores (pvc-opt's `parallel` module): every
-//! interval must come out as it does when it is the whole grid, whatever thread computed it.
+//! The loops over a grid's intervals run in chunks on the cores (pvc-opt's `parallel`
+//! module): every interval must come out as it does when it is the whole grid, whatever
+//! thread computed it.
 //! On a 1000-interval grid (two threads wherever two cores are free), compared to the last
 //! bit: each interval's chord cuts, node caps, dense check and a-priori estimate against the
 //! interval built alone (the grid of its two nodes).
