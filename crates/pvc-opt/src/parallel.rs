@@ -8,13 +8,15 @@
 //! for bit, on any number of cores, and where no thread can be made, when the chunks run on
 //! the calling thread instead.
 //!
-//! Helper threads take only cores that no other helper holds ([`reserve`]: the error
-//! estimate's coarse solve holds one while it runs). More runnable threads than cores would
+//! Helper threads take only cores that nothing of pvc holds ([`reserve`]): not the caller's,
+//! not another solve's (a solve counts its thread from start to end, [`occupy`]), not
+//! another helper's (the error estimate's coarse solve holds one while it runs). More runnable threads than cores would
 //! make a chunk wait for the scheduler's next time slice, milliseconds, in a solve of a few.
 //! Not chunked: the second order's polytopes (megabytes per solve, which helper threads
 //! allocate from memory of their own: the page faults cost more than the split saves,
 //! benches/README.md) and the sweep (sequential by nature).
 
+use std::cell::Cell;
 use std::ops::Range;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::OnceLock;
@@ -34,6 +36,7 @@ const PER_THREAD: usize = 256;
 pub(crate) fn chunks<T: Send>(n: usize, f: impl Fn(Range<usize>) -> T + Sync) -> Vec<T> {
     let count = n.div_ceil(CHUNK).max(1);
     let chunk = |i: usize| i * CHUNK..((i + 1) * CHUNK).min(n);
+    let _me = occupy();
     let helpers = reserve((n / PER_THREAD).saturating_sub(1));
     let threads = 1 + helpers.count();
     let run = |t: usize| -> Vec<T> { (t * count / threads..(t + 1) * count / threads).map(|i| f(chunk(i))).collect() };
@@ -45,7 +48,11 @@ pub(crate) fn chunks<T: Send>(n: usize, f: impl Fn(Range<usize>) -> T + Sync) ->
         let spawned: Vec<_> = (1..threads)
             .map(|t| {
                 let thread = std::thread::Builder::new().name("pvc-chunks".into());
-                (t, thread.spawn_scoped(scope, move || run(t)).ok())
+                let work = move || {
+                    Helpers::adopt();
+                    run(t)
+                };
+                (t, thread.spawn_scoped(scope, work).ok())
             })
             .collect();
         let mut out = run(0);
@@ -59,21 +66,53 @@ pub(crate) fn chunks<T: Send>(n: usize, f: impl Fn(Range<usize>) -> T + Sync) ->
     })
 }
 
-/// Helper threads running in this process (held [`Helpers`]).
-static RUNNING: AtomicUsize = AtomicUsize::new(0);
+/// Threads of pvc at work in this process: the callers of a solve or of [`chunks`]
+/// ([`occupy`]) and the helpers they hold ([`Helpers`]).
+static BUSY: AtomicUsize = AtomicUsize::new(0);
 
-/// Up to `want` helper threads: as many as there are cores besides the caller's and those of
-/// the helpers already running (none on one core). Held until the [`Helpers`] is dropped.
+thread_local! {
+    /// This thread is counted in [`BUSY`] (as a caller, or as the helper it was made for).
+    static COUNTED: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Counts this thread in [`BUSY`] until the guard drops (nothing where it is counted
+/// already). A solve holds it from start to end, so that solves running at once on several
+/// threads leave each other the cores instead of adding helpers to them.
+pub(crate) fn occupy() -> Occupied {
+    if COUNTED.get() {
+        return Occupied(false);
+    }
+    COUNTED.set(true);
+    BUSY.fetch_add(1, Ordering::AcqRel);
+    Occupied(true)
+}
+
+/// This thread counted by [`occupy`], until dropped.
+pub(crate) struct Occupied(bool);
+
+impl Drop for Occupied {
+    fn drop(&mut self) {
+        if self.0 {
+            COUNTED.set(false);
+            BUSY.fetch_sub(1, Ordering::AcqRel);
+        }
+    }
+}
+
+/// Up to `want` helper threads: as many as there are cores not busy ([`BUSY`]: this caller,
+/// other solves, the helpers already running; none on one core). Held until the [`Helpers`]
+/// is dropped; each helper thread starts by [`Helpers::adopt`].
 pub(crate) fn reserve(want: usize) -> Helpers {
-    let mut running = RUNNING.load(Ordering::Relaxed);
+    let _me = occupy();
+    let mut busy = BUSY.load(Ordering::Relaxed);
     loop {
-        let take = want.min(cores().saturating_sub(1 + running));
+        let take = want.min(cores().saturating_sub(busy));
         if take == 0 {
             return Helpers(0);
         }
-        match RUNNING.compare_exchange_weak(running, running + take, Ordering::AcqRel, Ordering::Relaxed) {
+        match BUSY.compare_exchange_weak(busy, busy + take, Ordering::AcqRel, Ordering::Relaxed) {
             Ok(_) => return Helpers(take),
-            Err(now) => running = now,
+            Err(now) => busy = now,
         }
     }
 }
@@ -86,11 +125,17 @@ impl Helpers {
     pub(crate) fn count(&self) -> usize {
         self.0
     }
+
+    /// Marks the calling helper thread as counted already (its core is among these), so
+    /// that the [`chunks`] it calls do not count it again.
+    pub(crate) fn adopt() {
+        COUNTED.set(true);
+    }
 }
 
 impl Drop for Helpers {
     fn drop(&mut self) {
-        RUNNING.fetch_sub(self.0, Ordering::AcqRel);
+        BUSY.fetch_sub(self.0, Ordering::AcqRel);
     }
 }
 
@@ -141,6 +186,24 @@ mod tests {
         drop(held);
         assert_eq!((free.b, free.t_error_estimate), (busy.b, busy.t_error_estimate));
         assert_eq!(free.check.dense_max, busy.check.dense_max);
+    }
+
+    #[test]
+    fn solves_at_once_leave_each_other_the_cores() {
+        // this thread and one beside it count as busy: at most the other cores are free
+        // (other tests running at once can only take more)
+        let _me = occupy();
+        let (tx, rx) = std::sync::mpsc::channel();
+        let (done_tx, done_rx) = std::sync::mpsc::channel::<()>();
+        let other = std::thread::spawn(move || {
+            let _it = occupy();
+            tx.send(()).expect("main waits");
+            done_rx.recv().ok();
+        });
+        rx.recv().expect("the other thread is counted");
+        assert!(reserve(usize::MAX).count() <= cores().saturating_sub(2));
+        done_tx.send(()).expect("the other thread waits");
+        other.join().expect("no panic");
     }
 
     #[test]

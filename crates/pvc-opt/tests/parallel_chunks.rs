@@ -45,3 +45,21 @@ fn every_interval_of_a_grid_built_in_chunks_is_the_interval_built_alone() {
         assert_eq!(estimate[k], path_grid::estimated_violations(&problem, alone(k))[0], "estimate of interval {k}");
     }
 }
+
+#[test]
+fn solves_on_several_threads_at_once_give_the_answer_of_one() {
+    // each solve counts its thread and takes helpers only where cores are free: whichever
+    // it gets, the answer is the same
+    let problem = fixtures::limits_problem();
+    let settings = SolveSettings::default();
+    let alone = pvc_opt::solve(&problem, &settings).expect("the fixture solves");
+    let at_once: Vec<_> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..3).map(|_| scope.spawn(|| pvc_opt::solve(&problem, &settings))).collect();
+        handles.into_iter().map(|h| h.join().expect("no panic").expect("the fixture solves")).collect()
+    });
+    for sol in at_once {
+        assert_eq!((&sol.s, &sol.b), (&alone.s, &alone.b));
+        assert_eq!(sol.t_error_estimate, alone.t_error_estimate);
+        assert_eq!(sol.check.dense_max, alone.check.dense_max);
+    }
+}

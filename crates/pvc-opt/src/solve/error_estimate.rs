@@ -108,6 +108,7 @@ impl Coarse {
         let thread = std::thread::Builder::new().name("pvc-error-estimate".into());
         thread
             .spawn_scoped(scope, move || {
+                crate::parallel::Helpers::adopt();
                 let _core = core;
                 Self::solve(problem, s, BackendUsed::Reachability, b0, bn, st)
             })

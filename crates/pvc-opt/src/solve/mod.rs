@@ -103,6 +103,8 @@ fn solve_refined(
     settings: &SolveSettings,
     start: Instant,
 ) -> Result<Solution, SolveError> {
+    // this thread counts as busy from here on: solves at once share the cores (crate::parallel)
+    let _busy = crate::parallel::occupy();
     let s = time_graded(problem, s, settings)?;
     if !settings.error_estimate {
         return refined(problem, s, None, settings, start);
