@@ -10,11 +10,11 @@
 //!
 //! Helper threads take only cores that nothing of pvc holds ([`reserve`]): not the caller's,
 //! not another solve's (a solve counts its thread from start to end, [`occupy`]), not
-//! another helper's (the error estimate's coarse solve holds one while it runs). More runnable threads than cores would
-//! make a chunk wait for the scheduler's next time slice, milliseconds, in a solve of a few.
-//! Not chunked: the second order's polytopes (megabytes per solve, which helper threads
-//! allocate from memory of their own: the page faults cost more than the split saves,
-//! benches/README.md) and the sweep (sequential by nature).
+//! another helper's (the error estimate's coarse solve holds one while it runs). More
+//! runnable threads than cores would make a chunk wait for the scheduler's next time slice,
+//! milliseconds, in a solve of a few. Not chunked: the second order's polytopes (megabytes
+//! per solve, which helper threads allocate from memory of their own: the page faults cost
+//! more than the split saves, benches/README.md) and the sweep (sequential by nature).
 
 use std::cell::Cell;
 use std::ops::Range;
