@@ -72,9 +72,9 @@ fn dense_on_interval(
     factor: usize,
 ) -> (f64, Option<(f64, RowLabel)>) {
     let mut worst = (0.0, None);
+    let ds = s[k + 1] - s[k];
     for i in 1..factor {
         let t = i as f64 / factor as f64;
-        let ds = s[k + 1] - s[k];
         let sk = s[k] + t * ds;
         let (ak, bk) = state_at(b, a, delta, k, ds, t);
         out.clear();

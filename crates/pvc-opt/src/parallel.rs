@@ -22,7 +22,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::OnceLock;
 
 /// Intervals per chunk: small enough to share the intervals out evenly.
-pub(crate) const CHUNK: usize = 64;
+const CHUNK: usize = 64;
 
 /// Fewest intervals worth a thread of their own. A thread costs tens of microseconds to
 /// start; the dense check spends about 1 µs on an interval (6 joints, 9 points), the chord
